@@ -1,0 +1,7 @@
+add_executable(cvrsplat
+  main.cpp
+  cmd_info.cpp
+  cmd_dump.cpp
+)
+target_link_libraries(cvrsplat PRIVATE cvrsplat::core cvrsplat::render CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(cvrsplat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

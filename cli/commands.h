@@ -1,0 +1,21 @@
+// The cvrsplat subcommands. Each cmd_*.cpp registers one subcommand on the
+// app and runs it; exit codes: 0 ok, 1 an input failed, 2 usage error.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace cvrsplat::cli {
+
+// A registered subcommand: `run` is called when it was selected and returns
+// the process exit code.
+using Runner = std::function<int()>;
+struct Command {
+  CLI::App* app;
+  Runner run;
+};
+
+Command add_info(CLI::App& root);
+Command add_dump(CLI::App& root);
+
+}  // namespace cvrsplat::cli

@@ -1,0 +1,25 @@
+// cvrsplat: one CLI, one subcommand per file (cli/cmd_*.cpp).
+#include <cstdio>
+#include <vector>
+
+#include "cli/commands.h"
+
+int main(int argc, char** argv) {
+  using namespace cvrsplat::cli;
+  CLI::App root{"cvrsplat — CPU splat renderer for Alpha Centauri Caviar (.cvr) voxel models"};
+  root.set_version_flag("--version", CVRSPLAT_VERSION);
+  root.require_subcommand(1);
+  std::vector<Command> commands = {
+      add_info(root),
+      add_dump(root),
+  };
+  try {
+    root.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int code = root.exit(e);
+    return code == 0 ? 0 : 2;  // usage errors exit 2
+  }
+  for (auto& c : commands)
+    if (c.app->parsed()) return c.run();
+  return 2;
+}

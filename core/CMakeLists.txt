@@ -1,0 +1,9 @@
+add_library(cvrsplat_core
+  chunks.cpp
+  error.cpp
+  model.cpp
+  cvr_read.cpp
+)
+add_library(cvrsplat::core ALIAS cvrsplat_core)
+target_include_directories(cvrsplat_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cvrsplat_core PUBLIC cvrsplat_flags)

@@ -1,0 +1,39 @@
+// cvrsplat::core — decoding .cvr bytes.
+//
+// read_cvr parses the whole chunk tree with a bounds check on every read and
+// returns the Model or an Error (file label, chunk path, absolute offset,
+// what was expected). It never throws, never asserts on input, and allocates
+// at most a small multiple of the input size: every count is checked against
+// the bytes that must hold it before anything is reserved. Cost: one pass
+// over the bytes, no per-voxel allocation.
+//
+// chunk_tree lists every chunk (including unknown ones) for `cvrsplat info`.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/model.h"
+#include "core/result.h"
+
+namespace cvrsplat::core {
+
+struct ChunkNode {
+  uint32_t tag = 0;
+  uint64_t offset = 0;  // absolute offset of the chunk header
+  uint32_t size = 0;    // including the 8-byte header
+  int depth = 0;
+  std::string text;     // the string of DB/palette/scene/object name chunks
+};
+
+Result<Model> read_cvr(std::span<const uint8_t> bytes, const std::string& label = {});
+Result<std::vector<ChunkNode>> chunk_tree(std::span<const uint8_t> bytes,
+                                          const std::string& label = {});
+
+// Reads a whole file (bounded by its size on disk) and decodes it.
+Result<std::vector<uint8_t>> read_file_bytes(const std::string& path);
+Result<Model> load_cvr(const std::string& path);
+
+}  // namespace cvrsplat::core

@@ -1,0 +1,129 @@
+// cvrsplat::core — the decoded Caviar (.cvr) model.
+//
+// Plain data, decoded once and then read by everything else (renderer,
+// writer, info). Field meanings follow docs/cvr-format.md §1 (chunks), §1.3
+// (VOXEL_OBJECT) and §2 (the walk). Voxels are kept in stream order as
+// structure-of-arrays; each LOD block also keeps its chains (jump groups or
+// the single plain chain) so a renderer can re-walk the direction codes in
+// fixed point exactly as the game does. Nothing here knows about pixels.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cvrsplat::core {
+
+using Vec3s = std::array<int16_t, 3>;  // file order c0, c1, c2
+using Vec3f = std::array<float, 3>;
+using Mat3f = std::array<float, 9>;    // row-major, p_i = sum_j m[3i+j] q_j
+
+inline constexpr int kLevels = 24;      // shade levels, 0 darkest (§1.1)
+inline constexpr int kColours = 256;
+inline constexpr int kDirStop = 26;     // direction code 26 = STOP (§2)
+
+// VOXEL_HEADER flag bits (§1.3).
+inline constexpr uint32_t kFlagNextLod = 1;     // a coarser LOD header follows at +0x0C
+inline constexpr uint32_t kFlagJumpGroups = 2;  // jump groups follow the header
+inline constexpr uint32_t kFlagSubBlocks = 4;   // never seen; unsupported
+inline constexpr uint32_t kFlagStop = 8;        // each group/chain ends with a STOP entry
+
+// Voxels of one LOD block in stream order, STOP entries left out.
+// dir is the direction code (0..25) of the step taken *before* plotting.
+struct Voxels {
+  std::vector<int16_t> x, y, z;   // c0, c1, c2
+  std::vector<uint16_t> normal;   // 11-bit code 0..2047 (§3.1)
+  std::vector<uint8_t> colour;    // material index into shade[level][colour]
+  std::vector<uint8_t> dir;       // 0..25
+
+  size_t size() const { return x.size(); }
+  void reserve(size_t n);
+  void clear();
+};
+
+// One walk: a jump group, or the whole plain chain of a block without groups.
+struct Chain {
+  Vec3s origin{};        // jump group origin G (0 for a plain chain)
+  Vec3s bbox_min{};      // group bbox minimum relative to G (plain chain: block bbox)
+  Vec3s bbox_extent{};   // group bbox extent (plain chain: block bbox)
+  Vec3s start{};         // absolute position before the first step
+  uint32_t entries = 0;  // declared entry count, STOP included when present
+  uint32_t first = 0;    // index of its first voxel in Voxels
+  uint32_t count = 0;    // voxels plotted (entries minus STOPs)
+  uint32_t header_offset = 0;  // byte offset of the jump header in the file (0 for plain)
+};
+
+struct LodBlock {
+  uint32_t flags = 0;
+  uint32_t size = 0;            // +0x04: bytes from this header to the payload end
+  float units_per_voxel = 1.f;  // +0x08
+  uint32_t next_offset = 0;     // +0x0C
+  uint32_t last_byte = 0;       // +0x10
+  Vec3s bbox_extent{};          // +0x14
+  Vec3s bbox_min{};             // +0x1A
+  Vec3s start{};                // +0x20 chain start (plain chains)
+  uint32_t declared_count = 0;  // +0x26 (meaning depends on flags, §1.3)
+  uint64_t file_offset = 0;     // absolute offset of the header
+  std::vector<Chain> chains;    // jump groups in file order, or one plain chain
+  Voxels voxels;
+
+  bool jump_groups() const { return (flags & kFlagJumpGroups) != 0; }
+  // Whether the voxels' bounding box equals [bbox_min, bbox_min + extent - 1].
+  bool fills_bbox() const;
+};
+
+struct Animation {
+  std::vector<uint8_t> flags;     // per frame; bit 0x80 hides the object
+  std::vector<Vec3f> location;    // per frame, scene units
+  std::vector<Mat3f> matrix;      // per frame, row-major
+};
+
+struct Object {
+  std::string name;
+  std::vector<LodBlock> lods;  // empty: no geometry
+  Animation anim;
+  bool has_animation = false;
+};
+
+struct Material {
+  uint16_t count = 0;     // prefix u16 #1 (always last-first+1 in real files)
+  uint16_t unknown = 0;   // prefix u16 #2, meaning unknown (§5.5)
+  std::array<uint16_t, kLevels * kColours> table{};  // X1R5G5B5, [level][colour]
+};
+
+struct UnknownChunk {
+  uint32_t tag = 0;
+  uint32_t size = 0;
+  uint64_t offset = 0;
+  std::string path;
+};
+
+struct Model {
+  float version = 10.1f;
+  std::string db_name;
+  std::string palette_name;
+  std::string scene_name;
+  uint8_t first_index = 10;
+  uint8_t last_index = 245;
+  std::array<std::array<uint8_t, 3>, kColours> palette{};  // RGB
+  std::array<uint8_t, kLevels * kColours> shade{};         // [level][colour] -> palette index
+  std::optional<Material> material;
+  uint32_t declared_objects = 0;  // OBJECT_COUNTER
+  uint32_t frames = 0;            // FRAME_COUNTER
+  std::vector<Object> objects;
+  std::vector<UnknownChunk> unknown_chunks;  // skipped, listed for `info`
+
+  uint8_t shade_at(int level, int colour) const { return shade[level * kColours + colour]; }
+};
+
+// Direction code d (0..25) -> step in file order (§2).
+struct Step { int8_t dx, dy, dz; };
+const std::array<Step, 26>& direction_steps();
+
+// Normal code n (0..2047) -> unit vector with the corrected axes of §3.1.
+const std::array<Vec3f, 2048>& normal_table();
+
+}  // namespace cvrsplat::core

@@ -1,0 +1,56 @@
+// cvrsplat::core — error values for untrusted input.
+//
+// Every function that reads bytes from outside returns Result<T>: either the
+// value or an Error naming the file, the chunk path (e.g.
+// "FILE/SCENE_CONTAINER/OBJECT_CONTAINER[3]/GEOMETRY_CONTAINER/VOXEL_OBJECT"),
+// the absolute byte offset and what was expected. Nothing here throws or
+// asserts on bad input; Result is a small std::expected stand-in because
+// Debian 12's GCC 12 ships <expected> only for C++23.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <variant>
+
+namespace cvrsplat::core {
+
+struct Error {
+  std::string file;        // path or label of the input; may be empty
+  std::string chunk_path;  // slash-separated chunk names; may be empty
+  uint64_t offset = 0;     // absolute byte offset in the input
+  std::string message;     // what was expected and what was found
+
+  // "file: chunk/path @0x1a2b: message" (parts left out when empty).
+  std::string to_string() const;
+};
+
+template <class T>
+class [[nodiscard]] Result {
+ public:
+  Result(T value) : v_(std::move(value)) {}            // NOLINT: implicit by design
+  Result(Error error) : v_(std::move(error)) {}        // NOLINT: implicit by design
+
+  bool ok() const { return v_.index() == 0; }
+  explicit operator bool() const { return ok(); }
+
+  T& value() & { return std::get<0>(v_); }
+  const T& value() const& { return std::get<0>(v_); }
+  T&& value() && { return std::get<0>(std::move(v_)); }
+  T* operator->() { return &value(); }
+  const T* operator->() const { return &value(); }
+  T& operator*() & { return value(); }
+  const T& operator*() const& { return value(); }
+
+  const Error& error() const { return std::get<1>(v_); }
+  Error& error() { return std::get<1>(v_); }
+
+ private:
+  std::variant<T, Error> v_;
+};
+
+// Result<void> equivalent.
+struct Ok {};
+using Status = Result<Ok>;
+
+}  // namespace cvrsplat::core

@@ -1,0 +1,26 @@
+# One test executable per module. cvrsplat_test(NAME SOURCES... LIBS ...)
+include(GoogleTest)
+set(CVRSPLAT_SMAC_DIR "${PROJECT_SOURCE_DIR}/../shared/testdata/smac" CACHE PATH
+    "Real game files for the real-data tests (skipped when absent); env CVRSPLAT_SMAC overrides")
+set(CVRSPLAT_REFS_DIR "${PROJECT_SOURCE_DIR}/../shared/testdata/engine-refs" CACHE PATH
+    "Engine reference images; env CVRSPLAT_REFS overrides")
+set(CVRSPLAT_VOXELS_DIR "${PROJECT_SOURCE_DIR}/../shared/testdata/voxels" CACHE PATH
+    "MagicaVoxel models; env CVRSPLAT_VOXELS overrides")
+
+add_library(cvrsplat_testutil STATIC testutil.cpp)
+target_link_libraries(cvrsplat_testutil PUBLIC cvrsplat::core GTest::gtest)
+target_compile_definitions(cvrsplat_testutil PUBLIC
+  CVRSPLAT_SMAC_DIR="${CVRSPLAT_SMAC_DIR}"
+  CVRSPLAT_REFS_DIR="${CVRSPLAT_REFS_DIR}"
+  CVRSPLAT_VOXELS_DIR="${CVRSPLAT_VOXELS_DIR}"
+  CVRSPLAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CVRSPLAT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+function(cvrsplat_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE cvrsplat_testutil ${T_LIBS} GTest::gtest_main)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+cvrsplat_test(test_core SOURCES test_cvr_read.cpp test_real_decode.cpp)

@@ -1,0 +1,68 @@
+#include "tests/testutil.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+
+namespace fs = std::filesystem;
+
+namespace cvrsplat::test {
+namespace {
+std::string existing(const char* env, const char* fallback) {
+  const char* e = std::getenv(env);
+  std::string p = (e && *e) ? e : fallback;
+  std::error_code ec;
+  return fs::is_directory(p, ec) ? p : std::string{};
+}
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+}  // namespace
+
+std::string smac_dir() { return existing("CVRSPLAT_SMAC", CVRSPLAT_SMAC_DIR); }
+std::string refs_dir() { return existing("CVRSPLAT_REFS", CVRSPLAT_REFS_DIR); }
+std::string voxels_dir() { return existing("CVRSPLAT_VOXELS", CVRSPLAT_VOXELS_DIR); }
+std::string source_dir() { return CVRSPLAT_SOURCE_DIR; }
+std::string binary_dir() { return CVRSPLAT_BINARY_DIR; }
+
+std::string find_ci(const std::string& dir, const std::string& name) {
+  std::error_code ec;
+  if (dir.empty()) return {};
+  const std::string want = lower(name);
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (lower(e.path().filename().string()) == want) return e.path().string();
+  return {};
+}
+
+Bytes& Bytes::u8(uint8_t v) { b.push_back(v); return *this; }
+Bytes& Bytes::u16(uint16_t v) { b.push_back(v & 0xff); b.push_back(v >> 8); return *this; }
+Bytes& Bytes::i16(int16_t v) { return u16(static_cast<uint16_t>(v)); }
+Bytes& Bytes::u32(uint32_t v) {
+  for (int i = 0; i < 4; ++i) b.push_back((v >> (8 * i)) & 0xff);
+  return *this;
+}
+Bytes& Bytes::f32(float v) {
+  uint32_t u;
+  std::memcpy(&u, &v, 4);
+  return u32(u);
+}
+Bytes& Bytes::str(const std::string& s) { b.insert(b.end(), s.begin(), s.end()); return *this; }
+Bytes& Bytes::raw(const std::vector<uint8_t>& v) { b.insert(b.end(), v.begin(), v.end()); return *this; }
+Bytes& Bytes::zeros(size_t n) { b.insert(b.end(), n, 0); return *this; }
+
+std::vector<uint8_t> chunk(uint32_t tag, const std::vector<uint8_t>& payload) {
+  Bytes out;
+  out.u32(tag).u32(static_cast<uint32_t>(payload.size() + 8)).raw(payload);
+  return out.b;
+}
+
+std::vector<uint8_t> cat(std::initializer_list<std::vector<uint8_t>> parts) {
+  std::vector<uint8_t> out;
+  for (const auto& p : parts) out.insert(out.end(), p.begin(), p.end());
+  return out;
+}
+
+}  // namespace cvrsplat::test

@@ -1,0 +1,43 @@
+// Shared test helpers: where the real data lives, and a small chunk builder
+// for byte-array fixtures.
+#pragma once
+
+#include <cstdint>
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cvrsplat::test {
+
+// Real-data folders: env CVRSPLAT_SMAC / CVRSPLAT_REFS / CVRSPLAT_VOXELS, else
+// the ../shared/testdata default. Empty when the folder does not exist, so a
+// test can GTEST_SKIP() with a message.
+std::string smac_dir();
+std::string refs_dir();
+std::string voxels_dir();
+std::string source_dir();
+std::string binary_dir();
+
+// Finds NAME in DIR ignoring case; empty if absent.
+std::string find_ci(const std::string& dir, const std::string& name);
+
+// Little-endian byte builder for hand-made fixtures.
+struct Bytes {
+  std::vector<uint8_t> b;
+  Bytes& u8(uint8_t v);
+  Bytes& u16(uint16_t v);
+  Bytes& i16(int16_t v);
+  Bytes& u32(uint32_t v);
+  Bytes& f32(float v);
+  Bytes& str(const std::string& s);
+  Bytes& raw(const std::vector<uint8_t>& v);
+  Bytes& zeros(size_t n);
+  size_t size() const { return b.size(); }
+};
+
+// A chunk: tag, size = 8 + payload, payload.
+std::vector<uint8_t> chunk(uint32_t tag, const std::vector<uint8_t>& payload);
+std::vector<uint8_t> cat(std::initializer_list<std::vector<uint8_t>> parts);
+
+}  // namespace cvrsplat::test
