@@ -25,7 +25,7 @@ struct ChunkNode {
   uint64_t offset = 0;  // absolute offset of the chunk header
   uint32_t size = 0;    // including the 8-byte header
   int depth = 0;
-  std::string text;     // the string of DB/palette/scene/object name chunks
+  std::string text;     // the string of name chunks; the decimal value of counters
 };
 
 Result<Model> read_cvr(std::span<const uint8_t> bytes, const std::string& label = {});

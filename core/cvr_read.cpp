@@ -1,0 +1,442 @@
+// Decoder for .cvr bytes (docs/cvr-format.md §1–2). Every read is bounds
+// checked against the enclosing chunk; counts are checked against the bytes
+// that must hold them before anything is reserved, so memory stays within a
+// small multiple of the input size.
+#include "core/cvr_read.h"
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+#include <limits>
+
+#include "core/chunks.h"
+
+#define CVR_TRY(expr)            \
+  do {                           \
+    auto _s = (expr);            \
+    if (!_s) return _s.error();  \
+  } while (0)
+
+namespace cvrsplat::core {
+namespace {
+
+uint32_t le32(const uint8_t* p) {
+  return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
+}
+
+// §1.1: the file is one FILE chunk whose size equals the file length.
+Status check_file_header(std::span<const uint8_t> head, uint64_t file_size, const std::string& label) {
+  if (head.size() < kChunkHeader)
+    return Error{label, "", 0, "file of " + std::to_string(file_size) +
+                                   " bytes is shorter than a chunk header"};
+  if (le32(head.data()) != kTagFile)
+    return Error{label, "", 0, "expected the FILE tag 0x00525643 (\"CVR\\0\")"};
+  const uint32_t size = le32(head.data() + 4);
+  if (size < kChunkHeader) return Error{label, "FILE", 4, "FILE size under 8"};
+  if (size > file_size)
+    return Error{label, "FILE", 4, "FILE chunk claims " + std::to_string(size) +
+                                       " bytes, the file has " + std::to_string(file_size)};
+  if (size < file_size)
+    return Error{label, "", size, std::to_string(file_size - size) +
+                                      " bytes of data past the FILE chunk"};
+  return Ok{};
+}
+
+struct Span {
+  uint64_t begin, end;  // absolute payload range
+  uint64_t size() const { return end - begin; }
+};
+
+class Reader {
+ public:
+  Reader(std::span<const uint8_t> b, const std::string& label) : b_(b), label_(label) {}
+
+  Error error(uint64_t offset, std::string message) const {
+    std::string path;
+    for (const auto& p : path_) path += (path.empty() ? "" : "/") + p;
+    return Error{label_, path, offset, std::move(message)};
+  }
+
+  uint8_t u8(uint64_t o) const { return b_[o]; }
+  uint16_t u16(uint64_t o) const { return uint16_t(b_[o] | (b_[o + 1] << 8)); }
+  int16_t i16(uint64_t o) const { return int16_t(u16(o)); }
+  uint32_t u32(uint64_t o) const {
+    return uint32_t(b_[o]) | uint32_t(b_[o + 1]) << 8 | uint32_t(b_[o + 2]) << 16 |
+           uint32_t(b_[o + 3]) << 24;
+  }
+  float f32(uint64_t o) const {
+    const uint32_t u = u32(o);
+    float f;
+    std::memcpy(&f, &u, 4);
+    return f;
+  }
+  Vec3s vec3s(uint64_t o) const { return {i16(o), i16(o + 2), i16(o + 4)}; }
+  std::string text(Span s) const {
+    return std::string(reinterpret_cast<const char*>(b_.data() + s.begin), s.size());
+  }
+  uint64_t file_size() const { return b_.size(); }
+  std::span<const uint8_t> header_bytes() const { return b_.first(std::min<size_t>(b_.size(), 8)); }
+  const std::string& label() const { return label_; }
+
+  // Scoped chunk-path element for error messages.
+  struct Scope {
+    Reader& r;
+    Scope(Reader& reader, std::string name) : r(reader) { r.path_.push_back(std::move(name)); }
+    ~Scope() { r.path_.pop_back(); }
+  };
+
+  // Walks the children of [parent.begin, parent.end): calls fn(tag, header
+  // offset, payload span) for each; §1.1 rules on sizes.
+  template <class Fn>
+  Status children(Span parent, Fn&& fn) {
+    uint64_t p = parent.begin;
+    while (p < parent.end) {
+      if (parent.end - p < kChunkHeader)
+        return error(p, "truncated chunk header: " + std::to_string(parent.end - p) +
+                            " bytes left in the parent, a header needs 8");
+      const uint32_t tag = u32(p), size = u32(p + 4);
+      if (size < kChunkHeader)
+        return error(p + 4, "chunk size " + std::to_string(size) + " is under 8");
+      if (size > parent.end - p)
+        return error(p + 4, "chunk " + std::string(tag_name(tag)) + " of " + std::to_string(size) +
+                                " bytes runs past its parent (" + std::to_string(parent.end - p) +
+                                " bytes left)");
+      Status s = fn(tag, p, Span{p + kChunkHeader, p + size});
+      if (!s) return s;
+      p += size;
+    }
+    return Ok{};
+  }
+
+  Status need(Span s, uint64_t bytes, const char* what) const {
+    if (s.size() >= bytes) return Ok{};
+    return error(s.begin, std::string(what) + " payload is " + std::to_string(s.size()) +
+                              " bytes, expected at least " + std::to_string(bytes));
+  }
+
+ private:
+  std::span<const uint8_t> b_;
+  const std::string& label_;
+  std::vector<std::string> path_;
+};
+
+class ModelDecoder {
+ public:
+  ModelDecoder(std::span<const uint8_t> b, const std::string& label) : r_(b, label) {}
+
+  Result<Model> run() {
+    CVR_TRY(check_file_header(r_.header_bytes(), r_.file_size(), r_.label()));
+    const uint32_t size = r_.u32(4);
+    Reader::Scope scope(r_, "FILE");
+    CVR_TRY(r_.children(Span{kChunkHeader, size},
+                        [&](uint32_t tag, uint64_t at, Span s) { return file_child(tag, at, s); }));
+    return std::move(m_);
+  }
+
+ private:
+  Status file_child(uint32_t tag, uint64_t at, Span s) {
+    Reader::Scope scope(r_, std::string(tag_name(tag)));
+    switch (tag) {
+      case kTagVersion:
+        CVR_TRY(r_.need(s, 4, "VERSION"));
+        m_.version = r_.f32(s.begin);
+        return Ok{};
+      case kTagDbName: m_.db_name = r_.text(s); return Ok{};
+      case kTagPaletteContainer:
+        return r_.children(s, [&](uint32_t t, uint64_t a, Span c) { return palette_child(t, a, c); });
+      case kTagSceneContainer:
+        return r_.children(s, [&](uint32_t t, uint64_t a, Span c) { return scene_child(t, a, c); });
+      default: return unknown(tag, at, s);
+    }
+  }
+
+  Status unknown(uint32_t tag, uint64_t at, Span s) {
+    // §1.1: the engine skips unknown tags; we list them for `info`.
+    m_.unknown_chunks.push_back(UnknownChunk{tag, uint32_t(s.end - at), at, ""});
+    return Ok{};
+  }
+
+  Status palette_child(uint32_t tag, uint64_t at, Span s) {
+    Reader::Scope scope(r_, std::string(tag_name(tag)));
+    switch (tag) {
+      case kTagPaletteName: m_.palette_name = r_.text(s); return Ok{};
+      case kTagPaletteData: {
+        // §1.1: u8 first; u8 last; u8 rgb[256][3]; u8 shade[24][256] at +0x302.
+        CVR_TRY(r_.need(s, kPaletteDataSize, "PALETTE_DATA"));
+        m_.first_index = r_.u8(s.begin);
+        m_.last_index = r_.u8(s.begin + 1);
+        for (int i = 0; i < kColours; ++i)
+          for (int c = 0; c < 3; ++c) m_.palette[i][c] = r_.u8(s.begin + 2 + 3 * i + c);
+        for (int i = 0; i < kLevels * kColours; ++i) m_.shade[i] = r_.u8(s.begin + kShadeOffset + i);
+        return Ok{};
+      }
+      case kTagMaterial: {
+        // §1.1: 4-byte prefix (u16 count, u16 unknown) + u16[24][256].
+        CVR_TRY(r_.need(s, kMaterialSize, "MATERIAL"));
+        Material mat;
+        mat.count = r_.u16(s.begin);
+        mat.unknown = r_.u16(s.begin + 2);
+        for (int i = 0; i < kLevels * kColours; ++i) mat.table[i] = r_.u16(s.begin + 4 + 2 * i);
+        m_.material = mat;
+        return Ok{};
+      }
+      default: return unknown(tag, at, s);
+    }
+  }
+
+  Status scene_child(uint32_t tag, uint64_t at, Span s) {
+    if (tag == kTagObjectContainer) {
+      Reader::Scope scope(r_, "OBJECT_CONTAINER[" + std::to_string(m_.objects.size()) + "]");
+      m_.objects.emplace_back();
+      return r_.children(s, [&](uint32_t t, uint64_t a, Span c) { return object_child(t, a, c); });
+    }
+    Reader::Scope scope(r_, std::string(tag_name(tag)));
+    switch (tag) {
+      case kTagSceneName: m_.scene_name = r_.text(s); return Ok{};
+      case kTagObjectCounter:
+        CVR_TRY(r_.need(s, 4, "OBJECT_COUNTER"));
+        m_.declared_objects = r_.u32(s.begin);
+        return Ok{};
+      case kTagFrameCounter:
+        CVR_TRY(r_.need(s, 4, "FRAME_COUNTER"));
+        m_.frames = r_.u32(s.begin);
+        have_frames_ = true;
+        return Ok{};
+      default: return unknown(tag, at, s);
+    }
+  }
+
+  Status object_child(uint32_t tag, uint64_t at, Span s) {
+    Reader::Scope scope(r_, std::string(tag_name(tag)));
+    Object& obj = m_.objects.back();
+    switch (tag) {
+      case kTagObjectName: obj.name = r_.text(s); return Ok{};
+      case kTagGeometryContainer:
+        return r_.children(s, [&](uint32_t t, uint64_t a, Span c) -> Status {
+          Reader::Scope inner(r_, std::string(tag_name(t)));
+          if (t == kTagVoxelObject) return voxel_object(obj, c);
+          if (t == kTagAllocHint) return Ok{};  // §1.1: an allocation hint, ignored
+          return unknown(t, a, c);
+        });
+      case kTagAnimationContainer:
+        obj.has_animation = true;
+        return r_.children(s, [&](uint32_t t, uint64_t a, Span c) {
+          return animation_child(obj.anim, t, a, c);
+        });
+      default: return unknown(tag, at, s);
+    }
+  }
+
+  // §1.1: exactly frames, frames·12 and frames·36 bytes (the engine reads that many).
+  Status animation_child(Animation& anim, uint32_t tag, uint64_t at, Span s) {
+    Reader::Scope scope(r_, std::string(tag_name(tag)));
+    uint64_t stride = 0;
+    if (tag == kTagObjectFlag) stride = 1;
+    else if (tag == kTagObjectLocation) stride = 12;
+    else if (tag == kTagObjectMatrix) stride = 36;
+    else return unknown(tag, at, s);
+    if (!have_frames_)
+      return r_.error(at, "animation chunk before FRAME_COUNTER: its size depends on the frame count");
+    const uint64_t need = stride * uint64_t(m_.frames);
+    if (s.size() < need)
+      return r_.error(s.begin, "payload is " + std::to_string(s.size()) + " bytes, " +
+                                   std::to_string(m_.frames) + " frames need " + std::to_string(need));
+    const uint32_t f = m_.frames;
+    if (tag == kTagObjectFlag) {
+      anim.flags.resize(f);
+      for (uint32_t i = 0; i < f; ++i) anim.flags[i] = r_.u8(s.begin + i);
+    } else if (tag == kTagObjectLocation) {
+      anim.location.resize(f);
+      for (uint32_t i = 0; i < f; ++i)
+        for (int c = 0; c < 3; ++c) anim.location[i][c] = r_.f32(s.begin + 12 * i + 4 * c);
+    } else {
+      anim.matrix.resize(f);
+      for (uint32_t i = 0; i < f; ++i)
+        for (int c = 0; c < 9; ++c) anim.matrix[i][c] = r_.f32(s.begin + 36 * i + 4 * c);
+    }
+    return Ok{};
+  }
+
+  // §1.3 and §2: LOD blocks, jump groups, the move-then-plot walk.
+  Status voxel_object(Object& obj, Span s) {
+    uint64_t o = 0;  // header offset relative to the payload
+    for (int level = 0;; ++level) {
+      const uint64_t h = s.begin + o;
+      if (s.size() - o < kVoxelHeaderSize)
+        return r_.error(h, "truncated VOXEL_HEADER of LOD " + std::to_string(level) + ": " +
+                               std::to_string(s.size() - o) + " bytes left, 42 needed");
+      LodBlock blk;
+      blk.file_offset = h;
+      blk.flags = r_.u32(h);
+      blk.size = r_.u32(h + 0x04);
+      blk.units_per_voxel = r_.f32(h + 0x08);
+      blk.next_offset = r_.u32(h + 0x0C);
+      blk.last_byte = r_.u32(h + 0x10);
+      blk.bbox_extent = r_.vec3s(h + 0x14);
+      blk.bbox_min = r_.vec3s(h + 0x1A);
+      blk.start = r_.vec3s(h + 0x20);
+      blk.declared_count = r_.u32(h + 0x26);
+      if (blk.flags & kFlagSubBlocks)
+        return r_.error(h, "VOXEL_HEADER flag 4 (sub-block format) is unsupported: it never occurs "
+                           "in real files and its meaning is disputed (cvr-format §1.3, engine-render §3)");
+      const uint64_t block_end = o + uint64_t(blk.last_byte) + 1;  // relative
+      if (block_end > s.size() || block_end < o + kVoxelHeaderSize + kBlockPadding)
+        return r_.error(h + 0x10, "LOD block end +0x10 = " + std::to_string(blk.last_byte) +
+                                      " must leave room for the header and 5 padding bytes within "
+                                      "the " + std::to_string(s.size() - o) + " bytes left");
+      const uint64_t data_end = s.begin + block_end - kBlockPadding;  // absolute
+      uint64_t p = h + kVoxelHeaderSize;
+      blk.voxels.reserve((data_end - p) / 3);  // bounded by the bytes present
+      if (blk.jump_groups()) {
+        while (p + kJumpHeaderSize <= data_end) {
+          Chain c;
+          c.header_offset = uint32_t(p);
+          c.origin = r_.vec3s(p);
+          c.bbox_min = r_.vec3s(p + 0x06);
+          c.bbox_extent = r_.vec3s(p + 0x0C);
+          const Vec3s off = r_.vec3s(p + 0x12);
+          c.entries = r_.u32(p + 0x18);
+          const uint32_t jflags = r_.u32(p + 0x1C);
+          if (jflags & 1)
+            return r_.error(p + 0x1C, "JumpFlags bit 1 (extended jump header) is unsupported: it "
+                                      "never occurs in real files and its meaning is disputed");
+          for (int a = 0; a < 3; ++a) {
+            const int v = int(c.origin[a]) + int(off[a]);
+            if (v < INT16_MIN || v > INT16_MAX)
+              return r_.error(p + 0x12, "jump group start overflows int16");
+            c.start[a] = int16_t(v);
+          }
+          const uint64_t q = p + kJumpHeaderSize;
+          if (uint64_t(c.entries) * 3 > data_end - q)
+            return r_.error(p + 0x18, "jump group claims " + std::to_string(c.entries) +
+                                          " entries (" + std::to_string(uint64_t(c.entries) * 3) +
+                                          " bytes), only " + std::to_string(data_end - q) +
+                                          " bytes are left before the padding");
+          CVR_TRY(walk(blk, c, q));
+          blk.chains.push_back(c);
+          p = q + 3 * uint64_t(c.entries);
+        }
+      } else {
+        Chain c;
+        c.bbox_min = blk.bbox_min;
+        c.bbox_extent = blk.bbox_extent;
+        c.start = blk.start;
+        c.entries = blk.declared_count;
+        if (uint64_t(c.entries) * 3 > data_end - p)
+          return r_.error(h + 0x26, "VOXEL_HEADER claims " + std::to_string(c.entries) +
+                                        " entries, only " + std::to_string((data_end - p) / 3) +
+                                        " fit before the padding");
+        CVR_TRY(walk(blk, c, p));
+        blk.chains.push_back(c);
+      }
+      const bool more = blk.flags & kFlagNextLod;
+      obj.lods.push_back(std::move(blk));
+      if (!more) return Ok{};
+      const uint32_t next = obj.lods.back().next_offset;
+      if (next == 0 || next > s.size() - o)
+        return r_.error(h + 0x0C, "next LOD offset " + std::to_string(next) +
+                                      " does not point forward inside VOXEL_OBJECT");
+      o += next;
+    }
+  }
+
+  // §2: move first, then plot; direction 26 = STOP draws nothing.
+  Status walk(LodBlock& blk, Chain& c, uint64_t q) {
+    const auto& steps = direction_steps();
+    Voxels& v = blk.voxels;
+    c.first = uint32_t(v.size());
+    int32_t x = c.start[0], y = c.start[1], z = c.start[2];
+    for (uint32_t i = 0; i < c.entries; ++i, q += 3) {
+      const uint8_t b0 = r_.u8(q);
+      const uint32_t d = b0 >> 3;
+      if (d == kDirStop) continue;
+      if (d > kDirStop)
+        return r_.error(q, "direction code " + std::to_string(d) + " (expected 0..26)");
+      x += steps[d].dx;
+      y += steps[d].dy;
+      z += steps[d].dz;
+      if (x < INT16_MIN || x > INT16_MAX || y < INT16_MIN || y > INT16_MAX || z < INT16_MIN ||
+          z > INT16_MAX)
+        return r_.error(q, "voxel coordinate overflows int16");
+      v.x.push_back(int16_t(x));
+      v.y.push_back(int16_t(y));
+      v.z.push_back(int16_t(z));
+      v.normal.push_back(uint16_t(((b0 & 7) << 8) | r_.u8(q + 1)));
+      v.colour.push_back(r_.u8(q + 2));
+      v.dir.push_back(uint8_t(d));
+    }
+    c.count = uint32_t(v.size()) - c.first;
+    return Ok{};
+  }
+
+  Reader r_;
+  Model m_;
+  bool have_frames_ = false;
+};
+
+class TreeLister {
+ public:
+  TreeLister(std::span<const uint8_t> b, const std::string& label) : r_(b, label) {}
+
+  Result<std::vector<ChunkNode>> run() {
+    if (r_.file_size() < kChunkHeader) return r_.error(0, "file is shorter than a chunk header");
+    CVR_TRY(list(Span{0, r_.file_size()}, 0));
+    return std::move(out_);
+  }
+
+ private:
+  Status list(Span parent, int depth) {
+    return r_.children(parent, [&](uint32_t tag, uint64_t at, Span s) -> Status {
+      ChunkNode n{tag, at, uint32_t(s.end - at), depth, {}};
+      if (is_string_chunk(tag)) n.text = r_.text(s);
+      if ((tag == kTagObjectCounter || tag == kTagFrameCounter) && s.size() >= 4)
+        n.text = std::to_string(r_.u32(s.begin));
+      out_.push_back(std::move(n));
+      if (!is_container(tag)) return Ok{};
+      Reader::Scope scope(r_, std::string(tag_name(tag)));
+      return list(s, depth + 1);
+    });
+  }
+
+  Reader r_;
+  std::vector<ChunkNode> out_;
+};
+
+}  // namespace
+
+Result<Model> read_cvr(std::span<const uint8_t> bytes, const std::string& label) {
+  return ModelDecoder(bytes, label).run();
+}
+
+Result<std::vector<ChunkNode>> chunk_tree(std::span<const uint8_t> bytes, const std::string& label) {
+  return TreeLister(bytes, label).run();
+}
+
+Result<std::vector<uint8_t>> read_file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return Error{path, "", 0, "cannot open file"};
+  const std::streamoff size = in.tellg();
+  if (size < 0) return Error{path, "", 0, "cannot read file size"};
+  std::vector<uint8_t> bytes(static_cast<size_t>(size));
+  in.seekg(0);
+  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size))
+    return Error{path, "", 0, "read failed"};
+  return bytes;
+}
+
+Result<Model> load_cvr(const std::string& path) {
+  // Check the FILE header before reading the rest, so a large file that is
+  // not a .cvr costs 8 bytes of reading, not its whole size.
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) return Error{path, "", 0, "cannot open file"};
+  const std::streamoff size = in.tellg();
+  uint8_t head[8] = {};
+  in.seekg(0);
+  const size_t got = size >= 8 && in.read(reinterpret_cast<char*>(head), 8) ? 8 : 0;
+  CVR_TRY(check_file_header(std::span<const uint8_t>(head, got), uint64_t(std::max<std::streamoff>(size, 0)), path));
+  auto bytes = read_file_bytes(path);
+  if (!bytes) return bytes.error();
+  return read_cvr(*bytes, path);
+}
+
+}  // namespace cvrsplat::core
