@@ -73,6 +73,10 @@ struct LodBlock {
   bool jump_groups() const { return (flags & kFlagJumpGroups) != 0; }
   // Whether the voxels' bounding box equals [bbox_min, bbox_min + extent - 1].
   bool fills_bbox() const;
+  // How many leading chains the game draws (engine-details §7): jump groups
+  // are drawn while the running sum of the drawn groups' entry counts (STOP
+  // included) is below declared_count. A plain chain is always drawn.
+  size_t chains_drawn_by_engine() const;
 };
 
 struct Animation {
