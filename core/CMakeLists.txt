@@ -3,7 +3,10 @@ add_library(cvrsplat_core
   error.cpp
   model.cpp
   cvr_read.cpp
+  sha256.cpp
 )
 add_library(cvrsplat::core ALIAS cvrsplat_core)
 target_include_directories(cvrsplat_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(cvrsplat_core PUBLIC cvrsplat_flags)
+find_package(OpenSSL REQUIRED)
+target_link_libraries(cvrsplat_core PRIVATE OpenSSL::Crypto)  # sha256.cpp

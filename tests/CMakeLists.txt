@@ -24,3 +24,4 @@ function(cvrsplat_test name)
 endfunction()
 
 cvrsplat_test(test_core SOURCES test_cvr_read.cpp test_real_decode.cpp)
+cvrsplat_test(test_image SOURCES test_image.cpp LIBS cvrsplat::imageio PNG::PNG)

@@ -1,0 +1,416 @@
+// Image buffers, PNG round trips, atomic output files, SHA-256.
+#include <gtest/gtest.h>
+#include <png.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "core/sha256.h"
+#include "render/atomic_file.h"
+#include "render/image.h"
+#include "render/png_io.h"
+
+namespace fs = std::filesystem;
+using namespace cvrsplat;
+using render::ImageRgba8;
+using render::ImageU8;
+using render::Palette;
+using render::Rgba8;
+
+namespace {
+
+// A fresh folder per test under the build tree's temp area.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() /
+            ("cvrsplat_test_image_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::permissions(path_, fs::perms::owner_all, fs::perm_options::add, ec);
+    fs::remove_all(path_, ec);
+  }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  std::vector<std::string> names() const {
+    std::vector<std::string> out;
+    for (auto& e : fs::directory_iterator(path_)) out.push_back(e.path().filename().string());
+    return out;
+  }
+
+ private:
+  fs::path path_;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+Palette test_palette() {
+  Palette p{};
+  for (int i = 0; i < 256; ++i)
+    p[i] = {uint8_t(i), uint8_t(255 - i), uint8_t((i * 7) & 255)};
+  p[0] = {0, 0, 0};
+  return p;
+}
+
+ImageU8 ramp_indices(int w, int h) {
+  ImageU8 img;
+  img.resize(w, h, w + 5);  // padded stride: the writer must use row(), not width
+  img.fill(0xEE);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) img.at(x, y) = uint8_t((x + 3 * y) % 256);
+  return img;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------- Image<T>
+
+TEST(Image, StrideRowAndAt) {
+  render::ImageU16 img;
+  img.resize(3, 2, 8);
+  EXPECT_EQ(img.width(), 3);
+  EXPECT_EQ(img.height(), 2);
+  EXPECT_EQ(img.stride(), 8);
+  img.fill(7);
+  img.at(2, 1) = 42;
+  EXPECT_EQ(img.row(1)[2], 42);
+  EXPECT_EQ(img.data()[8 + 2], 42);
+  EXPECT_EQ(img.at(0, 0), 7);
+}
+
+TEST(Image, ResizeReusesCapacity) {
+  ImageU8 img(64, 64);
+  const uint8_t* before = img.data();
+  const size_t cap = img.capacity();
+  img.resize(16, 8);
+  EXPECT_EQ(img.stride(), 16);
+  EXPECT_EQ(img.data(), before);
+  EXPECT_EQ(img.capacity(), cap);
+  img.resize(32, 128);  // same element count: still no allocation
+  EXPECT_EQ(img.data(), before);
+  img.resize(65, 64);
+  EXPECT_GE(img.capacity(), size_t(65 * 64));
+}
+
+TEST(Image, StrideBelowWidthAndNegativeSizes) {
+  ImageU8 img;
+  img.resize(10, 2, 4);
+  EXPECT_EQ(img.stride(), 10);
+  img.resize(-3, 5);
+  EXPECT_TRUE(img.empty());
+  EXPECT_EQ(img.width(), 0);
+}
+
+TEST(Image, EqualityIgnoresPadding) {
+  ImageU8 a = ramp_indices(7, 3);
+  ImageU8 b(7, 3);
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 7; ++x) b.at(x, y) = a.at(x, y);
+  EXPECT_TRUE(a == b);
+  b.at(6, 2) ^= 1;
+  EXPECT_FALSE(a == b);
+}
+
+// ---------------------------------------------------------------- PNG
+
+TEST(Png, RgbaRoundTripKeepsStraightAlpha) {
+  TempDir dir;
+  ImageRgba8 img;
+  img.resize(5, 4, 9);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 5; ++x)
+      img.at(x, y) = {uint8_t(40 * x), uint8_t(60 * y), uint8_t(x * y * 10), uint8_t(x * 63)};
+  img.at(1, 1) = {200, 100, 50, 0};    // colour under zero alpha must survive
+  img.at(2, 3) = {201, 99, 13, 128};   // partial alpha: no premultiply round trip
+  const std::string path = dir.file("rgba.png");
+  ASSERT_TRUE(render::write_rgba_png(path, img, 9).ok());
+  auto back = render::read_rgba_png(path);
+  ASSERT_TRUE(back.ok()) << back.error().to_string();
+  EXPECT_TRUE(*back == img);
+}
+
+TEST(Png, CompressionLevelChangesSizeNotPixels) {
+  TempDir dir;
+  ImageRgba8 img(64, 64);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) img.at(x, y) = {uint8_t(x), uint8_t(x ^ y), 0, 255};
+  ASSERT_TRUE(render::write_rgba_png(dir.file("l0.png"), img, 0).ok());
+  ASSERT_TRUE(render::write_rgba_png(dir.file("l9.png"), img, 9).ok());
+  EXPECT_LT(fs::file_size(dir.file("l9.png")), fs::file_size(dir.file("l0.png")));
+  EXPECT_TRUE(*render::read_rgba_png(dir.file("l0.png")) == img);
+}
+
+TEST(Png, IndexedRoundTripKeepsIndicesPaletteAndTransparency) {
+  TempDir dir;
+  const Palette pal = test_palette();
+  const ImageU8 idx = ramp_indices(37, 11);
+  const std::string path = dir.file("idx.png");
+  ASSERT_TRUE(render::write_indexed_png(path, idx, nullptr, pal, 6).ok());
+  auto back = render::read_indexed_png(path);
+  ASSERT_TRUE(back.ok()) << back.error().to_string();
+  EXPECT_TRUE(back->indices == idx);
+  EXPECT_EQ(back->palette, pal);
+  EXPECT_EQ(back->alpha[0], 0);
+  for (int i = 1; i < 256; ++i) ASSERT_EQ(back->alpha[i], 255) << i;
+
+  // The same file through OIIO: index 0 is see-through, the rest opaque palette colours.
+  auto rgba = render::read_rgba_png(path);
+  ASSERT_TRUE(rgba.ok()) << rgba.error().to_string();
+  EXPECT_EQ(rgba->at(0, 0).a, 0);
+  const uint8_t i5 = idx.at(5, 2);
+  EXPECT_EQ(rgba->at(5, 2), (Rgba8{pal[i5][0], pal[i5][1], pal[i5][2], 255}));
+}
+
+TEST(Png, CoverageMakesUndrawnTransparent) {
+  TempDir dir;
+  const Palette pal = test_palette();
+  ImageU8 idx(4, 2, 77), cov(4, 2, 0);
+  cov.at(1, 0) = 1;
+  idx.at(1, 0) = 12;
+  const std::string path = dir.file("cov.png");
+  ASSERT_TRUE(render::write_indexed_png(path, idx, &cov, pal, 6).ok());
+  auto back = render::read_indexed_png(path);
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back->indices.at(1, 0), 12);
+  EXPECT_EQ(back->indices.at(0, 0), 0);  // undrawn 77 becomes the background 0
+  EXPECT_EQ(back->alpha[0], 0);
+}
+
+// A drawn pixel with index 0 (faction tables) must stay visible and keep its index.
+TEST(Png, DrawnIndexZeroStaysVisible) {
+  TempDir dir;
+  const Palette pal = test_palette();
+  ImageU8 idx(6, 1, 0), cov(6, 1, 1);
+  for (int x = 0; x < 6; ++x) idx.at(x, 0) = uint8_t(x);  // 0..5 all drawn
+  cov.at(5, 0) = 0;                                       // except the last
+  EXPECT_EQ(render::pick_transparent_index(idx, cov), 5);
+  const std::string path = dir.file("zero.png");
+  ASSERT_TRUE(render::write_indexed_png(path, idx, &cov, pal, 6).ok());
+  auto back = render::read_indexed_png(path);
+  ASSERT_TRUE(back.ok());
+  for (int x = 0; x < 5; ++x) EXPECT_EQ(back->indices.at(x, 0), x);
+  EXPECT_EQ(back->indices.at(5, 0), 5);
+  EXPECT_EQ(back->alpha[0], 255);  // the drawn black stays opaque
+  EXPECT_EQ(back->alpha[5], 0);    // the spare index is the background
+  EXPECT_EQ(back->palette, pal);   // palette unchanged
+  auto rgba = render::read_rgba_png(path);
+  ASSERT_TRUE(rgba.ok());
+  EXPECT_EQ(rgba->at(0, 0), (Rgba8{0, 0, 0, 255}));
+  EXPECT_EQ(rgba->at(5, 0).a, 0);
+}
+
+// Every index drawn: no spare, so drawn 0 moves to the nearest other colour.
+TEST(Png, DrawnIndexZeroWithoutSpareIndexRemaps) {
+  TempDir dir;
+  Palette pal = test_palette();
+  pal[200] = {0, 0, 0};  // exact duplicate of entry 0
+  ImageU8 idx(256, 2, 0), cov(256, 2, 1);
+  for (int x = 0; x < 256; ++x) idx.at(x, 0) = uint8_t(x);
+  cov.at(3, 1) = 0;
+  EXPECT_EQ(render::pick_transparent_index(idx, cov), -1);
+  const std::string path = dir.file("full.png");
+  ASSERT_TRUE(render::write_indexed_png(path, idx, &cov, pal, 6).ok());
+  auto back = render::read_indexed_png(path);
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back->indices.at(0, 0), 200);
+  EXPECT_EQ(back->indices.at(0, 1), 200);
+  EXPECT_EQ(back->indices.at(3, 1), 0);
+  EXPECT_EQ(back->indices.at(17, 0), 17);
+  EXPECT_EQ(back->alpha[0], 0);
+}
+
+TEST(Png, ReadIndexedRejectsRgbAndGarbage) {
+  TempDir dir;
+  ASSERT_TRUE(render::write_rgba_png(dir.file("rgba.png"), ImageRgba8(2, 2, {1, 2, 3, 4}), 6).ok());
+  auto r = render::read_indexed_png(dir.file("rgba.png"));
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("not a palette PNG"), std::string::npos);
+  EXPECT_EQ(r.error().file, dir.file("rgba.png"));
+
+  std::ofstream(dir.file("junk.png")) << "definitely not a png";
+  EXPECT_FALSE(render::read_indexed_png(dir.file("junk.png")).ok());
+  EXPECT_FALSE(render::read_rgba_png(dir.file("junk.png")).ok());
+  auto missing = render::read_rgba_png(dir.file("missing.png"));
+  ASSERT_FALSE(missing.ok());
+  EXPECT_FALSE(render::read_indexed_png(dir.file("missing.png")).ok());
+}
+
+TEST(Png, TruncatedIndexedFileIsAnError) {
+  TempDir dir;
+  const std::string path = dir.file("t.png");
+  ASSERT_TRUE(render::write_indexed_png(path, ramp_indices(50, 50), nullptr, test_palette(), 0).ok());
+  std::string bytes = slurp(path);
+  std::ofstream(path, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  auto r = render::read_indexed_png(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().file, path);
+}
+
+TEST(Png, LowBitDepthPaletteIsUnpacked) {
+  // A 2-bit palette PNG made with libpng directly.
+  TempDir dir;
+  const std::string path = dir.file("bits2.png");
+  FILE* f = std::fopen(path.c_str(), "wb");
+  ASSERT_NE(f, nullptr);
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  png_init_io(png, f);
+  png_set_IHDR(png, info, 4, 1, 2, PNG_COLOR_TYPE_PALETTE, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_color plte[4] = {{0, 0, 0}, {10, 20, 30}, {40, 50, 60}, {70, 80, 90}};
+  png_set_PLTE(png, info, plte, 4);
+  png_write_info(png, info);
+  png_byte row[1] = {0b00011011};  // indices 0 1 2 3
+  png_write_row(png, row);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  std::fclose(f);
+  auto r = render::read_indexed_png(path);
+  ASSERT_TRUE(r.ok()) << r.error().to_string();
+  for (int x = 0; x < 4; ++x) EXPECT_EQ(r->indices.at(x, 0), x);
+  EXPECT_EQ(r->palette[3], (std::array<uint8_t, 3>{70, 80, 90}));
+  EXPECT_EQ(r->palette[4], (std::array<uint8_t, 3>{0, 0, 0}));
+  EXPECT_EQ(r->alpha[1], 255);
+}
+
+TEST(Png, EmptyImageAndMismatchedCoverageAreErrors) {
+  TempDir dir;
+  EXPECT_FALSE(render::write_rgba_png(dir.file("e.png"), ImageRgba8{}, 6).ok());
+  EXPECT_FALSE(render::write_indexed_png(dir.file("e.png"), ImageU8{}, nullptr, test_palette(), 6).ok());
+  ImageU8 idx(4, 4), cov(4, 3);
+  EXPECT_FALSE(render::write_indexed_png(dir.file("e.png"), idx, &cov, test_palette(), 6).ok());
+  EXPECT_TRUE(dir.names().empty());
+}
+
+// ---------------------------------------------------------------- atomic files
+
+TEST(AtomicFile, WritesBytesAndLeavesNoTemp) {
+  TempDir dir;
+  const std::string path = dir.file("out.bin");
+  const std::vector<uint8_t> bytes = {1, 2, 3, 250};
+  ASSERT_TRUE(render::write_file_atomic(path, bytes).ok());
+  EXPECT_EQ(slurp(path), std::string("\x01\x02\x03\xfa", 4));
+  EXPECT_EQ(dir.names(), std::vector<std::string>{"out.bin"});
+}
+
+TEST(AtomicFile, FailingWriterKeepsPreviousFileAndRemovesTemp) {
+  TempDir dir;
+  const std::string path = dir.file("keep.txt");
+  std::ofstream(path) << "previous";
+  std::string seen_temp;
+  core::Status st = render::write_atomic(path, [&](const std::string& temp) -> core::Status {
+    seen_temp = temp;
+    std::ofstream(temp) << "half-writ";
+    return core::Error{temp, "", 0, "disk on fire"};
+  });
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().file, path);  // names the target, not the temp
+  EXPECT_NE(st.error().message.find("disk on fire"), std::string::npos);
+  EXPECT_EQ(fs::path(seen_temp).parent_path(), fs::path(path).parent_path());
+  EXPECT_FALSE(fs::exists(seen_temp));
+  EXPECT_EQ(slurp(path), "previous");
+  EXPECT_EQ(dir.names(), std::vector<std::string>{"keep.txt"});
+}
+
+TEST(AtomicFile, ThrowingWriterIsAnError) {
+  TempDir dir;
+  const std::string path = dir.file("x");
+  core::Status st = render::write_atomic(path, [](const std::string&) -> core::Status {
+    throw std::runtime_error("boom");
+  });
+  ASSERT_FALSE(st.ok());
+  EXPECT_NE(st.error().message.find("boom"), std::string::npos);
+  EXPECT_TRUE(dir.names().empty());
+}
+
+TEST(AtomicFile, MissingFolderNamesThePath) {
+  TempDir dir;
+  const std::string missing = dir.file("no/such/folder/out.png");
+  auto st = render::write_rgba_png(missing, ImageRgba8(2, 2), 6);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().file, missing);
+  EXPECT_NE(st.error().to_string().find(missing), std::string::npos);
+  EXPECT_TRUE(dir.names().empty());
+}
+
+TEST(AtomicFile, FolderThatIsAFileNamesThePath) {
+  // Unwritable even for root (tests run as root in CI): a path component is a file.
+  TempDir dir;
+  std::ofstream(dir.file("plain")) << "x";
+  const std::string bad = dir.file("plain/out.png");
+  auto st = render::write_indexed_png(bad, ImageU8(2, 2), nullptr, test_palette(), 6);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().file, bad);
+  EXPECT_EQ(dir.names(), std::vector<std::string>{"plain"});
+}
+
+TEST(AtomicFile, ReadOnlyFolderNamesThePath) {
+  if (::geteuid() == 0) GTEST_SKIP() << "root ignores folder permissions";
+  TempDir dir;
+  fs::create_directory(dir.file("ro"));
+  fs::permissions(dir.file("ro"), fs::perms::owner_read | fs::perms::owner_exec);
+  const std::string ro = dir.file("ro/out.png");
+  auto st = render::write_indexed_png(ro, ImageU8(2, 2), nullptr, test_palette(), 6);
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().file, ro);
+}
+
+TEST(AtomicFile, TargetIsADirectoryIsAnError) {
+  TempDir dir;
+  fs::create_directory(dir.file("d"));
+  auto st = render::write_file_atomic(dir.file("d"), std::vector<uint8_t>{1});
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().file, dir.file("d"));
+  EXPECT_EQ(dir.names(), std::vector<std::string>{"d"});
+}
+
+TEST(AtomicFile, RefusesToOverwriteTheInput) {
+  TempDir dir;
+  const std::string in = dir.file("in.png");
+  std::ofstream(in) << "x";
+  EXPECT_FALSE(render::check_not_input(in, in).ok());
+  const std::string dotted = dir.file("./sub/../in.png");
+  EXPECT_FALSE(render::check_not_input(dotted, in).ok());
+  fs::create_hard_link(in, dir.file("link.png"));
+  EXPECT_FALSE(render::check_not_input(dir.file("link.png"), in).ok());
+  EXPECT_TRUE(render::check_not_input(dir.file("out.png"), in).ok());
+}
+
+// ---------------------------------------------------------------- SHA-256
+
+TEST(Sha256, KnownVectors) {
+  EXPECT_EQ(core::sha256_hex(std::string_view("abc")),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(core::sha256_hex(std::string_view("")),
+            "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(core::sha256_hex(std::string_view("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq")),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+}
+
+TEST(Sha256, FileMatchesBytesAcrossBlocks) {
+  TempDir dir;
+  std::vector<uint8_t> big(200000);
+  for (size_t i = 0; i < big.size(); ++i) big[i] = uint8_t(i * 31 + (i >> 9));
+  ASSERT_TRUE(render::write_file_atomic(dir.file("big"), big).ok());
+  auto h = core::sha256_file(dir.file("big"));
+  ASSERT_TRUE(h.ok());
+  EXPECT_EQ(*h, core::sha256_hex(big));
+  // One million 'a': the FIPS 180-2 long vector.
+  std::string a(1000000, 'a');
+  std::ofstream(dir.file("a")) << a;
+  EXPECT_EQ(*core::sha256_file(dir.file("a")),
+            "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  auto missing = core::sha256_file(dir.file("nope"));
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.error().file, dir.file("nope"));
+}
