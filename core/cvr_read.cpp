@@ -5,6 +5,7 @@
 #include "core/cvr_read.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -75,6 +76,7 @@ class Reader {
     return std::string(reinterpret_cast<const char*>(b_.data() + s.begin), s.size());
   }
   uint64_t file_size() const { return b_.size(); }
+  const uint8_t* data() const { return b_.data(); }
   std::span<const uint8_t> header_bytes() const { return b_.first(std::min<size_t>(b_.size(), 8)); }
   const std::string& label() const { return label_; }
 
@@ -286,7 +288,8 @@ class ModelDecoder {
                                       "the " + std::to_string(s.size() - o) + " bytes left");
       const uint64_t data_end = s.begin + block_end - kBlockPadding;  // absolute
       uint64_t p = h + kVoxelHeaderSize;
-      blk.voxels.reserve((data_end - p) / 3);  // bounded by the bytes present
+      blk.voxels.resize((data_end - p) / 3);  // an upper bound, set by the bytes present
+      used_ = 0;
       if (blk.jump_groups()) {
         while (p + kJumpHeaderSize <= data_end) {
           Chain c;
@@ -329,6 +332,7 @@ class ModelDecoder {
         CVR_TRY(walk(blk, c, p));
         blk.chains.push_back(c);
       }
+      blk.voxels.resize(used_);
       const bool more = blk.flags & kFlagNextLod;
       obj.lods.push_back(std::move(blk));
       if (!more) return Ok{};
@@ -340,38 +344,65 @@ class ModelDecoder {
     }
   }
 
-  // §2: move first, then plot; direction 26 = STOP draws nothing.
+  // §2: move first, then plot; direction 26 = STOP draws nothing. Writes into
+  // the block's pre-sized arrays at index `used_` (no per-voxel allocation).
   Status walk(LodBlock& blk, Chain& c, uint64_t q) {
+    c.first = uint32_t(used_);
+    // Coordinates can only leave int16 if the start is within `entries` steps
+    // of the limit; only such chains pay for the per-voxel range check.
+    bool safe = true;
+    for (int16_t v : c.start) safe &= std::abs(int32_t(v)) + int64_t(c.entries) <= INT16_MAX;
+    Status s = safe ? walk_entries<false>(blk.voxels, c, q) : walk_entries<true>(blk.voxels, c, q);
+    c.count = uint32_t(used_) - c.first;
+    return s;
+  }
+
+  template <bool kCheckRange>
+  Status walk_entries(Voxels& v, const Chain& c, uint64_t q) {
     const auto& steps = direction_steps();
-    Voxels& v = blk.voxels;
-    c.first = uint32_t(v.size());
+    const uint8_t* src = r_.data() + q;
+    int16_t* vx = v.x.data();
+    int16_t* vy = v.y.data();
+    int16_t* vz = v.z.data();
+    uint16_t* vn = v.normal.data();
+    uint8_t* vc = v.colour.data();
+    uint8_t* vd = v.dir.data();
+    size_t n = used_;
     int32_t x = c.start[0], y = c.start[1], z = c.start[2];
-    for (uint32_t i = 0; i < c.entries; ++i, q += 3) {
-      const uint8_t b0 = r_.u8(q);
+    for (uint32_t i = 0; i < c.entries; ++i, src += 3) {
+      const uint8_t b0 = src[0];
       const uint32_t d = b0 >> 3;
-      if (d == kDirStop) continue;
-      if (d > kDirStop)
-        return r_.error(q, "direction code " + std::to_string(d) + " (expected 0..26)");
+      if (d >= uint32_t(kDirStop)) [[unlikely]] {
+        if (d == kDirStop) continue;
+        used_ = n;
+        return r_.error(q + 3 * uint64_t(i), "direction code " + std::to_string(d) + " (expected 0..26)");
+      }
       x += steps[d].dx;
       y += steps[d].dy;
       z += steps[d].dz;
-      if (x < INT16_MIN || x > INT16_MAX || y < INT16_MIN || y > INT16_MAX || z < INT16_MIN ||
-          z > INT16_MAX)
-        return r_.error(q, "voxel coordinate overflows int16");
-      v.x.push_back(int16_t(x));
-      v.y.push_back(int16_t(y));
-      v.z.push_back(int16_t(z));
-      v.normal.push_back(uint16_t(((b0 & 7) << 8) | r_.u8(q + 1)));
-      v.colour.push_back(r_.u8(q + 2));
-      v.dir.push_back(uint8_t(d));
+      if constexpr (kCheckRange) {
+        if (x < INT16_MIN || x > INT16_MAX || y < INT16_MIN || y > INT16_MAX || z < INT16_MIN ||
+            z > INT16_MAX) {
+          used_ = n;
+          return r_.error(q + 3 * uint64_t(i), "voxel coordinate overflows int16");
+        }
+      }
+      vx[n] = int16_t(x);
+      vy[n] = int16_t(y);
+      vz[n] = int16_t(z);
+      vn[n] = uint16_t(((b0 & 7) << 8) | src[1]);
+      vc[n] = src[2];
+      vd[n] = uint8_t(d);
+      ++n;
     }
-    c.count = uint32_t(v.size()) - c.first;
+    used_ = n;
     return Ok{};
   }
 
   Reader r_;
   Model m_;
   bool have_frames_ = false;
+  size_t used_ = 0;  // voxels written into the current block
 };
 
 class TreeLister {

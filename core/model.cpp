@@ -11,6 +11,11 @@ void Voxels::reserve(size_t n) {
   normal.reserve(n); colour.reserve(n); dir.reserve(n);
 }
 
+void Voxels::resize(size_t n) {
+  x.resize(n); y.resize(n); z.resize(n);
+  normal.resize(n); colour.resize(n); dir.resize(n);
+}
+
 void Voxels::clear() {
   x.clear(); y.clear(); z.clear();
   normal.clear(); colour.clear(); dir.clear();

@@ -41,6 +41,7 @@ struct Voxels {
 
   size_t size() const { return x.size(); }
   void reserve(size_t n);
+  void resize(size_t n);
   void clear();
 };
 
