@@ -154,7 +154,7 @@ class ModelDecoder {
 
   Status unknown(uint32_t tag, uint64_t at, Span s) {
     // §1.1: the engine skips unknown tags; we list them for `info`.
-    m_.unknown_chunks.push_back(UnknownChunk{tag, uint32_t(s.end - at), at, ""});
+    m_.unknown_chunks.push_back(UnknownChunk{tag, uint32_t(s.end - at), at});
     return Ok{};
   }
 
@@ -198,6 +198,10 @@ class ModelDecoder {
       case kTagObjectCounter:
         CVR_TRY(r_.need(s, 4, "OBJECT_COUNTER"));
         m_.declared_objects = r_.u32(s.begin);
+        // Each object needs at least an 8-byte container header, so a count the
+        // file cannot hold is not trusted for the reservation.
+        if (m_.objects.empty() && uint64_t(m_.declared_objects) * kChunkHeader <= r_.file_size())
+          m_.objects.reserve(m_.declared_objects);
         return Ok{};
       case kTagFrameCounter:
         CVR_TRY(r_.need(s, 4, "FRAME_COUNTER"));
@@ -455,7 +459,7 @@ Result<std::vector<uint8_t>> read_file_bytes(const std::string& path) {
   return bytes;
 }
 
-Result<Model> load_cvr(const std::string& path) {
+Result<Model> load_cvr(const std::string& path, ReadStats* stats) {
   // Check the FILE header before reading the rest, so a large file that is
   // not a .cvr costs 8 bytes of reading, not its whole size.
   std::ifstream in(path, std::ios::binary | std::ios::ate);
@@ -464,9 +468,11 @@ Result<Model> load_cvr(const std::string& path) {
   uint8_t head[8] = {};
   in.seekg(0);
   const size_t got = size >= 8 && in.read(reinterpret_cast<char*>(head), 8) ? 8 : 0;
+  if (stats) stats->bytes_read = got;
   CVR_TRY(check_file_header(std::span<const uint8_t>(head, got), uint64_t(std::max<std::streamoff>(size, 0)), path));
   auto bytes = read_file_bytes(path);
   if (!bytes) return bytes.error();
+  if (stats) stats->bytes_read = bytes->size();
   return read_cvr(*bytes, path);
 }
 

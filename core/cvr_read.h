@@ -32,8 +32,20 @@ Result<Model> read_cvr(std::span<const uint8_t> bytes, const std::string& label 
 Result<std::vector<ChunkNode>> chunk_tree(std::span<const uint8_t> bytes,
                                           const std::string& label = {});
 
-// Reads a whole file (bounded by its size on disk) and decodes it.
+// Reads a whole file (bounded by its size on disk).
 Result<std::vector<uint8_t>> read_file_bytes(const std::string& path);
-Result<Model> load_cvr(const std::string& path);
+
+// Decodes a file. Its 8-byte FILE header is checked against the file size
+// before the rest is read, so a file that is not a .cvr (or claims another
+// size) costs 8 bytes of reading whatever its length.
+struct ReadStats {
+  uint64_t bytes_read = 0;
+};
+Result<Model> load_cvr(const std::string& path, ReadStats* stats = nullptr);
+
+// Memory bound of read_cvr, tested: the decoder allocates at most
+// kDecodeMemoryFactor × input bytes + kDecodeMemorySlack in all.
+inline constexpr uint64_t kDecodeMemoryFactor = 32;
+inline constexpr uint64_t kDecodeMemorySlack = 64 * 1024;
 
 }  // namespace cvrsplat::core

@@ -103,7 +103,6 @@ struct UnknownChunk {
   uint32_t tag = 0;
   uint32_t size = 0;
   uint64_t offset = 0;
-  std::string path;
 };
 
 struct Model {

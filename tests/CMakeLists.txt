@@ -24,4 +24,16 @@ function(cvrsplat_test name)
 endfunction()
 
 cvrsplat_test(test_core SOURCES test_cvr_read.cpp test_real_decode.cpp)
-cvrsplat_test(test_image SOURCES test_image.cpp LIBS cvrsplat::imageio PNG::PNG)
+cvrsplat_test(test_robust SOURCES test_robust.cpp)
+# GCC 12 falsely warns that inlined library code frees interior pointers through
+# the test's replacement operator delete.
+target_compile_options(test_robust PRIVATE -Wno-free-nonheap-object)
+cvrsplat_test(test_image SOURCES test_image.cpp test_image_diff.cpp LIBS cvrsplat::imageio PNG::PNG)
+target_compile_definitions(test_image PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
+add_dependencies(test_image cvrsplat)  # the CLI smoke tests run the built binary
+cvrsplat_test(test_render SOURCES test_render_refs.cpp LIBS cvrsplat::render nlohmann_json::nlohmann_json)
+# Writer (issue 5): the synthetic golden inputs, their generator, the writer/import tests.
+add_library(cvrsplat_golden_inputs STATIC golden_inputs.cpp)
+target_link_libraries(cvrsplat_golden_inputs PUBLIC cvrsplat::core)
+add_executable(make_golden_inputs make_golden_inputs.cpp)
+target_link_libraries(make_golden_inputs PRIVATE cvrsplat_golden_inputs)
