@@ -1,7 +1,21 @@
-# cvrsplat::render — filled by the renderer issue.
-add_library(cvrsplat_render INTERFACE)
+# cvrsplat::render — the game's renderer: view setup, light table, splat
+# kernels (scalar reference + Highway dynamic dispatch), colour resolve.
+set(CVRSPLAT_RENDER_SOURCES
+  light_table.cpp
+  camera.cpp
+  prepare.cpp
+  splat_scalar.cpp
+  render.cpp
+)
+if(NOT CVRSPLAT_FORCE_SCALAR)
+  list(APPEND CVRSPLAT_RENDER_SOURCES splat_hwy.cpp)
+endif()
+add_library(cvrsplat_render ${CVRSPLAT_RENDER_SOURCES})
 add_library(cvrsplat::render ALIAS cvrsplat_render)
-target_link_libraries(cvrsplat_render INTERFACE cvrsplat::core)
+target_link_libraries(cvrsplat_render PUBLIC cvrsplat::core cvrsplat::imageio glm::glm hwy::hwy)
+# engine-details §7: the per-view setup is float32 without fused multiply-add.
+set_source_files_properties(camera.cpp prepare.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+
 
 # cvrsplat::imageio — image buffers, PNG read/write, atomic output files,
 # image comparison. Separate so cvrsplat::render (and tests) link it.

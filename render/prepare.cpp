@@ -1,0 +1,231 @@
+// Compiled with -ffp-contract=off (render/CMakeLists.txt): the per-view
+// float setup must round exactly as the game's float32 stores do.
+#include "render/prepare.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/camera.h"
+
+namespace cvrsplat::render {
+namespace {
+
+constexpr size_t kPad = 4;  // 32-bit gathers may read 3 bytes past a table
+constexpr size_t kLevelTable = 2048 + kPad;
+constexpr size_t kColourTable = size_t(core::kLevels) * core::kColours + kPad;
+
+int wrap(int f, int n) {
+  if (n <= 0) return 0;
+  const int r = f % n;
+  return r < 0 ? r + n : r;
+}
+
+// engine-render §4 (0x644aa0): the coarsest LOD whose voxel is <= √2 px.
+int choose_lod(const core::Object& obj, float s, int forced) {
+  const int n = int(obj.lods.size());
+  if (forced >= 0) return std::min(forced, n - 1);
+  const double limit = double(1.4142f);
+  int cur = 0;
+  while ((obj.lods[cur].flags & core::kFlagNextLod) && cur + 1 < n &&
+         double(s) * obj.lods[cur].units_per_voxel < limit) {
+    if (!(double(s) * obj.lods[cur + 1].units_per_voxel <= limit)) break;
+    ++cur;
+  }
+  return cur;
+}
+
+uint16_t rgb555(const std::array<uint8_t, 3>& c) {
+  return uint16_t(((c[0] >> 3) << 10) | ((c[1] >> 3) << 5) | (c[2] >> 3));
+}
+
+// The animation slot of object I for this part (cvr-format §1.4: an
+// animation-only file drives a geometry file by object index).
+const core::Animation* animation_of(const ScenePart& part, size_t i) {
+  if (part.anim && i < part.anim->objects.size() && part.anim->objects[i].has_animation)
+    return &part.anim->objects[i].anim;
+  const auto& obj = part.model->objects[i];
+  return obj.has_animation ? &obj.anim : nullptr;
+}
+
+core::Vec3f default_light() {
+  // engine-render §1.1: the static vector at 0x68b9c0.
+  return {-0.57735f, 0.57735f, 0.57735f};
+}
+
+// --light-model lambert: level = round(23·max(0, n·ℓ)) with the decoded
+// normal taken to the world frame and turned toward the viewer (cvr-format §3.1).
+void lambert_levels(const Camera& cam, const core::Mat3f& M, const core::Vec3f& light,
+                    bool travels, uint8_t* out) {
+  double RM[9];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      RM[3 * i + j] = double(cam.R[3 * i]) * M[j] + double(cam.R[3 * i + 1]) * M[3 + j] +
+                      double(cam.R[3 * i + 2]) * M[6 + j];
+  double l[3] = {light[0], light[1], light[2]};
+  const double ll = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+  for (double& v : l) v = ll > 0 ? (travels ? -v : v) / ll : 0;
+  const double to_cam[3] = {0, -double(cam.C[7]), -double(cam.C[8])};
+  const auto& normals = core::normal_table();
+  for (int n = 0; n < 2048; ++n) {
+    const auto& q = normals[n];
+    double w[3];
+    for (int i = 0; i < 3; ++i) w[i] = RM[3 * i] * q[0] + RM[3 * i + 1] * q[1] + RM[3 * i + 2] * q[2];
+    const double len = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    double d = len > 0 ? (w[0] * l[0] + w[1] * l[1] + w[2] * l[2]) / len : 0;
+    if (w[0] * to_cam[0] + w[1] * to_cam[1] + w[2] * to_cam[2] < 0) d = -d;
+    out[n] = uint8_t(std::lround(23 * std::max(0.0, std::min(1.0, d))));
+  }
+}
+
+}  // namespace
+
+const PaletteRgb& Scene::rgb() const {
+  static const PaletteRgb black{};
+  if (palette) return *palette;
+  for (const auto& p : parts)
+    if (p.model) return p.model->palette;
+  return black;
+}
+
+Canvas game_cell(int zoom) {
+  const int z = zoom + 16;
+  return Canvas{100 * z / 16, 75 * z / 16, 50 * z / 16, 50 * z / 16};
+}
+
+float view_scale(const ViewSpec& spec) {
+  // cvr-format §4.5: (zoom+16)·0.07·0.0625, stored as float32.
+  float s = spec.scale ? *spec.scale : float(double(spec.zoom + 16) * double(0.07f) * 0.0625);
+  if (spec.scale_num != spec.scale_den && spec.scale_den != 0)
+    s = float(double(s) * spec.scale_num / spec.scale_den);
+  return s;
+}
+
+void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas,
+                  PreparedView& out) {
+  out.canvas = canvas;
+  out.scale = view_scale(spec);
+  out.origin_x = canvas.ax - 128;
+  out.origin_y = canvas.ay - 128;
+  out.splat = spec.splat;
+  out.want_rgb555 = spec.colour == ColourPath::material;
+  out.objects.clear();
+  out.chains.clear();
+
+  const Camera cam = make_camera(spec.facing, out.scale);
+  const core::Vec3f light = spec.light ? *spec.light : default_light();
+  const bool per_object_levels = spec.light_model != LightModel::engine;
+  const PaletteRgb& scene_rgb = scene.rgb();
+
+  // Per-part colour tables, copied with padding so the SIMD gathers stay inside.
+  const size_t parts = scene.parts.size();
+  out.colour_tables.resize(parts * kColourTable);
+  out.rgb555_tables.resize(out.want_rgb555 ? parts * kColourTable : 0);
+  for (size_t pi = 0; pi < parts; ++pi) {
+    const ScenePart& part = scene.parts[pi];
+    if (!part.model) continue;
+    const uint8_t* src = part.colour_table ? part.colour_table->data() : part.model->shade.data();
+    uint8_t* dst = out.colour_tables.data() + pi * kColourTable;
+    std::copy(src, src + core::kLevels * core::kColours, dst);
+    std::fill(dst + core::kLevels * core::kColours, dst + kColourTable, 0);
+    if (!out.want_rgb555) continue;
+    // Material path: MATERIAL[level][colour] where present, else palette[table].
+    uint16_t* m = out.rgb555_tables.data() + pi * kColourTable;
+    const PaletteRgb& rgb = part.colour_table ? scene_rgb : part.model->palette;
+    for (int k = 0; k < core::kLevels * core::kColours; ++k)
+      m[k] = (!part.colour_table && part.model->material) ? part.model->material->table[k]
+                                                          : rgb555(rgb[dst[k]]);
+    std::fill(m + core::kLevels * core::kColours, m + kColourTable, 0);
+  }
+
+  size_t level_tables = 0;
+  for (size_t pi = 0; pi < parts; ++pi) {
+    const ScenePart& part = scene.parts[pi];
+    if (!part.model) continue;
+    const core::Model& anim_model = part.anim ? *part.anim : *part.model;
+    const int frame = wrap(part.frame >= 0 ? part.frame : spec.frame, int(anim_model.frames));
+    for (size_t oi = 0; oi < part.model->objects.size(); ++oi) {
+      const core::Object& obj = part.model->objects[oi];
+      if (obj.lods.empty()) continue;
+      const core::Animation* anim = animation_of(part, oi);
+      core::Vec3f L{0, 0, 0};
+      core::Mat3f M{1, 0, 0, 0, 1, 0, 0, 0, 1};
+      if (anim) {
+        if (size_t(frame) < anim->flags.size() && (anim->flags[frame] & 0x80)) continue;
+        if (size_t(frame) < anim->location.size()) L = anim->location[frame];
+        if (size_t(frame) < anim->matrix.size()) M = anim->matrix[frame];
+      }
+      // cvr-format §1.4: add_object adds the attachment offset to L (float32).
+      for (int a = 0; a < 3; ++a) L[a] = float(double(L[a]) + part.offset[a]);
+      if (spec.offset[0] != 0 || spec.offset[1] != 0 || spec.offset[2] != 0)
+        for (int a = 0; a < 3; ++a) L[a] = float(double(L[a]) + spec.offset[a]);
+
+      PreparedObject po;
+      po.part = int(pi);
+      po.object = int(oi);
+      po.lod_index = choose_lod(obj, out.scale, spec.lod);
+      po.lod = &obj.lods[po.lod_index];
+      const float upp = po.lod->units_per_voxel;
+      po.small = double(upp) * double(out.scale) <= 0.5;  // engine-render §3
+      const Projection pr = project_object(cam, M, L, upp);
+      std::copy(pr.P, pr.P + 9, po.P);
+      std::copy(pr.t, pr.t + 3, po.t);
+      for (int i = 0; i < 9; ++i) po.mr[i] = round_fixed(pr.P[i]);
+      // engine-details §2: steps are exact integer sums of the rounded matrix.
+      const auto& dirs = core::direction_steps();
+      for (int d = 0; d < 26; ++d) {
+        const int dx = dirs[d].dx, dy = dirs[d].dy, dz = dirs[d].dz;
+        po.step_x[d] = int32_t(uint32_t(po.mr[0]) * uint32_t(dx) + uint32_t(po.mr[1]) * uint32_t(dy) +
+                               uint32_t(po.mr[2]) * uint32_t(dz));
+        po.step_y[d] = int32_t(uint32_t(po.mr[3]) * uint32_t(dx) + uint32_t(po.mr[4]) * uint32_t(dy) +
+                               uint32_t(po.mr[5]) * uint32_t(dz));
+        po.step_z[d] = (uint32_t(po.mr[6]) * uint32_t(dx) + uint32_t(po.mr[7]) * uint32_t(dy) +
+                        uint32_t(po.mr[8]) * uint32_t(dz)) << 8;
+      }
+      po.cover_half_x = 0.5f * (std::fabs(pr.P[0]) + std::fabs(pr.P[1]) + std::fabs(pr.P[2]));
+      po.cover_half_y = 0.5f * (std::fabs(pr.P[3]) + std::fabs(pr.P[4]) + std::fabs(pr.P[5]));
+      if (spec.light_model == LightModel::engine) {
+        po.light = object_light(cam, pr, upp, light);
+        po.level_of_normal = light_row(po.light);
+      } else {
+        ++level_tables;
+      }
+      po.matrix = M;
+      // engine-details §7: jump groups are drawn while the running entry sum
+      // is below the header's count; a plain chain is always drawn.
+      po.first_chain = uint32_t(out.chains.size());
+      const size_t drawn = po.lod->chains_drawn_by_engine();
+      for (size_t ci = 0; ci < drawn; ++ci) {
+        const core::Chain& ch = po.lod->chains[ci];
+        ChainStart cs;
+        std::copy(ch.start.begin(), ch.start.end(), cs.pos);
+        const FixedStart fs = chain_start(pr, cs.pos);
+        cs.x = fs.x;
+        cs.y = fs.y;
+        cs.z = fs.z;
+        cs.first = ch.first;
+        cs.count = ch.count;
+        out.chains.push_back(cs);
+      }
+      po.chain_count = uint32_t(out.chains.size()) - po.first_chain;
+      po.colour_table = out.colour_tables.data() + pi * kColourTable;
+      po.rgb555_table = out.want_rgb555 ? out.rgb555_tables.data() + pi * kColourTable : nullptr;
+      out.objects.push_back(po);
+    }
+  }
+
+  if (!per_object_levels) return;
+  out.level_tables.resize(level_tables * kLevelTable);
+  size_t k = 0;
+  for (PreparedObject& po : out.objects) {
+    uint8_t* t = out.level_tables.data() + k++ * kLevelTable;
+    if (spec.light_model == LightModel::flat) {
+      std::fill(t, t + 2048, uint8_t(std::clamp(spec.level, 0, 23)));
+    } else {
+      lambert_levels(cam, po.matrix, light, spec.light_travels, t);
+    }
+    std::fill(t + 2048, t + kLevelTable, 0);
+    po.level_of_normal = t;
+  }
+}
+
+}  // namespace cvrsplat::render

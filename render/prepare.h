@@ -1,0 +1,65 @@
+// cvrsplat::render — per-view tables, computed once per (scene, spec).
+//
+// prepare_view does all the float work of a view (engine-details §1–2, §7,
+// in float32 as the game stores it): for each drawn object the chosen LOD,
+// the projection P and its 24.8 rounding, the 26 integer direction steps, the
+// rounded start of every chain the engine draws, the light-level row and the
+// colour tables. The splat kernels then only add integers. A PreparedView is
+// reusable: preparing into the same one again reuses its storage, so views
+// of one model allocate nothing once it has grown.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "render/light_table.h"
+#include "render/view.h"
+
+namespace cvrsplat::render {
+
+struct ChainStart {
+  int32_t x = 0, y = 0;  // 24.8 scratch-window position before the first step
+  uint32_t z = 0;        // 16.16 depth accumulator before the first step
+  int16_t pos[3]{};      // voxel position before the first step (file order)
+  uint32_t first = 0;    // first voxel index in the LOD's Voxels
+  uint32_t count = 0;    // voxels plotted
+};
+
+struct PreparedObject {
+  const core::LodBlock* lod = nullptr;
+  int part = 0, object = 0, lod_index = 0;
+  core::Mat3f matrix{};        // the frame's object matrix M
+  float P[9]{};                // unrounded projection (rows: x px, y px, depth)
+  float t[3]{};                // translation, scratch window (+128.5) and depth offset
+  int32_t mr[9]{};             // P·256 rounded half away from zero (engine-details §2)
+  int32_t step_x[26]{}, step_y[26]{};
+  uint32_t step_z[26]{};       // (Mr_z·δ) << 8
+  bool small = false;          // 1×1 splat (s·upp <= 0.5), else 2×2 (engine-render §3)
+  LightAngles light;           // engine light model: the LT row
+  const uint8_t* level_of_normal = nullptr;  // [n] -> level 0..23 for n = 0..2047
+  const uint8_t* colour_table = nullptr;     // [level·256 + colour] -> palette index
+  const uint16_t* rgb555_table = nullptr;    // [level·256 + colour] -> X1R5G5B5
+  uint32_t first_chain = 0, chain_count = 0;
+  float cover_half_x = 0, cover_half_y = 0;  // cover splat: half the projected cube, px
+};
+
+struct PreparedView {
+  Canvas canvas;
+  float scale = 0;
+  int origin_x = 0, origin_y = 0;  // destination = scratch pixel + origin (anchor − 128)
+  SplatMode splat = SplatMode::engine;
+  bool want_rgb555 = false;        // material path: the kernel writes X1R5G5B5 too
+  std::vector<PreparedObject> objects;
+  std::vector<ChainStart> chains;
+  // Storage the objects point into (padded by 4 bytes for 32-bit gathers).
+  std::vector<uint8_t> level_tables;   // 2048 (+pad) per object, lambert/flat
+  std::vector<uint8_t> colour_tables;  // 6144 (+pad) per part
+  std::vector<uint16_t> rgb555_tables; // 6144 (+pad) per part, material path
+};
+
+// Fills OUT for SCENE under SPEC on CANVAS (the caller resolves the canvas:
+// see resolve_canvas in render.h). Parts without a model are skipped.
+void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas,
+                  PreparedView& out);
+
+}  // namespace cvrsplat::render

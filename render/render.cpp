@@ -1,0 +1,175 @@
+#include "render/render.h"
+
+#include <algorithm>
+
+#include "render/splat_plot.h"
+#include "render/walk.h"
+
+namespace cvrsplat::render {
+
+void PixelBox::add(int x, int y) {
+  if (empty()) { x0 = x1 = x; y0 = y1 = y; return; }
+  x0 = std::min(x0, x); x1 = std::max(x1, x);
+  y0 = std::min(y0, y); y1 = std::max(y1, y);
+}
+
+void PixelBox::add(const PixelBox& b) {
+  if (b.empty()) return;
+  add(b.x0, b.y0);
+  add(b.x1, b.y1);
+}
+
+PixelBox view_extent(const PreparedView& view) {
+  PixelBox box;
+  const int ax = view.canvas.ax, ay = view.canvas.ay;
+  for (const PreparedObject& o : view.objects) {
+    const detail::Foot foot = detail::foot_of(view, o);
+    const int hx = detail::cover_half_fixed(o.cover_half_x);
+    const int hy = detail::cover_half_fixed(o.cover_half_y);
+    PixelBox ob;
+    auto sink = [&](int32_t X, int32_t Y, uint16_t, unsigned) {
+      if (foot == detail::Foot::cover) {
+        ob.add((X - hx) >> 8, (Y - hy) >> 8);
+        ob.add((X + hx) >> 8, (Y + hy) >> 8);
+      } else {
+        ob.add(X >> 8, Y >> 8);
+      }
+    };
+    detail::walk_object(view, o, sink);
+    if (foot == detail::Foot::block && !ob.empty()) { ++ob.x1; ++ob.y1; }
+    box.add(ob);
+  }
+  if (!box.empty()) { box.x0 -= ax; box.x1 -= ax; box.y0 -= ay; box.y1 -= ay; }
+  return box;
+}
+
+int scene_frames(const Scene& scene) {
+  int f = 1;
+  for (const ScenePart& p : scene.parts) {
+    if (!p.model || p.frame >= 0) continue;
+    const core::Model& a = p.anim ? *p.anim : *p.model;
+    f = std::max(f, int(a.frames));
+  }
+  return f;
+}
+
+PixelBox scene_extent(const Scene& scene, const ViewSpec& spec, std::span<const int> facings,
+                      std::span<const int> frames, PreparedView& scratch) {
+  PixelBox box;
+  ViewSpec s = spec;
+  const Canvas cell = game_cell(spec.zoom);
+  for (int facing : facings)
+    for (int frame : frames) {
+      s.facing = facing;
+      s.frame = frame;
+      prepare_view(scene, s, cell, scratch);
+      box.add(view_extent(scratch));
+    }
+  return box;
+}
+
+Canvas fit_canvas(const Canvas& cell, const PixelBox& e) {
+  if (e.empty()) return cell;
+  // The cell in anchor coordinates, grown to the extent; +1 right and bottom
+  // so that the edge rule (splat_plot.h) never clips.
+  const int x0 = std::min(-cell.ax, e.x0), y0 = std::min(-cell.ay, e.y0);
+  const int x1 = std::max(cell.width - 1 - cell.ax, e.x1 + 1);
+  const int y1 = std::max(cell.height - 1 - cell.ay, e.y1 + 1);
+  return Canvas{x1 - x0 + 1, y1 - y0 + 1, -x0, -y0};
+}
+
+Canvas resolve_canvas(const Scene& scene, const ViewSpec& spec, PreparedView& scratch) {
+  if (spec.canvas) return *spec.canvas;
+  const Canvas cell = game_cell(spec.zoom);
+  if (!spec.fit) return cell;
+  const int facings[8] = {0, 1, 2, 3, 4, 5, 6, 7};
+  const int n = scene_frames(scene);
+  PixelBox box;
+  for (int f = 0; f < n; ++f) box.add(scene_extent(scene, spec, facings, std::span(&f, 1), scratch));
+  return fit_canvas(cell, box);
+}
+
+namespace {
+
+uint16_t to555(const std::array<uint8_t, 3>& c) {
+  return uint16_t(((c[0] >> 3) << 10) | ((c[1] >> 3) << 5) | (c[2] >> 3));
+}
+
+uint8_t widen5(unsigned v) { return uint8_t((v << 3) | (v >> 2)); }
+
+}  // namespace
+
+void draw_prepared(const PreparedView& view, const PaletteRgb& palette, Frame& out,
+                   unsigned outputs, Kernel kernel) {
+  const Canvas& c = view.canvas;
+  out.canvas = c;
+  out.clip = {};
+  out.index.resize(c.width, c.height);
+  out.index.fill(0);
+  out.depth.resize(c.width, c.height);
+  out.depth.fill(0xFFFF);  // engine-render §2: the z-buffer is cleared to 0xFFFF
+  const bool rgb = view.want_rgb555 || (outputs & kOutRgb555);
+  if (rgb) {
+    out.rgb555.resize(c.width, c.height);
+    out.rgb555.fill(0);
+  }
+  SplatTarget t;
+  t.index = out.index.data();
+  t.index_stride = out.index.stride();
+  t.depth = out.depth.data();
+  t.depth_stride = out.depth.stride();
+  if (view.want_rgb555) {
+    t.rgb555 = out.rgb555.data();
+    t.rgb555_stride = out.rgb555.stride();
+  }
+  t.width = c.width;
+  t.height = c.height;
+  if (c.width > 0 && c.height > 0) {
+    if (kernel == Kernel::scalar)
+      splat_view_scalar(view, t, out.clip);
+    else
+      splat_view(view, t, out.clip);
+  }
+
+  // A written depth is always below 0xFFFF (strict test), so depth is the coverage.
+  out.coverage.resize(c.width, c.height);
+  if (outputs & kOutRgba) out.rgba.resize(c.width, c.height);
+  for (int y = 0; y < c.height; ++y) {
+    const uint16_t* d = out.depth.row(y);
+    const uint8_t* ix = out.index.row(y);
+    uint8_t* cv = out.coverage.row(y);
+    uint16_t* r5 = rgb ? out.rgb555.row(y) : nullptr;
+    Rgba8* px = (outputs & kOutRgba) ? out.rgba.row(y) : nullptr;
+    for (int x = 0; x < c.width; ++x) {
+      const bool on = d[x] != 0xFFFF;
+      cv[x] = on;
+      if (r5 && !view.want_rgb555) r5[x] = on ? to555(palette[ix[x]]) : 0;
+      if (!px) continue;
+      if (!on) {
+        px[x] = Rgba8{};
+      } else if (view.want_rgb555) {
+        const unsigned v = r5[x];
+        px[x] = Rgba8{widen5((v >> 10) & 31), widen5((v >> 5) & 31), widen5(v & 31), 255};
+      } else {
+        const auto& p = palette[ix[x]];
+        px[x] = Rgba8{p[0], p[1], p[2], 255};
+      }
+    }
+  }
+}
+
+void render_view(const Scene& scene, const ViewSpec& spec, PreparedView& scratch, Frame& out,
+                 unsigned outputs) {
+  const Canvas canvas = resolve_canvas(scene, spec, scratch);
+  prepare_view(scene, spec, canvas, scratch);
+  draw_prepared(scratch, scene.rgb(), out, outputs);
+}
+
+Frame render_view(const Scene& scene, const ViewSpec& spec, unsigned outputs) {
+  PreparedView scratch;
+  Frame out;
+  render_view(scene, spec, scratch, out, outputs);
+  return out;
+}
+
+}  // namespace cvrsplat::render

@@ -1,0 +1,46 @@
+// The reference kernel: each chain walked exactly as the game's inner loop
+// does it (render/walk.h), each voxel plotted as it is reached.
+#include <cstdint>
+
+#include "render/splat.h"
+#include "render/splat_plot.h"
+#include "render/walk.h"
+
+namespace cvrsplat::render {
+namespace {
+
+template <detail::Foot F>
+void draw_object(const PreparedView& v, const PreparedObject& o, detail::Plotter& p) {
+  auto sink = [&](int32_t X, int32_t Y, uint16_t z, unsigned key) {
+    p.plot<F>(X, Y, z, o.colour_table[key], o.rgb555_table ? o.rgb555_table[key] : uint16_t(0));
+  };
+  detail::walk_object(v, o, sink);
+}
+
+}  // namespace
+
+void splat_view_scalar(const PreparedView& view, const SplatTarget& target, ClipCounts& counts) {
+  detail::Plotter p{target, counts};
+  for (const PreparedObject& o : view.objects) {
+    switch (detail::foot_of(view, o)) {
+      case detail::Foot::small: draw_object<detail::Foot::small>(view, o, p); break;
+      case detail::Foot::block: draw_object<detail::Foot::block>(view, o, p); break;
+      case detail::Foot::cover:
+        p.cover_hx = detail::cover_half_fixed(o.cover_half_x);
+        p.cover_hy = detail::cover_half_fixed(o.cover_half_y);
+        draw_object<detail::Foot::cover>(view, o, p);
+        break;
+    }
+  }
+}
+
+// The one selection point between the kernels.
+void splat_view(const PreparedView& view, const SplatTarget& target, ClipCounts& counts) {
+#if CVRSPLAT_FORCE_SCALAR
+  splat_view_scalar(view, target, counts);
+#else
+  splat_view_simd(view, target, counts);
+#endif
+}
+
+}  // namespace cvrsplat::render
