@@ -4,6 +4,11 @@ add_library(cvrsplat_core
   model.cpp
   cvr_read.cpp
   sha256.cpp
+  cvr_write.cpp
+  normal_code.cpp
+  shade_palette.cpp
+  voxel_normals.cpp
+  vox_import.cpp
 )
 add_library(cvrsplat::core ALIAS cvrsplat_core)
 target_include_directories(cvrsplat_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,476 @@
+#include "core/cvr_write.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <fstream>
+#include <unordered_map>
+
+#include "core/chunks.h"
+
+namespace cvrsplat::core {
+namespace {
+
+// ---- little-endian byte sink with nested chunk sizes (§1.1) ----
+class Sink {
+ public:
+  std::vector<uint8_t> b;
+  void u8(uint8_t v) { b.push_back(v); }
+  void u16(uint16_t v) { u8(uint8_t(v)); u8(uint8_t(v >> 8)); }
+  void i16(int16_t v) { u16(uint16_t(v)); }
+  void u32(uint32_t v) { u16(uint16_t(v)); u16(uint16_t(v >> 16)); }
+  void f32(float v) { uint32_t u; std::memcpy(&u, &v, 4); u32(u); }
+  void vec(const Vec3s& v) { for (int16_t c : v) i16(c); }
+  void str(const std::string& s) { b.insert(b.end(), s.begin(), s.end()); }
+  void zeros(size_t n) { b.insert(b.end(), n, 0); }
+  void patch32(size_t at, uint32_t v) { for (int i = 0; i < 4; ++i) b[at + i] = uint8_t(v >> (8 * i)); }
+  // A chunk's size includes its 8-byte header.
+  void begin(uint32_t tag) { open_.push_back(b.size()); u32(tag); u32(0); }
+  void end() { size_t at = open_.back(); open_.pop_back(); patch32(at + 4, uint32_t(b.size() - at)); }
+  void string_chunk(uint32_t tag, const std::string& s) { begin(tag); str(s); end(); }
+  void u32_chunk(uint32_t tag, uint32_t v) { begin(tag); u32(v); end(); }
+
+ private:
+  std::vector<size_t> open_;
+};
+
+Error fail(const std::string& where, const std::string& msg) { return Error{{}, where, 0, msg}; }
+
+uint64_t key(int x, int y, int z) {
+  return (uint64_t(uint16_t(x)) << 32) | (uint64_t(uint16_t(y)) << 16) | uint64_t(uint16_t(z));
+}
+
+// §2: direction code of a unit step (inverse of direction_steps()).
+int dir_code(int dx, int dy, int dz) {
+  const int dd = (dx + 1) * 9 + (dy + 1) * 3 + (dz + 1);
+  return dd < 13 ? dd : dd - 1;
+}
+bool in_i16(int v) { return v >= -32768 && v <= 32767; }
+
+// Positions → nodes at that position (repeats chained through next).
+struct PosIndex {
+  std::unordered_map<uint64_t, uint32_t> head;
+  std::vector<uint32_t> next;
+  static constexpr uint32_t kNone = ~0u;
+  PosIndex(std::span<const int16_t> x, std::span<const int16_t> y, std::span<const int16_t> z)
+      : next(x.size(), kNone) {
+    head.reserve(x.size() * 2);
+    for (uint32_t i = uint32_t(x.size()); i-- > 0;) {
+      auto [it, fresh] = head.try_emplace(key(x[i], y[i], z[i]), i);
+      if (!fresh) { next[i] = it->second; it->second = i; }
+    }
+  }
+  template <class F> void at(int x, int y, int z, F&& f) const {
+    auto it = head.find(key(x, y, z));
+    if (it == head.end()) return;
+    for (uint32_t i = it->second; i != kNone; i = next[i]) f(i);
+  }
+};
+
+}  // namespace
+
+ChainPlan plan_chains(std::span<const int16_t> x, std::span<const int16_t> y,
+                      std::span<const int16_t> z) {
+  const uint32_t n = uint32_t(x.size());
+  const PosIndex index(x, y, z);
+  const auto& steps = direction_steps();
+  auto for_neighbours = [&](uint32_t i, auto&& f) {
+    for (int d = 0; d < 26; ++d)
+      index.at(x[i] + steps[d].dx, y[i] + steps[d].dy, z[i] + steps[d].dz,
+               [&](uint32_t j) { f(j, d); });
+  };
+  std::vector<uint8_t> visited(n, 0);
+  std::vector<uint32_t> degree(n, 0);  // unvisited 26-neighbours
+  for (uint32_t i = 0; i < n; ++i) for_neighbours(i, [&](uint32_t, int) { ++degree[i]; });
+  auto visit = [&](uint32_t i) {
+    visited[i] = 1;
+    for_neighbours(i, [&](uint32_t j, int) { --degree[j]; });
+  };
+  // Warnsdorff: the unvisited neighbour with the fewest onward options, face
+  // steps before edge and corner steps, then the lower index.
+  auto best_next = [&](uint32_t i) {
+    uint32_t best = PosIndex::kNone;
+    uint64_t best_rank = ~uint64_t(0);
+    for_neighbours(i, [&](uint32_t j, int d) {
+      if (visited[j]) return;
+      const Step s = steps[d];
+      const uint64_t rank = (uint64_t(degree[j]) << 40) |
+                            (uint64_t(std::abs(s.dx) + std::abs(s.dy) + std::abs(s.dz)) << 32) | j;
+      if (rank < best_rank) { best_rank = rank; best = j; }
+    });
+    return best;
+  };
+  // Start walks at the least connected voxels first: they are the natural ends.
+  std::vector<uint32_t> starts(n);
+  for (uint32_t i = 0; i < n; ++i) starts[i] = i;
+  std::stable_sort(starts.begin(), starts.end(),
+                   [&](uint32_t a, uint32_t b) { return degree[a] < degree[b]; });
+  std::vector<std::vector<uint32_t>> walks;
+  for (uint32_t s : starts) {
+    if (visited[s]) continue;
+    std::deque<uint32_t> walk{s};
+    visit(s);
+    for (uint32_t j; (j = best_next(walk.back())) != PosIndex::kNone;) { visit(j); walk.push_back(j); }
+    for (uint32_t j; (j = best_next(walk.front())) != PosIndex::kNone;) { visit(j); walk.push_front(j); }
+    walks.emplace_back(walk.begin(), walk.end());
+  }
+  // Longest last (engine-details §7: the game stops drawing groups once the
+  // entries already drawn reach the header count).
+  std::stable_sort(walks.begin(), walks.end(),
+                   [](const auto& a, const auto& b) { return a.size() < b.size(); });
+  ChainPlan plan;
+  plan.order.reserve(n);
+  for (const auto& w : walks) {
+    plan.order.insert(plan.order.end(), w.begin(), w.end());
+    plan.walk_sizes.push_back(uint32_t(w.size()));
+  }
+  return plan;
+}
+
+Result<LodBlock> chain_block(const LodBlock& in, bool stop_entries, BlockStats* stats) {
+  const Voxels& v = in.voxels;
+  const size_t n = v.size();
+  if (v.y.size() != n || v.z.size() != n || v.normal.size() != n || v.colour.size() != n)
+    return fail("VOXEL_OBJECT", "voxel arrays of different lengths");
+  for (size_t i = 0; i < n; ++i)
+    if (v.normal[i] > 2047) return fail("VOXEL_OBJECT", "normal code above 2047");
+  const ChainPlan plan = plan_chains(v.x, v.y, v.z);
+
+  LodBlock out;
+  out.units_per_voxel = in.units_per_voxel;
+  out.voxels.reserve(n);
+  const auto& steps = direction_steps();
+  const uint32_t stop = stop_entries ? 1 : 0;
+  size_t at = 0;
+  for (uint32_t len : plan.walk_sizes) {
+    Chain c;
+    c.first = uint32_t(out.voxels.size());
+    c.count = len;
+    c.entries = len + stop;
+    int lo[3] = {32767, 32767, 32767}, hi[3] = {-32768, -32768, -32768};
+    for (uint32_t k = 0; k < len; ++k) {
+      const uint32_t i = plan.order[at + k];
+      const int p[3] = {v.x[i], v.y[i], v.z[i]};
+      int d;
+      if (k > 0) {
+        const uint32_t prev = plan.order[at + k - 1];
+        d = dir_code(p[0] - v.x[prev], p[1] - v.y[prev], p[2] - v.z[prev]);
+      } else if (len > 1) {  // the start sits one step back along the first step
+        const uint32_t nx = plan.order[at + 1];
+        d = dir_code(v.x[nx] - p[0], v.y[nx] - p[1], v.z[nx] - p[2]);
+      } else {
+        d = dir_code(-1, 0, 0);
+      }
+      if (k == 0) {
+        const int s[3] = {p[0] - steps[d].dx, p[1] - steps[d].dy, p[2] - steps[d].dz};
+        for (int a = 0; a < 3; ++a)
+          if (!in_i16(s[a])) return fail("VOXEL_OBJECT", "chain start outside int16");
+        c.start = Vec3s{int16_t(s[0]), int16_t(s[1]), int16_t(s[2])};
+      }
+      for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], p[a]); hi[a] = std::max(hi[a], p[a]); }
+      out.voxels.x.push_back(v.x[i]);
+      out.voxels.y.push_back(v.y[i]);
+      out.voxels.z.push_back(v.z[i]);
+      out.voxels.normal.push_back(v.normal[i]);
+      out.voxels.colour.push_back(v.colour[i]);
+      out.voxels.dir.push_back(uint8_t(d));
+    }
+    // The group origin G is the group's minimum corner, so its bbox starts at 0.
+    for (int a = 0; a < 3; ++a) {
+      if (hi[a] - lo[a] + 1 > 32767) return fail("VOXEL_OBJECT", "group extent above int16");
+      c.origin[a] = int16_t(lo[a]);
+      c.bbox_extent[a] = int16_t(hi[a] - lo[a] + 1);
+    }
+    out.chains.push_back(c);
+    at += len;
+  }
+
+  int lo[3] = {0, 0, 0}, hi[3] = {-1, -1, -1};
+  if (n > 0)
+    for (int a = 0; a < 3; ++a) {
+      const auto& axis = a == 0 ? v.x : a == 1 ? v.y : v.z;
+      auto [mn, mx] = std::minmax_element(axis.begin(), axis.end());
+      lo[a] = *mn;
+      hi[a] = *mx;
+      if (hi[a] - lo[a] + 1 > 32767) return fail("VOXEL_OBJECT", "block extent above int16");
+    }
+  for (int a = 0; a < 3; ++a) {
+    out.bbox_min[a] = int16_t(lo[a]);
+    out.bbox_extent[a] = int16_t(hi[a] - lo[a] + 1);
+  }
+  const uint32_t stop_flag = stop_entries ? kFlagStop : 0;
+  if (out.chains.size() <= 1) {
+    // One walk: the plain chain of §1.3, its start in the header's +0x20.
+    out.flags = stop_flag;
+    Chain c = out.chains.empty() ? Chain{} : out.chains[0];
+    c.origin = Vec3s{};
+    c.bbox_min = out.bbox_min;
+    c.bbox_extent = out.bbox_extent;
+    c.entries = uint32_t(n) + stop;
+    c.first = 0;
+    c.count = uint32_t(n);
+    out.start = c.start;
+    out.chains.assign(1, c);
+    out.declared_count = c.entries;  // flag 8 without jumps: entries incl. STOP
+  } else {
+    out.flags = kFlagJumpGroups | stop_flag;
+    out.start = out.chains[0].start;  // real files: +0x20 = first group's start
+    out.declared_count = uint32_t(n);  // real voxels (§1.3)
+    // engine-details §7: every group is drawn only if the entries before the
+    // last group stay below +0x26; when the walks are too short for that,
+    // declare all entries instead (the game then draws them all).
+    const uint64_t before_last = uint64_t(n) + stop * out.chains.size() - out.chains.back().entries;
+    if (before_last >= out.declared_count) {
+      out.declared_count = uint32_t(n + stop * out.chains.size());
+      if (stats) stats->count_raised = true;
+    }
+  }
+  if (stats) {
+    stats->voxels = n;
+    stats->groups = out.jump_groups() ? out.chains.size() : 0;
+    stats->declared = out.declared_count;
+  }
+  return out;
+}
+
+namespace {
+
+// Checks that a block's chains walk onto its voxels (move, then plot; §2).
+Status check_walk(const LodBlock& b) {
+  const auto& steps = direction_steps();
+  const bool stop = (b.flags & kFlagStop) != 0;
+  size_t expect_first = 0;
+  for (const Chain& c : b.chains) {
+    if (c.first != expect_first || uint64_t(c.first) + c.count > b.voxels.size())
+      return fail("VOXEL_OBJECT", "chains do not cover the voxels in order");
+    if (c.entries != c.count + (stop ? 1u : 0u))
+      return fail("VOXEL_OBJECT", "chain entry count does not match its voxels");
+    int p[3] = {c.start[0], c.start[1], c.start[2]};
+    for (uint32_t k = c.first; k < c.first + c.count; ++k) {
+      if (b.voxels.dir[k] >= 26) return fail("VOXEL_OBJECT", "direction code above 25");
+      const Step s = steps[b.voxels.dir[k]];
+      p[0] += s.dx; p[1] += s.dy; p[2] += s.dz;
+      if (p[0] != b.voxels.x[k] || p[1] != b.voxels.y[k] || p[2] != b.voxels.z[k])
+        return fail("VOXEL_OBJECT", "direction codes do not walk onto the voxels");
+      if (b.voxels.normal[k] > 2047) return fail("VOXEL_OBJECT", "normal code above 2047");
+    }
+    expect_first += c.count;
+  }
+  if (expect_first != b.voxels.size()) return fail("VOXEL_OBJECT", "voxels outside every chain");
+  if (!b.jump_groups() && b.chains.size() != 1)
+    return fail("VOXEL_OBJECT", "a block without jump groups holds one chain");
+  return Ok{};
+}
+
+uint32_t block_bytes(const LodBlock& b) {
+  uint32_t bytes = kVoxelHeaderSize + kBlockPadding;
+  for (const Chain& c : b.chains) bytes += (b.jump_groups() ? kJumpHeaderSize : 0) + 3 * c.entries;
+  return bytes;
+}
+
+void put_entries(Sink& s, const LodBlock& b, const Chain& c) {
+  const Voxels& v = b.voxels;
+  // §1.3 entry: dir<<3 | normal_hi3, normal_lo8, colour.
+  for (uint32_t k = c.first; k < c.first + c.count; ++k) {
+    s.u8(uint8_t(v.dir[k] << 3 | (v.normal[k] >> 8)));
+    s.u8(uint8_t(v.normal[k]));
+    s.u8(v.colour[k]);
+  }
+  if (c.entries > c.count) {  // §2: the STOP repeats the previous entry's normal and colour
+    const bool any = c.count > 0;
+    const uint32_t last = c.first + c.count - 1;
+    s.u8(uint8_t(kDirStop << 3 | (any ? v.normal[last] >> 8 : 0)));
+    s.u8(any ? uint8_t(v.normal[last]) : 0);
+    s.u8(any ? v.colour[last] : 0);
+  }
+}
+
+// One VOXEL_OBJECT payload: the LOD blocks, each with its header, chains and
+// 5 bytes of padding; offsets relative to each block's header (§1.3).
+void put_voxel_object(Sink& s, const std::vector<LodBlock>& lods) {
+  std::vector<uint32_t> len(lods.size());
+  uint32_t total = 0;
+  for (size_t i = 0; i < lods.size(); ++i) total += len[i] = block_bytes(lods[i]);
+  uint32_t remaining = total;
+  for (size_t i = 0; i < lods.size(); ++i) {
+    const LodBlock& b = lods[i];
+    const bool more = i + 1 < lods.size();
+    s.u32((b.flags & ~kFlagNextLod) | (more ? kFlagNextLod : 0));
+    s.u32(remaining);                   // +0x04: bytes to the payload end
+    s.f32(b.units_per_voxel);           // +0x08
+    s.u32(more ? len[i] : remaining);   // +0x0C: next header, else = +0x04
+    s.u32(len[i] - 1);                  // +0x10: last byte of this block
+    s.vec(b.bbox_extent);               // +0x14
+    s.vec(b.bbox_min);                  // +0x1A
+    s.vec(b.start);                     // +0x20
+    s.u32(b.declared_count);            // +0x26
+    for (const Chain& c : b.chains) {
+      if (b.jump_groups()) {
+        s.vec(c.origin);
+        s.vec(c.bbox_min);
+        s.vec(c.bbox_extent);
+        s.vec(Vec3s{int16_t(c.start[0] - c.origin[0]), int16_t(c.start[1] - c.origin[1]),
+                    int16_t(c.start[2] - c.origin[2])});
+        s.u32(c.entries);
+        s.u32(0);  // JumpFlags
+      }
+      put_entries(s, b, c);
+    }
+    s.zeros(kBlockPadding);
+    remaining -= len[i];
+  }
+}
+
+}  // namespace
+
+Result<std::vector<uint8_t>> write_cvr(const Model& model, const WriteOptions& options,
+                                       WriteStats* stats) {
+  const bool stops = model.version > 10.05f;  // v10.0 files carry no STOP entries
+  // Chains first: everything that can fail happens before any byte is laid out.
+  std::vector<std::vector<LodBlock>> blocks(model.objects.size());
+  if (stats) *stats = WriteStats{};
+  for (size_t o = 0; o < model.objects.size(); ++o) {
+    const Object& obj = model.objects[o];
+    const std::string where = "OBJECT_CONTAINER[" + std::to_string(o) + "]";
+    for (size_t l = 0; l < obj.lods.size(); ++l) {
+      BlockStats bs;
+      bs.object = o;
+      bs.lod = l;
+      if (options.keep_chains) {
+        Status ok = check_walk(obj.lods[l]);
+        if (!ok) return fail(where, ok.error().message);
+        blocks[o].push_back(obj.lods[l]);
+        bs.voxels = obj.lods[l].voxels.size();
+        bs.groups = obj.lods[l].jump_groups() ? obj.lods[l].chains.size() : 0;
+        bs.declared = obj.lods[l].declared_count;
+      } else {
+        auto b = chain_block(obj.lods[l], stops, &bs);
+        if (!b) return fail(where, b.error().message);
+        blocks[o].push_back(std::move(b.value()));
+      }
+      if (stats) stats->blocks.push_back(bs);
+    }
+    if (obj.has_animation) {
+      const Animation& a = obj.anim;
+      if (a.flags.size() < model.frames || a.location.size() < model.frames ||
+          a.matrix.size() < model.frames)
+        return fail(where, "animation track shorter than the frame count");
+    }
+  }
+
+  Sink s;
+  s.begin(kTagFile);
+  s.begin(kTagVersion); s.f32(model.version); s.end();
+  s.string_chunk(kTagDbName, model.db_name);
+  s.begin(kTagPaletteContainer);
+  s.string_chunk(kTagPaletteName, model.palette_name);
+  s.begin(kTagPaletteData);  // §1.1: first, last, rgb[256][3], shade[24][256]
+  s.u8(model.first_index);
+  s.u8(model.last_index);
+  for (const auto& rgb : model.palette) for (uint8_t c : rgb) s.u8(c);
+  s.b.insert(s.b.end(), model.shade.begin(), model.shade.end());
+  s.end();
+  if (model.material) {
+    s.begin(kTagMaterial);  // §1.1: u16 count, u16 unknown, u16[24][256]
+    s.u16(model.material->count);
+    s.u16(model.material->unknown);
+    for (uint16_t v : model.material->table) s.u16(v);
+    s.end();
+  }
+  s.end();
+  s.begin(kTagSceneContainer);
+  s.string_chunk(kTagSceneName, model.scene_name);
+  s.u32_chunk(kTagObjectCounter, uint32_t(model.objects.size()));
+  s.u32_chunk(kTagFrameCounter, model.frames);
+  for (size_t o = 0; o < model.objects.size(); ++o) {
+    const Object& obj = model.objects[o];
+    s.begin(kTagObjectContainer);
+    s.string_chunk(kTagObjectName, obj.name);
+    if (!blocks[o].empty()) {
+      s.begin(kTagGeometryContainer);
+      s.begin(kTagVoxelObject);
+      put_voxel_object(s, blocks[o]);
+      s.end();
+      s.end();
+    }
+    if (obj.has_animation) {  // §1.1: strides 1, 12 and 36 bytes per frame
+      s.begin(kTagAnimationContainer);
+      s.begin(kTagObjectFlag);
+      for (uint32_t f = 0; f < model.frames; ++f) s.u8(obj.anim.flags[f]);
+      s.end();
+      s.begin(kTagObjectLocation);
+      for (uint32_t f = 0; f < model.frames; ++f) for (float c : obj.anim.location[f]) s.f32(c);
+      s.end();
+      s.begin(kTagObjectMatrix);
+      for (uint32_t f = 0; f < model.frames; ++f) for (float c : obj.anim.matrix[f]) s.f32(c);
+      s.end();
+      s.end();
+    }
+    s.end();
+  }
+  s.end();
+  s.end();
+  if (stats) stats->bytes = s.b.size();
+  return std::move(s.b);
+}
+
+Status save_cvr(const Model& model, const std::string& path, const WriteOptions& options,
+                WriteStats* stats) {
+  auto bytes = write_cvr(model, options, stats);
+  if (!bytes) { Error e = bytes.error(); e.file = path; return e; }
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    f.write(reinterpret_cast<const char*>(bytes->data()), std::streamsize(bytes->size()));
+    if (!f) return Error{path, {}, 0, "cannot write " + tmp};
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    return Error{path, {}, 0, "cannot rename " + tmp + " onto the output"};
+  }
+  return Ok{};
+}
+
+LodBlock downsample_block(const LodBlock& block, float factor) {
+  LodBlock out;
+  out.units_per_voxel = block.units_per_voxel * factor;
+  const Voxels& v = block.voxels;
+  struct Pick { uint32_t index; float dist2; };
+  std::unordered_map<uint64_t, Pick> cells;
+  cells.reserve(v.size());
+  for (uint32_t i = 0; i < v.size(); ++i) {
+    const float p[3] = {v.x[i] / factor, v.y[i] / factor, v.z[i] / factor};
+    float d2 = 0;
+    int c[3];
+    for (int a = 0; a < 3; ++a) {
+      c[a] = int(std::lround(p[a]));
+      d2 += (p[a] - float(c[a])) * (p[a] - float(c[a]));
+    }
+    auto [it, fresh] = cells.try_emplace(key(c[0], c[1], c[2]), Pick{i, d2});
+    if (!fresh && d2 < it->second.dist2) it->second = Pick{i, d2};
+  }
+  std::vector<std::pair<uint64_t, Pick>> sorted(cells.begin(), cells.end());
+  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  out.voxels.reserve(sorted.size());
+  for (const auto& [k, pick] : sorted) {
+    out.voxels.x.push_back(int16_t(uint16_t(k >> 32)));
+    out.voxels.y.push_back(int16_t(uint16_t(k >> 16)));
+    out.voxels.z.push_back(int16_t(uint16_t(k)));
+    out.voxels.normal.push_back(v.normal[pick.index]);
+    out.voxels.colour.push_back(v.colour[pick.index]);
+  }
+  return out;
+}
+
+void add_lod_chain(Model& model, int levels) {
+  if (levels <= 1) return;
+  for (Object& obj : model.objects) {
+    if (obj.lods.empty()) continue;
+    obj.lods.resize(1);
+    for (int l = 1; l < levels; ++l) obj.lods.push_back(downsample_block(obj.lods.back(), 1.3f));
+  }
+}
+
+}  // namespace cvrsplat::core

@@ -1,0 +1,25 @@
+// cvrsplat::core — unit vector → 11-bit normal code (inverse of cvr-format §3.1).
+//
+// The code stores only an axis: decoded normals lie in the c2 >= 0 hemisphere
+// and the game lights both signs alike (engine-render §1.3). encode_normal
+// therefore returns the code whose decoded vector is nearest to +n or -n
+// (largest |dot|), which is the exact nearest code after folding. Any finite
+// non-zero vector is accepted (it is normalised); a zero or non-finite vector
+// gives code 0 (the pole). Cost: one pass over the 2048-entry table.
+//
+// kNormalGridWorstDeg bounds the angle between a unit vector and the decoded
+// vector of its code: half a polar step (90°/23/2) and half an azimuth step
+// (360°/88/2) combined.
+#pragma once
+
+#include <cstdint>
+
+#include "core/model.h"
+
+namespace cvrsplat::core {
+
+uint16_t encode_normal(const Vec3f& n);
+
+inline constexpr double kNormalGridWorstDeg = 2.8300;  // sqrt(1.9565² + 2.0455²)
+
+}  // namespace cvrsplat::core

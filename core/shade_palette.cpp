@@ -1,0 +1,212 @@
+#include "core/shade_palette.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "core/normal_code.h"
+
+namespace cvrsplat::core {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kStep = (kPi / 2) / 23;  // one level = one polar step (engine-render §1.3)
+constexpr double kAmbient = 0.08;         // light left on a face edge-on to the light
+constexpr int kFirst = 10, kLast = 245, kFree = kLast - kFirst + 1;
+
+using Lab = std::array<double, 3>;
+
+double to_linear(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
+double to_srgb(double c) { return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1 / 2.4) - 0.055; }
+
+// OKLab from linear sRGB (Björn Ottosson's matrices).
+Lab oklab(const std::array<double, 3>& lin) {
+  const double l = std::cbrt(0.4122214708 * lin[0] + 0.5363325363 * lin[1] + 0.0514459929 * lin[2]);
+  const double m = std::cbrt(0.2119034982 * lin[0] + 0.6806995451 * lin[1] + 0.1073969566 * lin[2]);
+  const double s = std::cbrt(0.0883024619 * lin[0] + 0.2817188376 * lin[1] + 0.6299787005 * lin[2]);
+  return {0.2104542553 * l + 0.7936177850 * m - 0.0040720468 * s,
+          1.9779984951 * l - 2.4285922050 * m + 0.4505937099 * s,
+          0.0259040371 * l + 0.7827717662 * m - 0.8086757660 * s};
+}
+std::array<double, 3> linear_from_oklab(const Lab& c) {
+  const double l = std::pow(c[0] + 0.3963377774 * c[1] + 0.2158037573 * c[2], 3);
+  const double m = std::pow(c[0] - 0.1055613458 * c[1] - 0.0638541728 * c[2], 3);
+  const double s = std::pow(c[0] - 0.0894841775 * c[1] - 1.2914855480 * c[2], 3);
+  return {4.0767416621 * l - 3.3077115913 * m + 0.2309699292 * s,
+          -1.2684380046 * l + 2.6097574011 * m - 0.3413193965 * s,
+          -0.0041960863 * l - 0.7034186147 * m + 1.7076147010 * s};
+}
+Rgb8 rgb8(const std::array<double, 3>& lin) {
+  Rgb8 out;
+  for (int a = 0; a < 3; ++a)
+    out[a] = uint8_t(std::lround(255 * to_srgb(std::clamp(lin[a], 0.0, 1.0))));
+  return out;
+}
+std::array<double, 3> linear(const Rgb8& c) {
+  return {to_linear(c[0] / 255.0), to_linear(c[1] / 255.0), to_linear(c[2] / 255.0)};
+}
+double dist2(const Lab& a, const Lab& b) {
+  return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]);
+}
+uint16_t rgb555(const std::array<double, 3>& lin) {
+  uint16_t v = 0;
+  for (int a = 0; a < 3; ++a)
+    v = uint16_t(v << 5 | std::lround(31 * to_srgb(std::clamp(lin[a], 0.0, 1.0))));
+  return v;
+}
+
+// Lambert factor of a level relative to the input colour's level.
+double level_gain(int level, int at_input) {
+  auto lit = [](int l) { return kAmbient + (1 - kAmbient) * std::cos((23 - l) * kStep); };
+  return lit(level) / lit(at_input);
+}
+
+size_t nearest(const std::vector<Lab>& centres, const Lab& c) {
+  size_t best = 0;
+  double bd = 1e30;
+  for (size_t i = 0; i < centres.size(); ++i)
+    if (double d = dist2(centres[i], c); d < bd) { bd = d; best = i; }
+  return best;
+}
+
+}  // namespace
+
+int engine_level(int a2L, int a1L, uint16_t n) {
+  const int q = n + 177 - a1L;  // j + 88 with j = n + 89 − a1L
+  const int band = std::min(q / 89, 23);
+  const int t = q % 89;
+  const double c = std::sin(band * kStep) * std::cos(t * 2 * kPi / 89) * std::sin(a2L * kStep) +
+                   std::cos(band * kStep) * std::cos(a2L * kStep);
+  const double alpha = std::acos(std::min(1.0, std::fabs(c)));
+  return int(std::floor(23 - alpha / kStep + 0.5));
+}
+
+std::array<int, 2> light_angles(const Vec3f& light) {
+  double l[3] = {light[0], light[1], light[2]};
+  if (l[2] < 0) for (double& c : l) c = -c;  // hemisphere fold
+  const double theta = l[2] >= 1 ? 0 : std::acos(l[2]);
+  double phi = std::atan2(l[1], l[0]);
+  if (phi < 0) phi += 6.2831855;
+  int a1 = int(phi * 14.164789 + 0.5);
+  if (a1 == 89) a1 = 0;
+  return {int(theta * 14.642254 + 0.5), a1};
+}
+
+int face_level() {
+  const float k = float(1 / std::sqrt(3.0));
+  const Vec3f light{-k, k, k};  // engine-render §1.1: the static 0x68b9c0
+  const auto a = light_angles(light);
+  return engine_level(a[0], a[1], encode_normal(light));
+}
+
+std::array<uint8_t, 256> build_shading(const std::array<Rgb8, 256>& colours,
+                                       const std::array<uint32_t, 256>& weight, bool material,
+                                       Model& model) {
+  const int at_input = face_level();
+  // Keep the most used colours (ties: lower index), then give them materials in index order.
+  std::vector<int> used;
+  for (int i = 0; i < 256; ++i) if (weight[i] > 0) used.push_back(i);
+  std::stable_sort(used.begin(), used.end(), [&](int a, int b) { return weight[a] > weight[b]; });
+  std::vector<int> kept(used.begin(), used.begin() + std::min<size_t>(used.size(), kFree));
+  std::sort(kept.begin(), kept.end());
+  if (kept.empty()) kept.push_back(0);
+
+  // Exact shaded colours (linear) and their OKLab targets.
+  const size_t nk = kept.size();
+  std::vector<std::array<std::array<double, 3>, kLevels>> shaded(nk);
+  std::vector<Lab> target_lab;
+  std::vector<double> target_w;
+  for (size_t k = 0; k < nk; ++k) {
+    const auto lin = linear(colours[kept[k]]);
+    for (int l = 0; l < kLevels; ++l) {
+      const double g = level_gain(l, at_input);
+      shaded[k][l] = {std::min(1.0, lin[0] * g), std::min(1.0, lin[1] * g), std::min(1.0, lin[2] * g)};
+      target_lab.push_back(oklab(linear(rgb8(shaded[k][l]))));
+      target_w.push_back(std::max<uint32_t>(1, weight[kept[k]]));
+    }
+  }
+  // Unique targets (by 8-bit colour) with summed weights.
+  std::vector<std::pair<Lab, double>> uniq;
+  {
+    std::vector<size_t> idx(target_lab.size());
+    for (size_t i = 0; i < idx.size(); ++i) idx[i] = i;
+    std::sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return target_lab[a] < target_lab[b]; });
+    for (size_t i : idx) {
+      if (!uniq.empty() && uniq.back().first == target_lab[i]) uniq.back().second += target_w[i];
+      else uniq.emplace_back(target_lab[i], target_w[i]);
+    }
+  }
+  std::vector<Lab> centres;
+  size_t pinned = 0;
+  if (uniq.size() <= size_t(kFree)) {
+    for (const auto& u : uniq) centres.push_back(u.first);
+  } else {
+    if (nk * 2 <= size_t(kFree))  // the input colours themselves stay exact
+      for (size_t k = 0; k < nk; ++k) centres.push_back(oklab(linear(colours[kept[k]])));
+    pinned = centres.size();
+    // Farthest-point seeding, weighted, then Lloyd iterations on the free centres.
+    std::vector<double> d(uniq.size(), 1e30);
+    auto update = [&](const Lab& c) {
+      for (size_t i = 0; i < uniq.size(); ++i) d[i] = std::min(d[i], dist2(uniq[i].first, c));
+    };
+    for (const Lab& c : centres) update(c);
+    if (centres.empty()) { centres.push_back(uniq[0].first); update(uniq[0].first); }
+    while (centres.size() < size_t(kFree)) {
+      size_t far = 0;
+      for (size_t i = 1; i < uniq.size(); ++i)
+        if (d[i] * uniq[i].second > d[far] * uniq[far].second) far = i;
+      centres.push_back(uniq[far].first);
+      update(uniq[far].first);
+    }
+    std::vector<std::array<double, 4>> sum(centres.size());  // weighted Lab sum, weight
+    for (int iter = 0; iter < 12; ++iter) {
+      std::fill(sum.begin(), sum.end(), std::array<double, 4>{0, 0, 0, 0});
+      for (const auto& [lab, w] : uniq) {
+        const size_t c = nearest(centres, lab);
+        for (int a = 0; a < 3; ++a) sum[c][a] += w * lab[a];
+        sum[c][3] += w;
+      }
+      for (size_t c = pinned; c < centres.size(); ++c)
+        if (sum[c][3] > 0) centres[c] = {sum[c][0] / sum[c][3], sum[c][1] / sum[c][3], sum[c][2] / sum[c][3]};
+    }
+  }
+  // Palette: reserved entries black (as the real files), free entries from the centres.
+  model.palette = {};
+  model.first_index = kFirst;
+  model.last_index = kLast;
+  std::vector<Lab> pal_lab;
+  for (size_t c = 0; c < centres.size(); ++c) {
+    const Rgb8 rgb = rgb8(linear_from_oklab(centres[c]));
+    model.palette[kFirst + c] = rgb;
+    pal_lab.push_back(oklab(linear(rgb)));
+  }
+  // Material indices: kept colours in order; dropped ones to the nearest kept.
+  std::array<uint8_t, 256> mat{};
+  mat.fill(kFirst);
+  std::vector<Lab> kept_lab;
+  for (size_t k = 0; k < nk; ++k) {
+    mat[kept[k]] = uint8_t(kFirst + k);
+    kept_lab.push_back(oklab(linear(colours[kept[k]])));
+  }
+  for (int i : used)
+    if (!std::binary_search(kept.begin(), kept.end(), i))
+      mat[i] = uint8_t(kFirst + nearest(kept_lab, oklab(linear(colours[i]))));
+  // Shade table and MATERIAL; unused columns repeat the first material's shades.
+  Material m;
+  m.count = kFree;
+  for (int col = 0; col < kColours; ++col) {
+    const size_t k = (col >= kFirst && size_t(col - kFirst) < nk) ? size_t(col - kFirst) : 0;
+    const bool real = col >= kFirst && size_t(col - kFirst) < nk;
+    for (int l = 0; l < kLevels; ++l) {
+      const uint8_t entry = uint8_t(kFirst + nearest(pal_lab, oklab(linear(rgb8(shaded[k][l])))));
+      model.shade[l * kColours + col] = entry;
+      m.table[l * kColours + col] = real ? rgb555(shaded[k][l]) : rgb555(linear(model.palette[entry]));
+    }
+  }
+  if (material) model.material = m;
+  else model.material.reset();
+  return mat;
+}
+
+}  // namespace cvrsplat::core
