@@ -2,6 +2,8 @@ add_executable(cvrsplat
   main.cpp
   cmd_info.cpp
   cmd_dump.cpp
+  cmd_diff.cpp
 )
 target_link_libraries(cvrsplat PRIVATE cvrsplat::core cvrsplat::render CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(cvrsplat PRIVATE cvrsplat::imageio)  # cmd_diff
 set_target_properties(cvrsplat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

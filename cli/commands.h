@@ -17,5 +17,6 @@ struct Command {
 
 Command add_info(CLI::App& root);
 Command add_dump(CLI::App& root);
+Command add_diff(CLI::App& root);
 
 }  // namespace cvrsplat::cli

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   std::vector<Command> commands = {
       add_info(root),
       add_dump(root),
+      add_diff(root),
   };
   try {
     root.parse(argc, argv);

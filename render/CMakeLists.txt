@@ -23,6 +23,7 @@ add_library(cvrsplat_imageio
   atomic_file.cpp
   png_indexed.cpp
   png_rgba.cpp
+  image_diff.cpp
 )
 add_library(cvrsplat::imageio ALIAS cvrsplat_imageio)
 target_link_libraries(cvrsplat_imageio PUBLIC cvrsplat::core PRIVATE OpenImageIO::OpenImageIO PNG::PNG)
