@@ -17,6 +17,7 @@ option(CVRSPLAT_TSAN "Build with ThreadSanitizer" OFF)
 option(CVRSPLAT_FORCE_SCALAR "Compile only the scalar reference kernels (no SIMD dispatch)" OFF)
 option(CVRSPLAT_BUILD_TESTS "Build the tests" ON)
 option(CVRSPLAT_BUILD_BENCH "Build the benchmarks" ON)
+option(CVRSPLAT_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 include(cmake/CompilerFlags.cmake)
 
@@ -45,6 +46,9 @@ add_subdirectory(core)
 add_subdirectory(render)
 add_subdirectory(cli)
 
+if(CVRSPLAT_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 if(CVRSPLAT_BUILD_TESTS)
   enable_testing()
   find_package(GTest CONFIG REQUIRED)
