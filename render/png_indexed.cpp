@@ -59,24 +59,22 @@ void on_read(png_structp png, png_bytep data, png_size_t n) {
   st->in_pos += n;
 }
 
-struct WriteGuard {
+// Owns a libpng read or write struct and its info struct.
+struct PngGuard {
   png_structp png = nullptr;
   png_infop info = nullptr;
-  explicit WriteGuard(IoState* st) {
-    png = png_create_write_struct(PNG_LIBPNG_VER_STRING, st, on_error, on_warning);
+  bool reading;
+  PngGuard(IoState* st, bool read) : reading(read) {
+    png = read ? png_create_read_struct(PNG_LIBPNG_VER_STRING, st, on_error, on_warning)
+               : png_create_write_struct(PNG_LIBPNG_VER_STRING, st, on_error, on_warning);
     if (png) info = png_create_info_struct(png);
   }
-  ~WriteGuard() { png_destroy_write_struct(&png, &info); }
-};
-
-struct ReadGuard {
-  png_structp png = nullptr;
-  png_infop info = nullptr;
-  explicit ReadGuard(IoState* st) {
-    png = png_create_read_struct(PNG_LIBPNG_VER_STRING, st, on_error, on_warning);
-    if (png) info = png_create_info_struct(png);
+  ~PngGuard() {
+    if (reading) png_destroy_read_struct(&png, &info, nullptr);
+    else png_destroy_write_struct(&png, &info);
   }
-  ~ReadGuard() { png_destroy_read_struct(&png, &info, nullptr); }
+  PngGuard(const PngGuard&) = delete;
+  PngGuard& operator=(const PngGuard&) = delete;
 };
 
 struct EncodeInput {
@@ -213,7 +211,7 @@ core::Status write_indexed_png(const std::string& path, const ImageU8& indices,
   {
     IoState st;
     st.out = &bytes;
-    WriteGuard g(&st);
+    PngGuard g(&st, false);
     if (!g.info) return fail(path, "cannot create a libpng writer");
     png_set_write_fn(g.png, &st, on_write, on_flush);
     if (!encode(g.png, g.info, &in)) return fail(path, std::string("PNG encode: ") + st.message);
@@ -229,7 +227,7 @@ core::Result<IndexedImage> read_indexed_png(const std::string& path) {
   IoState st;
   st.in = bytes->data();
   st.in_size = bytes->size();
-  ReadGuard g(&st);
+  PngGuard g(&st, true);
   if (!g.info) return fail(path, "cannot create a libpng reader");
   png_set_read_fn(g.png, &st, on_read);
   Header h{};

@@ -28,7 +28,8 @@ cvrsplat_test(test_robust SOURCES test_robust.cpp)
 # GCC 12 falsely warns that inlined library code frees interior pointers through
 # the test's replacement operator delete.
 target_compile_options(test_robust PRIVATE -Wno-free-nonheap-object)
-cvrsplat_test(test_image SOURCES test_image.cpp test_image_diff.cpp LIBS cvrsplat::imageio PNG::PNG)
+cvrsplat_test(test_image SOURCES test_image.cpp test_image_diff.cpp test_image_refs.cpp
+  LIBS cvrsplat::imageio PNG::PNG nlohmann_json::nlohmann_json)
 target_compile_definitions(test_image PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_image cvrsplat)  # the CLI smoke tests run the built binary
 cvrsplat_test(test_render SOURCES test_render_refs.cpp LIBS cvrsplat::render nlohmann_json::nlohmann_json)
