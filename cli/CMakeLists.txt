@@ -1,6 +1,7 @@
 add_executable(cvrsplat
   main.cpp
   cmd_info.cpp
+  cmd_render.cpp
   cmd_dump.cpp
   cmd_diff.cpp
 )

@@ -16,6 +16,7 @@ struct Command {
 };
 
 Command add_info(CLI::App& root);
+Command add_render(CLI::App& root);
 Command add_dump(CLI::App& root);
 Command add_diff(CLI::App& root);
 

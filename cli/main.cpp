@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   root.require_subcommand(1);
   std::vector<Command> commands = {
       add_info(root),
+      add_render(root),
       add_dump(root),
       add_diff(root),
   };

@@ -361,9 +361,25 @@ class ModelDecoder {
     return s;
   }
 
+  // The position is kept packed as one integer, X + Y·2^21 + Z·2^42 with each
+  // coordinate biased by 2^20, so a step is one table load and one add; the
+  // value arithmetic is exact and the biased fields never leave [0, 2^21).
+  static constexpr int64_t kBias = int64_t(1) << 20;
+  static constexpr int64_t kMask = (int64_t(1) << 21) - 1;
+  static const std::array<int64_t, 26>& packed_steps() {
+    static const std::array<int64_t, 26> t = [] {
+      std::array<int64_t, 26> out{};
+      const auto& s = direction_steps();
+      for (int d = 0; d < 26; ++d)
+        out[d] = int64_t(s[d].dx) + int64_t(s[d].dy) * (int64_t(1) << 21) + int64_t(s[d].dz) * (int64_t(1) << 42);
+      return out;
+    }();
+    return t;
+  }
+
   template <bool kCheckRange>
   Status walk_entries(Voxels& v, const Chain& c, uint64_t q) {
-    const auto& steps = direction_steps();
+    const int64_t* steps = packed_steps().data();
     const uint8_t* src = r_.data() + q;
     int16_t* vx = v.x.data();
     int16_t* vy = v.y.data();
@@ -372,7 +388,7 @@ class ModelDecoder {
     uint8_t* vc = v.colour.data();
     uint8_t* vd = v.dir.data();
     size_t n = used_;
-    int32_t x = c.start[0], y = c.start[1], z = c.start[2];
+    int64_t pos = (c.start[0] + kBias) + ((c.start[1] + kBias) << 21) + ((c.start[2] + kBias) << 42);
     for (uint32_t i = 0; i < c.entries; ++i, src += 3) {
       const uint8_t b0 = src[0];
       const uint32_t d = b0 >> 3;
@@ -381,9 +397,10 @@ class ModelDecoder {
         used_ = n;
         return r_.error(q + 3 * uint64_t(i), "direction code " + std::to_string(d) + " (expected 0..26)");
       }
-      x += steps[d].dx;
-      y += steps[d].dy;
-      z += steps[d].dz;
+      pos += steps[d];
+      const int32_t x = int32_t(pos & kMask) - int32_t(kBias);
+      const int32_t y = int32_t((pos >> 21) & kMask) - int32_t(kBias);
+      const int32_t z = int32_t(pos >> 42) - int32_t(kBias);
       if constexpr (kCheckRange) {
         if (x < INT16_MIN || x > INT16_MAX || y < INT16_MIN || y > INT16_MAX || z < INT16_MIN ||
             z > INT16_MAX) {

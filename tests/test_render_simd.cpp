@@ -1,0 +1,125 @@
+// The Highway kernel against the scalar reference, bit for bit, on every
+// compiled and supported target: every real file × 8 facings × frames 0 and
+// last × zooms −8, 0, 16 (index, depth, X1R5G5B5 and clip counts), plus the
+// cover splat and a hand-built model on every target.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <hwy/targets.h>
+#include <string>
+#include <vector>
+
+#include "core/cvr_read.h"
+#include "render/render.h"
+#include "tests/render_fixtures.h"
+#include "tests/testutil.h"
+
+namespace cvrsplat {
+namespace {
+
+#if CVRSPLAT_FORCE_SCALAR
+TEST(SplatSimd, ForcedScalar) { GTEST_SKIP() << "built with CVRSPLAT_FORCE_SCALAR: no SIMD kernel"; }
+#else
+
+// Draws VIEW with the reference and with the dispatched kernel on every
+// target; returns the number of (view, target) pairs that differed.
+struct Checker {
+  render::Frame ref, fast;
+  int views = 0, mismatches = 0;
+
+  void check(const render::PreparedView& view, const render::PaletteRgb& pal, const std::string& what) {
+    render::draw_prepared(view, pal, ref, render::kOutIndex, render::Kernel::scalar);
+    ++views;
+    for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
+      hwy::SetSupportedTargetsForTest(target);
+      render::draw_prepared(view, pal, fast, render::kOutIndex, render::Kernel::best);
+      const bool same = ref.index == fast.index && ref.depth == fast.depth &&
+                        (!view.want_rgb555 || ref.rgb555 == fast.rgb555) &&
+                        ref.clip.voxels == fast.clip.voxels && ref.clip.clipped == fast.clip.clipped;
+      if (!same && ++mismatches <= 10)
+        ADD_FAILURE() << what << " differs on target " << hwy::TargetName(target);
+    }
+    hwy::SetSupportedTargetsForTest(0);
+  }
+};
+
+TEST(SplatSimd, BitIdenticalToScalarOnEveryRealFile) {
+  const std::string smac = test::smac_dir();
+  if (smac.empty()) GTEST_SKIP() << "real data absent (../shared/testdata/smac)";
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(smac)) {
+    std::string ext = e.path().extension().string();
+    for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext == ".cvr") files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  ASSERT_FALSE(files.empty());
+  Checker chk;
+  render::PreparedView view;
+  int drawn_voxels = 0;
+  for (const auto& path : files) {
+    auto m = core::load_cvr(path);
+    ASSERT_TRUE(m.ok()) << m.error().to_string();
+    const render::Scene scene = render::Scene::of(*m);
+    const int last = std::max(1, int(m->frames)) - 1;
+    for (int zoom : {-8, 0, 16})
+      for (int frame : {0, last})
+        for (int facing = 0; facing < 8; ++facing) {
+          render::ViewSpec spec;
+          spec.zoom = zoom;
+          spec.frame = frame;
+          spec.facing = facing;
+          spec.colour = m->material ? render::ColourPath::material : render::ColourPath::palette;
+          render::prepare_view(scene, spec, render::game_cell(zoom), view);
+          chk.check(view, scene.rgb(),
+                    path + " zoom " + std::to_string(zoom) + " frame " + std::to_string(frame) +
+                        " facing " + std::to_string(facing));
+          drawn_voxels += int(chk.ref.clip.voxels);
+        }
+  }
+  EXPECT_EQ(chk.mismatches, 0);
+  EXPECT_GT(drawn_voxels, 0);
+  std::printf("simd: %d views x %zu targets compared\n", chk.views,
+              hwy::SupportedAndGeneratedTargets().size());
+}
+
+TEST(SplatSimd, CoverSplatAndLongChainsMatchOnEveryTarget) {
+  core::Model m = test::base_model();
+  m.objects.push_back(test::voxel_object(test::ball_shell(9), 6.0f));
+  // A long plain chain too: a 600-voxel walk that wanders and wraps around.
+  core::Object o = test::voxel_object({}, 3.0f);
+  auto& lod = o.lods[0];
+  lod.flags = 0;
+  core::Chain c;
+  c.start = {-20, 3, 0};
+  int16_t p[3] = {-20, 3, 0};
+  for (int i = 0; i < 600; ++i) {
+    const int d = (i * 7 + i / 13) % 26;
+    const auto st = core::direction_steps()[d];
+    p[0] = int16_t(p[0] + st.dx); p[1] = int16_t(p[1] + st.dy); p[2] = int16_t(p[2] + st.dz);
+    lod.voxels.x.push_back(p[0]); lod.voxels.y.push_back(p[1]); lod.voxels.z.push_back(p[2]);
+    lod.voxels.normal.push_back(uint16_t((i * 131) % 2048));
+    lod.voxels.colour.push_back(uint8_t(i));
+    lod.voxels.dir.push_back(uint8_t(d));
+  }
+  c.count = c.entries = 600;
+  lod.chains = {c};
+  m.objects.push_back(o);
+  Checker chk;
+  render::PreparedView view;
+  for (int facing = 0; facing < 8; ++facing)
+    for (auto splat : {render::SplatMode::engine, render::SplatMode::cover}) {
+      render::ViewSpec spec;
+      spec.zoom = 48;
+      spec.facing = facing;
+      spec.splat = splat;
+      spec.colour = render::ColourPath::material;
+      render::prepare_view(render::Scene::of(m), spec, render::Canvas{120, 90, 60, 60}, view);
+      chk.check(view, m.palette, "fixture facing " + std::to_string(facing));
+    }
+  EXPECT_EQ(chk.mismatches, 0);
+}
+#endif
+
+}  // namespace
+}  // namespace cvrsplat
