@@ -5,6 +5,7 @@
 // transparent, render/png_io.h).
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 

@@ -4,6 +4,9 @@ add_library(cvrsplat_core
   model.cpp
   cvr_read.cpp
   sha256.cpp
+  pcx.cpp
+  game_text.cpp
+  game_dir.cpp
   cvr_write.cpp
   normal_code.cpp
   shade_palette.cpp

@@ -33,3 +33,18 @@ get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTO
 list(FILTER _oiio_inc EXCLUDE REGEX "opencv")
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES
   INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}" INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "")
+
+# cvrsplat::units — the game's units: palette, faction/armour tables, the
+# vehicle builder's part lists (issue 9). Data only; drawing them is render's.
+add_library(cvrsplat_units
+  units/game_palette.cpp
+  units/colour_tables.cpp
+  units/components.cpp
+  units/unit_parts.cpp
+  units/unit_tables.cpp
+  units/unit_builder.cpp
+  units/unit_assets.cpp
+  units/unit_catalogue.cpp
+)
+add_library(cvrsplat::units ALIAS cvrsplat_units)
+target_link_libraries(cvrsplat_units PUBLIC cvrsplat::core)

@@ -4,6 +4,9 @@
 // cover splat and a hand-built model on every target.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
 #include <filesystem>
 #include <hwy/targets.h>
 #include <string>

@@ -1,0 +1,59 @@
+// cvrsplat::render — the game's vehicle builder (0x4c9de0, engine-details §5):
+// a unit design -> the ordered list of parts it draws, and its scale.
+//
+// build_unit walks the rule tables of unit_tables.h in the game's order
+// (chassis, weapon, armour, reactor, abilities), applying the Probe Team rule
+// (§5.1, engine-units §2.6), the natives (prototypes 8-10, engine-units §2.5)
+// and the scale tweaks (engine-units §2.4). It checks ids against the lists
+// of Components and returns an Error for an id out of range or a negative
+// counter; it does not judge whether the game lets a player design the unit
+// (see unit_catalogue.h). Pure function of its inputs; no file access.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+#include "render/units/components.h"
+#include "render/units/unit_parts.h"
+
+namespace cvrsplat::render {
+
+inline constexpr int kNativeMindWorms = 8, kNativeIsle = 9, kNativeLocusts = 10;  // prototype ids
+inline constexpr double kVehicleScale = 0.07;  // s = 0.07 * (zoom+16)/16, engine-details §1.4
+
+struct UnitSpec {
+  int chassis = kInfantry, weapon = 0, armour = 0;
+  int reactor = 1;          // prototype byte: 0 none, 1 Fission .. 4 Singularity
+  uint32_t abilities = 0;   // bit n = #ABILITIES row n
+  int faction = 1;          // slot 0..7 (the player number; clamped as VEH+0xE is)
+  int counter = 0;          // the global animation counter [0x8cc510]
+  int native = 0;           // 0, or prototype 8 Mind Worms, 9 Isle, 10 Locusts
+  int native_level = -1;    // engine-units §2.5 level; -1 = the zeroed game state's value
+};
+
+struct Unit {
+  UnitSpec spec;                    // natives: chassis/weapon/armour from #UNITS rows 8-10
+  int built_chassis = 0;            // chassis after the Probe Team rule
+  std::vector<UnitPart> parts;      // first pass, in add order
+  std::vector<UnitPart> overlay;    // armour 5 only: the overlay pass (see build_unit)
+  double scale_factor = 1.0;        // times the vehicle scale
+  std::vector<std::string> scale_rules;
+  std::string name;                 // "Speeder-Laser-Synthmetal_Armor-Fusion_Reactor-slot1"
+
+  // float32(float32(0.07·(zoom+16)/16) · scale_factor), as the game stores it.
+  float unit_scale(int zoom) const;
+};
+
+// The overlay of the Probability Sheath (armour 5, engine-details §3.4): the
+// game draws a second pass with render_multi_table_dest(…, 24, 0x6f04f4) that
+// remaps destination pixels through UnitColours::sheath by level. INFERRED:
+// that pass holds only the armour builder's parts, called with table 0x782008
+// (PartTable::kLevel), so `overlay` lists exactly those.
+core::Result<Unit> build_unit(const Components& comp, const UnitSpec& spec, const AnimOffsets& offsets);
+
+// The file-name-safe unit name build_unit gives.
+std::string unit_name(const Components& comp, const UnitSpec& spec);
+
+}  // namespace cvrsplat::render
