@@ -80,6 +80,27 @@ struct Reader {
     return out;
   }
 
+  // "Name, Name2, n, n, n, ..., Preq" (#WEAPONS, #DEFENSES).
+  struct Named3 {
+    std::string name, name2;
+    std::array<int, 3> n;
+    std::string preq;
+    int line;
+  };
+  Result<Named3> named3(const TextSection& s, const TextRow& r, size_t preq_field) const {
+    Named3 v{};
+    v.line = r.line;
+    for (size_t i = 0; i < 3; ++i) {
+      auto n = number(s, r, 2 + i);
+      if (!n) return n.error();
+      v.n[i] = n.value();
+    }
+    auto name = field(s, r, 0), name2 = field(s, r, 1), preq = field(s, r, preq_field);
+    if (!preq) return preq.error();
+    v.name = name.value(), v.name2 = name2.value(), v.preq = preq.value();
+    return v;
+  }
+
   Result<uint32_t> bits(const TextSection& s, const TextRow& r, size_t i) const {
     auto f = field(s, r, i);
     if (!f) return f.error();
@@ -211,26 +232,14 @@ Result<AlphaLists> parse_alpha_txt(std::string_view text, const std::string& lab
   // #WEAPONS: Name, Name2, Offense, Mode, Cost, Icon, Preq
   CVRSPLAT_TRY(we, rd.section("WEAPONS", kWeaponRows));
   for (size_t i = 0; i < kWeaponRows; ++i) {
-    const TextRow& r = we->rows[i];
-    CVRSPLAT_TRY(name, rd.field(*we, r, 0));
-    CVRSPLAT_TRY(name2, rd.field(*we, r, 1));
-    CVRSPLAT_TRY(off, rd.number(*we, r, 2));
-    CVRSPLAT_TRY(mode, rd.number(*we, r, 3));
-    CVRSPLAT_TRY(cost, rd.number(*we, r, 4));
-    CVRSPLAT_TRY(preq, rd.field(*we, r, 6));
-    out.weapons.push_back({name, name2, off, mode, cost, before_comment(preq), r.line});
+    CVRSPLAT_TRY(v, rd.named3(*we, we->rows[i], 6));
+    out.weapons.push_back({v.name, v.name2, v.n[0], v.n[1], v.n[2], before_comment(v.preq), v.line});
   }
   // #DEFENSES: Name, Name2, Armor, Mode, Cost, Preq
   CVRSPLAT_TRY(de, rd.section("DEFENSES", kDefenseRows));
   for (size_t i = 0; i < kDefenseRows; ++i) {
-    const TextRow& r = de->rows[i];
-    CVRSPLAT_TRY(name, rd.field(*de, r, 0));
-    CVRSPLAT_TRY(name2, rd.field(*de, r, 1));
-    CVRSPLAT_TRY(rating, rd.number(*de, r, 2));
-    CVRSPLAT_TRY(mode, rd.number(*de, r, 3));
-    CVRSPLAT_TRY(cost, rd.number(*de, r, 4));
-    CVRSPLAT_TRY(preq, rd.field(*de, r, 5));
-    out.defenses.push_back({name, name2, rating, mode, cost, preq, r.line});
+    CVRSPLAT_TRY(v, rd.named3(*de, de->rows[i], 5));
+    out.defenses.push_back({v.name, v.name2, v.n[0], v.n[1], v.n[2], v.preq, v.line});
   }
   // #ABILITIES: Name, Cost, Preq, Abbrev, Flags, Desc (the description may hold ';' and ',').
   CVRSPLAT_TRY(ab, rd.section("ABILITIES", 1));
