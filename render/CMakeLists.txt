@@ -45,6 +45,7 @@ add_library(cvrsplat_units
   units/unit_builder.cpp
   units/unit_assets.cpp
   units/unit_catalogue.cpp
+  units/unit_scene.cpp
 )
 add_library(cvrsplat::units ALIAS cvrsplat_units)
-target_link_libraries(cvrsplat_units PUBLIC cvrsplat::core)
+target_link_libraries(cvrsplat_units PUBLIC cvrsplat::core cvrsplat::render)

@@ -24,10 +24,11 @@
 #include "core/game_text.h"
 #include "core/model.h"
 #include "render/units/game_palette.h"
+#include "render/view.h"
 
 namespace cvrsplat::render {
 
-using ColourTable = std::array<uint8_t, core::kLevels * core::kColours>;
+// ColourTable ([level][colour] -> index) is render/view.h's.
 
 ColourTable tint_table(const ColourTable& shade, const GamePalette& pal, uint8_t k);
 ColourTable level_table();

@@ -136,10 +136,14 @@ core::Error bad(const std::string& what) { return core::Error{{}, {}, 0, what}; 
 
 }  // namespace
 
-float Unit::unit_scale(int zoom) const {
-  const float base = static_cast<float>(kVehicleScale * (zoom + 16) / 16.0);
-  return static_cast<float>(base * scale_factor);
+ViewSpec Unit::view(int zoom) const {
+  ViewSpec v;
+  v.zoom = zoom;
+  v.scale_num = scale_num, v.scale_den = scale_den;
+  return v;
 }
+
+float Unit::unit_scale(int zoom) const { return view_scale(view(zoom)); }
 
 std::string unit_name(const Components& comp, const UnitSpec& s) {
   const std::string slot = "-slot" + std::to_string(std::clamp(s.faction, 0, 7));
@@ -183,7 +187,7 @@ core::Result<Unit> build_unit(const Components& comp, const UnitSpec& in, const 
 
   // engine-units §2.4: the tweak uses the prototype's chassis and weapon index.
   const ScaleTweak tw = scale_tweak(s.chassis, s.weapon);
-  u.scale_factor = static_cast<double>(tw.num) / tw.den;
+  u.scale_num = tw.num, u.scale_den = tw.den;
   u.scale_rules.push_back(tw.cite);
 
   if (s.native) {
@@ -194,11 +198,11 @@ core::Result<Unit> build_unit(const Components& comp, const UnitSpec& in, const 
     p.rule = "§5.1 / engine-units §2.5 native prototype " + std::to_string(s.native);
     if (s.native == kNativeLocusts) {
       const int l = std::clamp(level, 0, 7);
-      u.scale_factor *= (5.0 + l) / 8.0;
+      u.scale_num *= 5 + l, u.scale_den *= 8;
       p.file = "nlc.cvr", p.frame = s.counter;
     } else {
       const int l = std::clamp(level, 0, 6);
-      u.scale_factor *= ((s.native == kNativeMindWorms ? 12.0 : 6.0) + l) / 8.0;
+      u.scale_num *= (s.native == kNativeMindWorms ? 12 : 6) + l, u.scale_den *= 8;
       p.file = s.native == kNativeMindWorms ? "nw.cvr" : "ni.cvr";
       p.frame = 30 + s.counter % 5;
     }

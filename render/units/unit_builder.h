@@ -17,11 +17,11 @@
 #include "core/result.h"
 #include "render/units/components.h"
 #include "render/units/unit_parts.h"
+#include "render/view.h"
 
 namespace cvrsplat::render {
 
 inline constexpr int kNativeMindWorms = 8, kNativeIsle = 9, kNativeLocusts = 10;  // prototype ids
-inline constexpr double kVehicleScale = 0.07;  // s = 0.07 * (zoom+16)/16, engine-details §1.4
 
 struct UnitSpec {
   int chassis = kInfantry, weapon = 0, armour = 0;
@@ -38,11 +38,13 @@ struct Unit {
   int built_chassis = 0;            // chassis after the Probe Team rule
   std::vector<UnitPart> parts;      // first pass, in add order
   std::vector<UnitPart> overlay;    // armour 5 only: the overlay pass (see build_unit)
-  double scale_factor = 1.0;        // times the vehicle scale
+  int scale_num = 1, scale_den = 1; // times the vehicle scale (render::ViewSpec::scale_num/den)
   std::vector<std::string> scale_rules;
   std::string name;                 // "Speeder-Laser-Synthmetal_Armor-Fusion_Reactor-slot1"
 
-  // float32(float32(0.07·(zoom+16)/16) · scale_factor), as the game stores it.
+  // The view of the unit at ZOOM: the game's scale times scale_num/scale_den.
+  ViewSpec view(int zoom) const;
+  // Its pixels per scene unit, float32 as the game stores it (render::view_scale).
   float unit_scale(int zoom) const;
 };
 

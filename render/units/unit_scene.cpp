@@ -1,0 +1,45 @@
+#include "render/units/unit_scene.h"
+
+#include <algorithm>
+
+namespace cvrsplat::render {
+namespace {
+
+Scene scene_of(const std::vector<ResolvedPart>& parts, const PaletteRgb& palette) {
+  Scene s;
+  s.palette = &palette;
+  for (const auto& p : parts)
+    s.parts.push_back(ScenePart{p.model.get(), nullptr, p.part.offset, p.frame, p.table});
+  return s;
+}
+
+}  // namespace
+
+core::Result<UnitScene> unit_scene(const UnitData& data, const Unit& unit, ModelCache& cache) {
+  UnitScene out;
+  auto parts = resolve_parts(data, unit, unit.parts, cache);
+  if (!parts) return parts.error();
+  out.parts = std::move(parts.value());
+  out.scene = scene_of(out.parts, data.palette.rgb);
+  if (!unit.overlay.empty()) {
+    auto ov = resolve_parts(data, unit, unit.overlay, cache);
+    if (!ov) return ov.error();
+    out.overlay_parts = std::move(ov.value());
+    out.overlay = scene_of(out.overlay_parts, data.palette.rgb);
+  }
+  return out;
+}
+
+void compose_sheath(Frame& unit, const Frame& overlay, const ColourTable& sheath) {
+  const int w = std::min(unit.index.width(), overlay.index.width());
+  const int h = std::min(unit.index.height(), overlay.index.height());
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      if (!overlay.coverage.at(x, y) || !unit.coverage.at(x, y)) continue;
+      const int level = overlay.index.at(x, y) < core::kLevels ? overlay.index.at(x, y) : core::kLevels - 1;
+      uint8_t& d = unit.index.at(x, y);
+      d = sheath[static_cast<size_t>(level * core::kColours + d)];
+    }
+}
+
+}  // namespace cvrsplat::render

@@ -1,0 +1,36 @@
+// cvrsplat::render — a built unit as a render::Scene, and the Probability
+// Sheath overlay composed onto a rendered frame.
+//
+// unit_scene resolves the unit's parts (unit_assets.h) and lists them as
+// ScenePart {model, offset, frame, colour table} in add order, with the game
+// palette as the scene palette; draw it with unit.view(zoom). The scene
+// points into the UnitScene's models and into DATA's colour tables: both
+// must outlive it. An armour-5 unit also gets `overlay`, the second pass.
+//
+// compose_sheath applies that pass (engine-details §3.4): where the overlay
+// drew level L over a drawn pixel of the unit, the index d becomes
+// sheath[L][d]. INFERRED: the overlay is drawn with its own depth buffer and
+// changes only pixels the unit drew (a sprite has no background to tint).
+// It updates the index buffer only; RGBA must be derived from it afterwards.
+#pragma once
+
+#include <vector>
+
+#include "core/result.h"
+#include "render/render.h"
+#include "render/units/unit_assets.h"
+#include "render/view.h"
+
+namespace cvrsplat::render {
+
+struct UnitScene {
+  std::vector<ResolvedPart> parts, overlay_parts;
+  Scene scene;
+  Scene overlay;  // empty unless the unit has the Probability Sheath
+};
+
+core::Result<UnitScene> unit_scene(const UnitData& data, const Unit& unit, ModelCache& cache);
+
+void compose_sheath(Frame& unit, const Frame& overlay, const ColourTable& sheath);
+
+}  // namespace cvrsplat::render
