@@ -4,12 +4,12 @@ target_link_libraries(cvrsplat_benchutil PUBLIC cvrsplat::core)
 target_compile_definitions(cvrsplat_benchutil PRIVATE
   CVRSPLAT_DEFAULT_SMAC="${PROJECT_SOURCE_DIR}/../shared/testdata/smac")
 
-add_executable(cvrsplat_bench bench_decode.cpp)
-target_link_libraries(cvrsplat_bench PRIVATE cvrsplat_benchutil benchmark::benchmark benchmark::benchmark_main)
+add_executable(cvrsplat_bench bench_decode.cpp bench_splat.cpp)
+target_link_libraries(cvrsplat_bench PRIVATE cvrsplat_benchutil cvrsplat::render benchmark::benchmark benchmark::benchmark_main)
 set_target_properties(cvrsplat_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # Smoke run in the test suite so the benchmarks never rot (numbers come from bench/run).
 if(CVRSPLAT_BUILD_TESTS)
   add_test(NAME bench_smoke COMMAND cvrsplat_bench --benchmark_min_time=0.001
-           --benchmark_filter=synthetic/1000$|real/A.cvr)
+           --benchmark_filter=synthetic/1000$|real/A.cvr|Splat/.*/A.cvr/z0/f0)
 endif()
