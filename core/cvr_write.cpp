@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <deque>
 #include <fstream>
 #include <unordered_map>
 
@@ -107,14 +106,102 @@ ChainPlan plan_chains(std::span<const int16_t> x, std::span<const int16_t> y,
   for (uint32_t i = 0; i < n; ++i) starts[i] = i;
   std::stable_sort(starts.begin(), starts.end(),
                    [&](uint32_t a, uint32_t b) { return degree[a] < degree[b]; });
+  // Each walk grows at its tail; when the tail is stuck, a Pósa rotation
+  // (tail adjacent to w[i]: reverse w[i+1..]) makes w[i+1] the tail if it
+  // still has unvisited neighbours. Then the same from the other end.
+  std::vector<uint32_t> where(n, PosIndex::kNone);  // index in the current walk
   std::vector<std::vector<uint32_t>> walks;
+  auto extend = [&](std::vector<uint32_t>& w) {
+    for (int rotations = 0;;) {
+      if (const uint32_t j = best_next(w.back()); j != PosIndex::kNone) {
+        visit(j);
+        where[j] = uint32_t(w.size());
+        w.push_back(j);
+        continue;
+      }
+      if (++rotations > 256) return;
+      uint32_t pivot = PosIndex::kNone;
+      for_neighbours(w.back(), [&](uint32_t u, int) {
+        const uint32_t i = where[u];
+        if (pivot == PosIndex::kNone && i != PosIndex::kNone && i + 2 < w.size() && degree[w[i + 1]] > 0)
+          pivot = i;
+      });
+      if (pivot == PosIndex::kNone) return;
+      std::reverse(w.begin() + pivot + 1, w.end());
+      for (size_t k = pivot + 1; k < w.size(); ++k) where[w[k]] = uint32_t(k);
+    }
+  };
   for (uint32_t s : starts) {
     if (visited[s]) continue;
-    std::deque<uint32_t> walk{s};
+    std::vector<uint32_t> w{s};
     visit(s);
-    for (uint32_t j; (j = best_next(walk.back())) != PosIndex::kNone;) { visit(j); walk.push_back(j); }
-    for (uint32_t j; (j = best_next(walk.front())) != PosIndex::kNone;) { visit(j); walk.push_front(j); }
-    walks.emplace_back(walk.begin(), walk.end());
+    where[s] = 0;
+    extend(w);
+    std::reverse(w.begin(), w.end());
+    for (size_t k = 0; k < w.size(); ++k) where[w[k]] = uint32_t(k);
+    extend(w);
+    for (uint32_t v : w) where[v] = PosIndex::kNone;
+    walks.push_back(std::move(w));
+  }
+  // Splice short walks into others: walk A = h..t fits between u and its
+  // successor v when h ~ u and t ~ v (either orientation), or joins an end.
+  // Doubly linked nodes keep each splice O(|A|).
+  const uint32_t none = PosIndex::kNone;
+  std::vector<uint32_t> nxt(n, none), prv(n, none), wid(n), head, tail, size;
+  for (uint32_t w = 0; w < walks.size(); ++w) {
+    const auto& walk = walks[w];
+    for (size_t k = 0; k < walk.size(); ++k) {
+      wid[walk[k]] = w;
+      if (k > 0) prv[walk[k]] = walk[k - 1];
+      if (k + 1 < walk.size()) nxt[walk[k]] = walk[k + 1];
+    }
+    head.push_back(walk.front());
+    tail.push_back(walk.back());
+    size.push_back(uint32_t(walk.size()));
+  }
+  auto adjacent = [&](uint32_t a, uint32_t b) {
+    const int d = std::max({std::abs(x[a] - x[b]), std::abs(y[a] - y[b]), std::abs(z[a] - z[b])});
+    return d == 1;
+  };
+  auto flip = [&](uint32_t w) {  // reverse walk w in place
+    for (uint32_t k = head[w]; k != none; k = prv[k]) std::swap(nxt[k], prv[k]);
+    std::swap(head[w], tail[w]);
+  };
+  // Links walk a (h..t) after node u of walk b, before u's successor (or at b's tail).
+  auto splice_after = [&](uint32_t a, uint32_t u) {
+    const uint32_t b = wid[u], v = nxt[u];
+    for (uint32_t k = head[a]; k != none; k = nxt[k]) wid[k] = b;
+    nxt[u] = head[a]; prv[head[a]] = u;
+    nxt[tail[a]] = v;
+    if (v != none) prv[v] = tail[a]; else tail[b] = tail[a];
+    size[b] += size[a];
+    size[a] = 0;
+  };
+  std::vector<uint32_t> by_size(walks.size());
+  for (uint32_t w = 0; w < walks.size(); ++w) by_size[w] = w;
+  std::stable_sort(by_size.begin(), by_size.end(), [&](uint32_t a, uint32_t b) { return size[a] < size[b]; });
+  for (int pass = 0; pass < 2; ++pass)
+    for (uint32_t a : by_size) {
+      if (size[a] == 0) continue;  // already spliced into another walk
+      for (int orient = 0; orient < 2; ++orient, flip(a)) {
+        uint32_t target = none;
+        for_neighbours(head[a], [&](uint32_t u, int) {
+          if (target != none || wid[u] == a) return;
+          // u's successor next to a's tail (insert), or u ends its walk (join).
+          if (nxt[u] == none || prv[u] == none || adjacent(tail[a], nxt[u])) target = u;
+        });
+        if (target == none) continue;
+        if (nxt[target] != none && !adjacent(tail[a], nxt[target])) flip(wid[target]);  // u was a head
+        splice_after(a, target);
+        break;
+      }
+    }
+  walks.clear();
+  for (uint32_t w = 0; w < size.size(); ++w) {
+    if (size[w] == 0) continue;
+    std::vector<uint32_t> walk;
+    for (uint32_t k = head[w]; k != none; k = nxt[k]) walk.push_back(k);
+    walks.push_back(std::move(walk));
   }
   // Longest last (engine-details §7: the game stops drawing groups once the
   // entries already drawn reach the header count).
