@@ -1,0 +1,108 @@
+#!/usr/bin/env python3
+"""Turns Google Benchmark JSON (with repetitions) into the tables of
+BENCHMARKS.md: medians only, simd/scalar ratios from the same run, and the
+scaling exponent of cost against voxel count. Writes a gnuplot PNG."""
+import json, math, re, subprocess, sys, os
+
+def load(path):
+    d = json.load(open(path))
+    med = {}
+    for b in d["benchmarks"]:
+        if b.get("aggregate_name") == "median" or b.get("run_type") == "iteration" and "aggregate_name" not in b:
+            name = b.get("run_name", b["name"])
+            med.setdefault(name, b)
+    return d["context"], med
+
+def rate(b, key):
+    v = b.get(key)
+    return None if v is None else float(v)
+
+def fmt_rate(v):
+    if v is None: return "–"
+    for unit, div in (("G", 1e9), ("M", 1e6), ("k", 1e3)):
+        if v >= div: return f"{v / div:.2f} {unit}"
+    return f"{v:.1f}"
+
+def fmt_time(b):
+    t, unit = b["cpu_time"], b["time_unit"]
+    return f"{t:.3g} {unit}"
+
+def exponent(points):
+    pts = [(math.log(n), math.log(t)) for n, t in points if n >= 10000]
+    if len(pts) < 2: return None
+    mx = sum(p[0] for p in pts) / len(pts); my = sum(p[1] for p in pts) / len(pts)
+    num = sum((x - mx) * (y - my) for x, y in pts); den = sum((x - mx) ** 2 for x, _ in pts)
+    return num / den
+
+def main(src, out_md, out_png):
+    ctx, med = load(src)
+    lines = ["# Benchmarks", "",
+             "Measured by `bench/run` (Google Benchmark, 5 repetitions, **medians**; CPU time per",
+             "iteration, rates per core). Do not edit by hand: rerun `bench/run`.", "",
+             f"Machine: {ctx.get('num_cpus')} CPUs at {ctx.get('mhz_per_cpu')} MHz, "
+             f"caches {', '.join(str(c['size'] // 1024) + ' KiB L' + str(c['level']) for c in ctx.get('caches', []))}; "
+             f"date {ctx.get('date')}; Google Benchmark library build {ctx.get("library_build_type")}.", ""]
+    def section(title, prefix, cols):
+        rows = [(n, b) for n, b in med.items() if n.startswith(prefix)]
+        if not rows: return
+        lines.extend([f"## {title}", "", "| case | time | " + " | ".join(cols) + " |",
+                      "|---|---|" + "---|" * len(cols)])
+        for n, b in rows:
+            lines.append(f"| `{n[len(prefix):]}` | {fmt_time(b)} | " +
+                         " | ".join(fmt_rate(rate(b, c)) for c in cols) + " |")
+        lines.append("")
+    section("Decode", "BM_Decode/", ["voxels/s", "bytes/s"])
+    section("Splat", "BM_Splat/", ["voxels/s", "views/s"])
+    # simd / scalar ratios from the same run
+    ratios = []
+    for n, b in med.items():
+        if n.startswith("BM_Splat/simd/"):
+            s = med.get(n.replace("/simd/", "/scalar/"))
+            if s and rate(s, "voxels/s"):
+                ratios.append((n[len("BM_Splat/simd/"):], rate(b, "voxels/s") / rate(s, "voxels/s")))
+    if ratios:
+        lines.extend(["## SIMD over scalar (same run)", "", "| case | simd / scalar |", "|---|---|"])
+        lines.extend(f"| `{c}` | {r:.2f}× |" for c, r in ratios)
+        lines.append("")
+    for title, prefix, cols in (("Sheets", "BM_Sheet/", ["views/s"]), ("PNG encoding", "BM_PngEncode/", ["bytes/s", "pixels/s"]),
+                                ("Encoding and import", "BM_Encode", ["voxels/s"]), ("Import", "BM_VoxImport", ["voxels/s"])):
+        section(title, prefix, cols)
+    # scaling
+    series = {}
+    for n, b in med.items():
+        m = re.match(r"BM_(Decode/synthetic|Splat/(?:scalar|simd)/synthetic)[_/](\d+)(.*)$", n)
+        if m:
+            key = m.group(1) + m.group(3)
+            series.setdefault(key, []).append((int(m.group(2)), b["cpu_time"], rate(b, "voxels/s")))
+    if series:
+        lines.extend(["## Scaling with voxel count", "",
+                      "Exponent k of cost ∝ voxels^k fitted over 10k–4M voxels (1.0 = linear).", "",
+                      "| series | k |", "|---|---|"])
+        for key, pts in sorted(series.items()):
+            k = exponent([(n, t) for n, t, _ in pts])
+            lines.append(f"| `{key}` | {k:.3f} |" if k is not None else f"| `{key}` | – |")
+        lines.append("")
+        data = os.path.splitext(out_png)[0] + ".dat"
+        os.makedirs(os.path.dirname(out_png) or ".", exist_ok=True)
+        with open(data, "w") as f:
+            for i, (key, pts) in enumerate(sorted(series.items())):
+                f.write(f"# {key}\n")
+                for n, _, r in sorted(pts): f.write(f"{n} {r / 1e6 if r else 0}\n")
+                f.write("\n\n")
+        plots = ", ".join(f"'{data}' index {i} with linespoints title '{key}'" for i, key in enumerate(sorted(series)))
+        script = (f"set terminal png size 900,500; set output '{out_png}'; set logscale x; "
+                  "set xlabel 'voxels'; set ylabel 'M voxels/s (median)'; set key outside; set grid; "
+                  f"plot {plots}")
+        try:
+            subprocess.run(["gnuplot", "-e", script], check=True)
+            lines.extend([f"![throughput against voxel count]({os.path.relpath(out_png, os.path.dirname(out_md) or '.')})", ""])
+        except (OSError, subprocess.CalledProcessError) as e:
+            print(f"report: no plot ({e})", file=sys.stderr)
+        os.remove(data)
+    notes = os.path.join(os.path.dirname(__file__), "NOTES.md")
+    if os.path.exists(notes):
+        lines.extend(open(notes).read().splitlines())
+    open(out_md, "w").write("\n".join(lines) + "\n")
+
+if __name__ == "__main__":
+    main(*sys.argv[1:4])
