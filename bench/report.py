@@ -41,7 +41,7 @@ def main(src, out_md, out_png):
              "iteration, rates per core). Do not edit by hand: rerun `bench/run`.", "",
              f"Machine: {ctx.get('num_cpus')} CPUs at {ctx.get('mhz_per_cpu')} MHz, "
              f"caches {', '.join(str(c['size'] // 1024) + ' KiB L' + str(c['level']) for c in ctx.get('caches', []))}; "
-             f"date {ctx.get('date')}; Google Benchmark library build {ctx.get("library_build_type")}.", ""]
+             f"date {ctx.get('date')}; Google Benchmark library build {ctx.get('library_build_type')}.", ""]
     def section(title, prefix, cols):
         rows = [(n, b) for n, b in med.items() if n.startswith(prefix)]
         if not rows: return
