@@ -33,6 +33,7 @@ struct Block {
   alignas(64) uint32_t z[kBlock];  // full 16.16 accumulator
   alignas(64) int32_t index[kBlock];
   alignas(64) int32_t rgb[kBlock];
+  alignas(64) int32_t off[kBlock];  // pixel offset when the footprint is inside, else −1
 };
 
 template <detail::Foot F>
@@ -52,6 +53,14 @@ void DrawObject(const PreparedView& v, const PreparedObject& o, detail::Plotter&
   const auto m6 = hn::Set(d, o.mr[6]), m7 = hn::Set(d, o.mr[7]), m8 = hn::Set(d, o.mr[8]);
   const auto low8 = hn::Set(d, 0xFF), low16 = hn::Set(d, 0xFFFF);
   const uint32_t ox = uint32_t(v.origin_x) * 256u, oy = uint32_t(v.origin_y) * 256u;
+  // Footprints wholly inside the canvas (the same test for 1×1 and 2×2,
+  // splat_plot.h) are plotted through a precomputed offset; the rest, and
+  // every cover splat, through the full plot with the edge rule.
+  const bool offsets = F != detail::Foot::cover && p.shared_offsets() &&
+                       int64_t(p.ds) * (p.height + 1) < int64_t(INT32_MAX);
+  const hn::RebindToUnsigned<decltype(d)> du;
+  const auto wlim = hn::Set(du, uint32_t(p.width - 1)), hlim = hn::Set(du, uint32_t(p.height - 1));
+  const auto vstride = hn::Set(d, int32_t(p.ds)), none = hn::Set(d, -1);
 
   for (uint32_t c = 0; c < o.chain_count; ++c) {
     const ChainStart& cs = v.chains[o.first_chain + c];
@@ -75,6 +84,12 @@ void DrawObject(const PreparedView& v, const PreparedObject& o, detail::Plotter&
             vZ, hn::ShiftLeft<8>(hn::Add(hn::Add(hn::Mul(m6, dx), hn::Mul(m7, dy)), hn::Mul(m8, dz))));
         hn::Store(px, d, b.x + j);
         hn::Store(py, d, b.y + j);
+        if (offsets) {
+          const auto cx = hn::ShiftRight<8>(px), cy = hn::ShiftRight<8>(py);
+          const auto in = hn::And(hn::Lt(hn::BitCast(du, cx), wlim), hn::Lt(hn::BitCast(du, cy), hlim));
+          const auto off = hn::Add(hn::Mul(cy, vstride), cx);
+          hn::Store(hn::IfThenElse(hn::RebindMask(d, in), off, none), d, b.off + j);
+        }
         hn::Store(pz, d, reinterpret_cast<int32_t*>(b.z) + j);
         const auto nrm = hn::PromoteTo(d, hn::LoadU(du16, vox.normal.data() + k));
         const auto level = hn::And(hn::GatherOffset(d, level_row, nrm), low8);
@@ -91,13 +106,29 @@ void DrawObject(const PreparedView& v, const PreparedObject& o, detail::Plotter&
         b.x[j] = int32_t(X + mr[0] * dx + mr[1] * dy + mr[2] * dz);
         b.y[j] = int32_t(Y + mr[3] * dx + mr[4] * dy + mr[5] * dz);
         b.z[j] = Z + ((mr[6] * dx + mr[7] * dy + mr[8] * dz) << 8);
+        const int32_t cx = b.x[j] >> 8, cy = b.y[j] >> 8;
+        b.off[j] = unsigned(cx) < unsigned(p.width - 1) && unsigned(cy) < unsigned(p.height - 1)
+                       ? cy * int32_t(p.ds) + cx
+                       : -1;
         const unsigned key = unsigned(o.level_of_normal[vox.normal[k]]) * 256u + vox.colour[k];
         b.index[j] = o.colour_table[key];
         if (rgb_table) b.rgb[j] = o.rgb555_table[key];
       }
-      for (j = 0; j < n; ++j)  // stream order: ties keep the first voxel
-        p.plot<F>(b.x[j], b.y[j], uint16_t(b.z[j] >> 16), uint8_t(b.index[j]),
-                  rgb_table ? uint16_t(b.rgb[j]) : uint16_t(0));
+      for (j = 0; j < n; ++j) {  // stream order: ties keep the first voxel
+        const uint16_t z = uint16_t(b.z[j] >> 16), rgb = rgb_table ? uint16_t(b.rgb[j]) : 0;
+        const uint8_t ix = uint8_t(b.index[j]);
+        const ptrdiff_t off = offsets ? b.off[j] : -1;
+        if (off < 0) {
+          p.plot<F>(b.x[j], b.y[j], z, ix, rgb);
+        } else if constexpr (F == detail::Foot::small) {
+          p.at(off, z, ix, rgb);
+        } else {
+          p.at(off, z, ix, rgb);  // the 2×2 block's pixels in row order
+          p.at(off + 1, z, ix, rgb);
+          p.at(off + p.ds, z, ix, rgb);
+          p.at(off + p.ds + 1, z, ix, rgb);
+        }
+      }
       X = uint32_t(b.x[n - 1]);
       Y = uint32_t(b.y[n - 1]);
       Z = b.z[n - 1];
@@ -110,9 +141,10 @@ void DrawObject(const PreparedView& v, const PreparedObject& o, detail::Plotter&
 }
 
 void SplatViewSimd(const PreparedView& view, const SplatTarget& target, ClipCounts& counts) {
-  detail::Plotter p{target, counts};
+  detail::Plotter p(target);
   Block block;
   for (const PreparedObject& o : view.objects) {
+    counts.voxels += detail::voxels_of(view, o);
     switch (detail::foot_of(view, o)) {
       case detail::Foot::small: DrawObject<detail::Foot::small>(view, o, p, block); break;
       case detail::Foot::block: DrawObject<detail::Foot::block>(view, o, p, block); break;
@@ -123,6 +155,7 @@ void SplatViewSimd(const PreparedView& view, const SplatTarget& target, ClipCoun
         break;
     }
   }
+  counts.clipped += p.clipped;
 }
 
 }  // namespace HWY_NAMESPACE

@@ -16,51 +16,71 @@ namespace cvrsplat::render::detail {
 
 enum class Foot { small, block, cover };
 
+// Holds copies of the target's pointers and sizes, so that the byte stores
+// (which may alias anything) do not force them to be reloaded per voxel.
 struct Plotter {
-  const SplatTarget& t;
-  ClipCounts& counts;
+  uint8_t* const index;
+  uint16_t* const depth;
+  uint16_t* const rgb555;
+  const ptrdiff_t is, ds, rs;
+  const int width, height;
+  uint64_t clipped = 0;
   int cover_hx = 0, cover_hy = 0;  // cover footprint half sizes, 24.8
 
-  inline bool pixel(int x, int y, uint16_t z, uint8_t index, uint16_t rgb) const {
-    uint16_t& d = t.depth[y * t.depth_stride + x];
-    if (z >= d) return false;  // strictly nearer only: ties keep the first voxel
+  explicit Plotter(const SplatTarget& t)
+      : index(t.index), depth(t.depth), rgb555(t.rgb555), is(t.index_stride),
+        ds(t.depth_stride), rs(t.rgb555_stride), width(t.width), height(t.height) {}
+
+  // Strictly nearer only: ties keep the first voxel (engine-render §2).
+  // OFF is the pixel's element offset; index, depth and X1R5G5B5 share it
+  // when their strides are equal (shared_offsets()).
+  inline void at(ptrdiff_t off, uint16_t z, uint8_t ix, uint16_t rgb) const {
+    uint16_t& d = depth[off];
+    if (z >= d) return;
     d = z;
-    t.index[y * t.index_stride + x] = index;
-    if (t.rgb555) t.rgb555[y * t.rgb555_stride + x] = rgb;
-    return true;
+    index[off] = ix;
+    if (rgb555) rgb555[off] = rgb;
+  }
+  inline bool shared_offsets() const { return is == ds && (!rgb555 || rs == ds); }
+
+  inline void pixel(int x, int y, uint16_t z, uint8_t ix, uint16_t rgb) const {
+    uint16_t& d = depth[y * ds + x];
+    if (z >= d) return;
+    d = z;
+    index[y * is + x] = ix;
+    if (rgb555) rgb555[y * rs + x] = rgb;
   }
 
   // X, Y are the 24.8 destination positions (for cover), px = X >> 8.
   template <Foot F>
   inline void plot(int32_t X, int32_t Y, uint16_t z, uint8_t index, uint16_t rgb) {
     const int px = X >> 8, py = Y >> 8;
-    ++counts.voxels;
     if constexpr (F == Foot::small) {
-      if (unsigned(px) < unsigned(t.width - 1) && unsigned(py) < unsigned(t.height - 1))
+      if (unsigned(px) < unsigned(width - 1) && unsigned(py) < unsigned(height - 1))
         pixel(px, py, z, index, rgb);
       else
-        ++counts.clipped;
+        ++clipped;
     } else if constexpr (F == Foot::block) {
-      if (unsigned(px) < unsigned(t.width - 1) && unsigned(py) < unsigned(t.height - 1)) {
+      if (unsigned(px) < unsigned(width - 1) && unsigned(py) < unsigned(height - 1)) {
         pixel(px, py, z, index, rgb);
         pixel(px + 1, py, z, index, rgb);
         pixel(px, py + 1, z, index, rgb);
         pixel(px + 1, py + 1, z, index, rgb);
         return;
       }
-      ++counts.clipped;
-      if (px < -1 || px > t.width - 1 || py < -1 || py > t.height - 1) return;
-      const int x0 = px == t.width - 1 ? px - 1 : px;  // moved inward
-      const int y0 = py == t.height - 1 ? py - 1 : py;
+      ++clipped;
+      if (px < -1 || px > width - 1 || py < -1 || py > height - 1) return;
+      const int x0 = px == width - 1 ? px - 1 : px;  // moved inward
+      const int y0 = py == height - 1 ? py - 1 : py;
       for (int y = y0; y <= y0 + 1; ++y)
         for (int x = x0; x <= x0 + 1; ++x)
-          if (x >= 0 && y >= 0 && x < t.width && y < t.height) pixel(x, y, z, index, rgb);
+          if (x >= 0 && y >= 0 && x < width && y < height) pixel(x, y, z, index, rgb);
     } else {
       const int x0 = (X - cover_hx) >> 8, x1 = (X + cover_hx) >> 8;
       const int y0 = (Y - cover_hy) >> 8, y1 = (Y + cover_hy) >> 8;
-      if (x0 < 0 || y0 < 0 || x1 >= t.width || y1 >= t.height) ++counts.clipped;
-      for (int y = y0 < 0 ? 0 : y0; y <= y1 && y < t.height; ++y)
-        for (int x = x0 < 0 ? 0 : x0; x <= x1 && x < t.width; ++x) pixel(x, y, z, index, rgb);
+      if (x0 < 0 || y0 < 0 || x1 >= width || y1 >= height) ++clipped;
+      for (int y = y0 < 0 ? 0 : y0; y <= y1 && y < height; ++y)
+        for (int x = x0 < 0 ? 0 : x0; x <= x1 && x < width; ++x) pixel(x, y, z, index, rgb);
     }
   }
 };
@@ -68,6 +88,13 @@ struct Plotter {
 inline Foot foot_of(const PreparedView& v, const PreparedObject& o) {
   if (v.splat == SplatMode::cover) return Foot::cover;
   return o.small ? Foot::small : Foot::block;
+}
+
+// Voxels the object plots (the kernels count them per object, not per voxel).
+inline uint64_t voxels_of(const PreparedView& v, const PreparedObject& o) {
+  uint64_t n = 0;
+  for (uint32_t c = 0; c < o.chain_count; ++c) n += v.chains[o.first_chain + c].count;
+  return n;
 }
 
 inline int cover_half_fixed(float half_px) { return int(half_px * 256.0f + 0.5f); }

@@ -20,8 +20,9 @@ void draw_object(const PreparedView& v, const PreparedObject& o, detail::Plotter
 }  // namespace
 
 void splat_view_scalar(const PreparedView& view, const SplatTarget& target, ClipCounts& counts) {
-  detail::Plotter p{target, counts};
+  detail::Plotter p(target);
   for (const PreparedObject& o : view.objects) {
+    counts.voxels += detail::voxels_of(view, o);
     switch (detail::foot_of(view, o)) {
       case detail::Foot::small: draw_object<detail::Foot::small>(view, o, p); break;
       case detail::Foot::block: draw_object<detail::Foot::block>(view, o, p); break;
@@ -32,6 +33,7 @@ void splat_view_scalar(const PreparedView& view, const SplatTarget& target, Clip
         break;
     }
   }
+  counts.clipped += p.clipped;
 }
 
 // The one selection point between the kernels.
