@@ -4,6 +4,7 @@ add_executable(cvrsplat
   cmd_render.cpp
   cmd_dump.cpp
   cmd_diff.cpp
+  cmd_convert.cpp
 )
 target_link_libraries(cvrsplat PRIVATE cvrsplat::core cvrsplat::render CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(cvrsplat PRIVATE cvrsplat::imageio)  # cmd_diff

@@ -19,5 +19,6 @@ Command add_info(CLI::App& root);
 Command add_render(CLI::App& root);
 Command add_dump(CLI::App& root);
 Command add_diff(CLI::App& root);
+Command add_convert(CLI::App& root);
 
 }  // namespace cvrsplat::cli
