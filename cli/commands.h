@@ -19,6 +19,7 @@ Command add_info(CLI::App& root);
 Command add_render(CLI::App& root);
 Command add_dump(CLI::App& root);
 Command add_diff(CLI::App& root);
+Command add_unit(CLI::App& root);
 Command add_convert(CLI::App& root);
 
 }  // namespace cvrsplat::cli

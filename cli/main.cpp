@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
       add_render(root),
       add_dump(root),
       add_diff(root),
+      add_unit(root),
       add_convert(root),
   };
   try {

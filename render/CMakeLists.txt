@@ -46,6 +46,7 @@ add_library(cvrsplat_units
   units/unit_assets.cpp
   units/unit_catalogue.cpp
   units/unit_scene.cpp
+  units/unit_json.cpp
 )
 add_library(cvrsplat::units ALIAS cvrsplat_units)
-target_link_libraries(cvrsplat_units PUBLIC cvrsplat::core cvrsplat::render)
+target_link_libraries(cvrsplat_units PUBLIC cvrsplat::core cvrsplat::render PRIVATE nlohmann_json::nlohmann_json)

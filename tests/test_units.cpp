@@ -208,6 +208,11 @@ TEST(UnitCatalogue, NamesAreCaseInsensitive) {
   EXPECT_EQ(c.find_reactor("fusion").value(), 2);
   EXPECT_EQ(c.find_reactor("Singularity Engine").value(), 4);
   EXPECT_EQ(c.find_ability("heavy artillery").value(), 15);
+  EXPECT_EQ(c.find_armour("sheath").value(), 5);
+  EXPECT_EQ(c.find_armour("steel").value(), 2);
+  EXPECT_EQ(c.find_weapon("bolt").value(), 7);
+  EXPECT_FALSE(c.find_armour("armor"));  // several: ambiguous
+  EXPECT_FALSE(c.find_armour("arm"));  // words, not prefixes
   auto bad = c.find_weapon("phaser");
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.error().message.find("Singularity Laser"), std::string::npos);

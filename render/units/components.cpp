@@ -15,6 +15,16 @@ std::vector<std::string> row_names(const Row& r) {
   return n;
 }
 
+// Whether WORDS occurs in NAME starting and ending at word boundaries.
+bool has_words(const std::string& name, const std::string& words) {
+  if (words.empty()) return false;
+  for (size_t at = name.find(words); at != std::string::npos; at = name.find(words, at + 1)) {
+    const size_t end = at + words.size();
+    if ((at == 0 || name[at - 1] == ' ') && (end == name.size() || name[end] == ' ')) return true;
+  }
+  return false;
+}
+
 template <class Row>
 core::Result<int> find_in(const std::vector<Row>& rows, std::string_view what, std::string_view name) {
   const std::string want = normalise_name(name);
@@ -29,6 +39,15 @@ core::Result<int> find_in(const std::vector<Row>& rows, std::string_view what, s
     }
   }
   if (found >= 0) return found;
+  // Else the one row with the input as whole words of a name ("sheath", "steel").
+  std::vector<int> partial;
+  for (size_t i = 0; i < rows.size(); ++i)
+    for (const auto& n : row_names(rows[i]))
+      if (has_words(normalise_name(n), want)) {
+        partial.push_back(static_cast<int>(i));
+        break;
+      }
+  if (partial.size() == 1) return partial[0];
   std::string valid;
   for (const auto& r : rows) valid += (valid.empty() ? "" : ", ") + display(r.name);
   return core::Error{{}, {}, 0, "unknown " + std::string(what) + " \"" + std::string(name) + "\"; one of: " + valid};

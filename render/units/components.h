@@ -6,8 +6,9 @@
 // The find_* functions accept user input case-insensitively: the full or the
 // short name, with ' ', '_' and '-' equal and a leading apostrophe optional
 // ("copter" finds "'Copter", "chaos_gun" finds "Chaos Gun", "fusion" the
-// reactor "Fusion Reactor"); an unknown or ambiguous name is an Error that
-// lists the valid names.
+// reactor "Fusion Reactor"), else the one name holding the input as whole
+// words ("sheath" finds "Probability Sheath"); an unknown or ambiguous name
+// is an Error that lists the valid names.
 #pragma once
 
 #include <string>

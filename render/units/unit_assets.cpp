@@ -48,7 +48,7 @@ const char* offset_source_file(PartOffset o) {
 core::Result<UnitData> load_unit_data(const std::string& folder) {
   auto dir = core::GameDir::open(folder);
   if (!dir) return dir.error();
-  UnitData d{std::move(dir.value()), {}, {}, {}, {}, {}, {}, {}};
+  UnitData d{std::move(dir.value()), {}, {}, {}, {}, {}, {}, {}, {}};
 
   auto alpha_text = read_text(d.dir, "alpha.txt");
   if (!alpha_text) return alpha_text.error();
@@ -72,6 +72,7 @@ core::Result<UnitData> load_unit_data(const std::string& folder) {
     auto sys = core::parse_system_txt(sys_text.value(), d.dir.find("system.txt"));
     if (!sys) return sys.error();
     d.keys = colour_keys(sys.value());
+    d.slot_names = sys->slot_names;
   }
 
   auto vbp_path = d.dir.require("VBP.cvr", "the faction colour template");

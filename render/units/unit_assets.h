@@ -11,6 +11,7 @@
 // returns an Error naming the unit and every missing file.
 #pragma once
 
+#include <array>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -33,6 +34,7 @@ struct UnitData {
   ColourKeys keys;
   UnitColours colours;
   AnimOffsets offsets;
+  std::array<std::string, 8> slot_names;        // system.txt's names of the faction slots
   std::vector<std::string> missing_anim_files;  // by PartOffset: "AVGMTGUN.cvr", ...
   std::vector<std::string> warnings;
 };
