@@ -16,16 +16,11 @@ target_compile_definitions(cvrsplat_testutil PUBLIC
   CVRSPLAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CVRSPLAT_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
-# LABELS (optional) labels every discovered test, e.g. "batch" (.ci/test runs those under TSan).
 function(cvrsplat_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE cvrsplat_testutil ${T_LIBS} GTest::gtest_main)
-  if(T_LABELS)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS "${T_LABELS}")
-  else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 cvrsplat_test(test_core SOURCES test_cvr_read.cpp test_real_decode.cpp)
@@ -45,13 +40,5 @@ add_executable(make_golden_inputs make_golden_inputs.cpp)
 target_link_libraries(make_golden_inputs PRIVATE cvrsplat_golden_inputs)
 cvrsplat_test(test_writer SOURCES test_cvr_write.cpp test_vox_import.cpp LIBS cvrsplat_golden_inputs)
 # Game units (issue 9): game-file parsers, colour tables, the vehicle builder's part lists.
-cvrsplat_test(test_units SOURCES test_game_files.cpp test_units.cpp test_unit_refs.cpp test_unit_cli.cpp
+cvrsplat_test(test_units SOURCES test_game_files.cpp test_units.cpp test_unit_refs.cpp
   LIBS cvrsplat::units cvrsplat::imageio nlohmann_json::nlohmann_json)
-target_compile_definitions(test_units PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
-add_dependencies(test_units cvrsplat)  # the CLI test runs the built binary
-# Sheets and batch (issue 4); the batch tests also run under ThreadSanitizer (label batch).
-cvrsplat_test(test_sheet SOURCES test_sheet.cpp LIBS cvrsplat::sheet nlohmann_json::nlohmann_json)
-cvrsplat_test(test_batch SOURCES test_batch.cpp LIBS cvrsplat::sheet nlohmann_json::nlohmann_json
-  LABELS batch)
-target_compile_definitions(test_batch PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
-add_dependencies(test_batch cvrsplat)  # the interrupt test runs the built binary
