@@ -44,6 +44,13 @@ struct PreparedObject {
 };
 
 struct PreparedView {
+  PreparedView() = default;
+  PreparedView(PreparedView&&) noexcept = default;
+  PreparedView& operator=(PreparedView&&) noexcept = default;
+  // Not copyable: the objects point into this view's own tables below.
+  PreparedView(const PreparedView&) = delete;
+  PreparedView& operator=(const PreparedView&) = delete;
+
   Canvas canvas;
   float scale = 0;
   int origin_x = 0, origin_y = 0;  // destination = scratch pixel + origin (anchor − 128)

@@ -69,6 +69,11 @@ TEST(LightTable, DefaultLightOfAnUnrotatedObjectIsRow14Column33) {
   ASSERT_EQ(v.objects.size(), 1u);
   EXPECT_EQ(v.objects[0].light.a2L, 14);
   EXPECT_EQ(v.objects[0].light.a1L, 33);
+  ViewSpec spec;  // a given light is normalised first, as the game does
+  spec.light = core::Vec3f{-2, 2, 2};
+  render::prepare_view(Scene::of(m), spec, render::game_cell(0), v);
+  EXPECT_EQ(v.objects[0].light.a2L, 14);
+  EXPECT_EQ(v.objects[0].light.a1L, 33);
 }
 
 // cvr-format §4.2/§4.4 and engine-details §1.4 in double: pixel =
