@@ -328,3 +328,28 @@ TEST(VoxImport, AllRealModelsConvertWithTheirSurfaceVoxels) {
   std::printf("%zu files, %zu objects, %zu surface voxels, %zu chains in %zu LOD-0 blocks\n", files.size(),
               objects, total, groups, blocks);
 }
+
+TEST(VoxImport, CommittedConversionsAreWhatConvertWritesNow) {
+  const std::string vox = test::voxels_dir();
+  if (vox.empty()) GTEST_SKIP() << "no .vox test data (set CVRSPLAT_VOXELS or ../shared/testdata/voxels)";
+  const std::string golden = test::source_dir() + "/golden";
+  const std::pair<std::string, std::string> folders[] = {
+      {"inputs/mmmm", "mmmm"}, {"inputs/floooh", "floooh"}, {"openhv", "openhv"}};
+  size_t checked = 0;
+  for (const auto& [out_dir, src_dir] : folders) {
+    for (const auto& e : fs::directory_iterator(golden + "/" + out_dir)) {
+      if (e.path().extension() != ".cvr") continue;
+      const std::string stem = e.path().stem().string();
+      core::VoxImportOptions o;
+      o.name = stem;  // what `cvrsplat convert` uses by default
+      auto m = core::load_vox(vox + "/" + src_dir + "/" + stem + ".vox", o);
+      ASSERT_TRUE(m.ok()) << m.error().to_string();
+      auto bytes = core::write_cvr(*m);
+      ASSERT_TRUE(bytes.ok());
+      EXPECT_TRUE(*bytes == file_bytes(e.path().string()))
+          << e.path() << " differs from a fresh conversion; see golden/inputs/README.md";
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 28u);
+}
