@@ -81,18 +81,6 @@ void expect_same_content(const core::Model& a, const core::Model& b, const std::
   }
 }
 
-std::vector<std::string> real_files() {
-  std::vector<std::string> out;
-  const std::string dir = test::smac_dir();
-  if (dir.empty()) return out;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    std::string ext = e.path().extension().string();
-    for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext == ".cvr") out.push_back(e.path().string());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
 
 #define REQUIRE_SMAC() \
   if (test::smac_dir().empty()) GTEST_SKIP() << "no real game files (set CVRSPLAT_SMAC or ../shared/testdata/smac)"
@@ -281,7 +269,7 @@ TEST(CvrWrite, Errors) {
 TEST(CvrWrite, RealFilesKeepChainsByteForByte) {
   REQUIRE_SMAC();
   size_t files = 0;
-  for (const auto& path : real_files()) {
+  for (const auto& path : test::smac_cvr_files()) {
     auto bytes = core::read_file_bytes(path);
     ASSERT_TRUE(bytes.ok());
     auto m = core::read_cvr(*bytes, path);
@@ -299,7 +287,7 @@ TEST(CvrWrite, RealFilesKeepChainsByteForByte) {
 TEST(CvrWrite, RealFilesReencodeToTheSameVoxels) {
   REQUIRE_SMAC();
   size_t files_with_repeats = 0, repeats = 0, groups_in = 0, groups_out = 0;
-  for (const auto& path : real_files()) {
+  for (const auto& path : test::smac_cvr_files()) {
     auto m = core::load_cvr(path);
     ASSERT_TRUE(m.ok()) << m.error().to_string();
     const core::Model d = decode(encode(*m));

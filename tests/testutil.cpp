@@ -37,6 +37,17 @@ std::string find_ci(const std::string& dir, const std::string& name) {
   return {};
 }
 
+std::vector<std::string> smac_cvr_files() {
+  std::vector<std::string> out;
+  const std::string dir = smac_dir();
+  std::error_code ec;
+  if (dir.empty()) return out;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (lower(e.path().extension().string()) == ".cvr") out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 Bytes& Bytes::u8(uint8_t v) { b.push_back(v); return *this; }
 Bytes& Bytes::u16(uint16_t v) { b.push_back(v & 0xff); b.push_back(v >> 8); return *this; }
 Bytes& Bytes::i16(int16_t v) { return u16(static_cast<uint16_t>(v)); }

@@ -22,6 +22,9 @@ std::string binary_dir();
 // Finds NAME in DIR ignoring case; empty if absent.
 std::string find_ci(const std::string& dir, const std::string& name);
 
+// The .cvr files of smac_dir() (any case of the extension), sorted; empty without it.
+std::vector<std::string> smac_cvr_files();
+
 // Little-endian byte builder for hand-made fixtures.
 struct Bytes {
   std::vector<uint8_t> b;
