@@ -2,6 +2,8 @@ add_executable(cvrsplat
   main.cpp
   cmd_info.cpp
   cmd_render.cpp
+  cmd_sheet.cpp
+  view_options.cpp
   cmd_dump.cpp
   cmd_diff.cpp
   cmd_unit.cpp
@@ -9,5 +11,6 @@ add_executable(cvrsplat
 )
 target_link_libraries(cvrsplat PRIVATE cvrsplat::core cvrsplat::render CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(cvrsplat PRIVATE cvrsplat::imageio)  # cmd_diff
+target_link_libraries(cvrsplat PRIVATE cvrsplat::sheet)  # cmd_sheet
 target_link_libraries(cvrsplat PRIVATE cvrsplat::units)  # cmd_unit
 set_target_properties(cvrsplat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

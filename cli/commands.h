@@ -17,6 +17,7 @@ struct Command {
 
 Command add_info(CLI::App& root);
 Command add_render(CLI::App& root);
+Command add_sheet(CLI::App& root);
 Command add_dump(CLI::App& root);
 Command add_diff(CLI::App& root);
 Command add_unit(CLI::App& root);

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   std::vector<Command> commands = {
       add_info(root),
       add_render(root),
+      add_sheet(root),
       add_dump(root),
       add_diff(root),
       add_unit(root),

@@ -16,6 +16,23 @@ target_link_libraries(cvrsplat_render PUBLIC cvrsplat::core cvrsplat::imageio gl
 # engine-details §7: the per-view setup is float32 without fused multiply-add.
 set_source_files_properties(camera.cpp prepare.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 
+# cvrsplat::sheet — sprite sheets (layout, shadow, metadata, files), unit
+# recipes and the parallel batch runner (issue 4).
+add_library(cvrsplat_sheet
+  shadow.cpp
+  sheet.cpp
+  sheet_layout.cpp
+  sheet_meta.cpp
+  sheet_job.cpp
+  recipe.cpp
+  batch.cpp
+)
+add_library(cvrsplat::sheet ALIAS cvrsplat_sheet)
+target_link_libraries(cvrsplat_sheet PUBLIC cvrsplat::render Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json)
+# engine-details §4, §7: the shadow matrix is float32 setup like camera.cpp.
+set_source_files_properties(shadow.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+
 
 # cvrsplat::imageio — image buffers, PNG read/write, atomic output files,
 # image comparison. Separate so cvrsplat::render (and tests) link it.

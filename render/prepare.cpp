@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "render/camera.h"
+#include "render/fixed_steps.h"
 
 namespace cvrsplat::render {
 namespace {
@@ -179,18 +180,8 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
       const Projection pr = project_object(cam, M, L, upp);
       std::copy(pr.P, pr.P + 9, po.P);
       std::copy(pr.t, pr.t + 3, po.t);
-      for (int i = 0; i < 9; ++i) po.mr[i] = round_fixed(pr.P[i]);
       // engine-details §2: steps are exact integer sums of the rounded matrix.
-      const auto& dirs = core::direction_steps();
-      for (int d = 0; d < 26; ++d) {
-        const int dx = dirs[d].dx, dy = dirs[d].dy, dz = dirs[d].dz;
-        po.step_x[d] = int32_t(uint32_t(po.mr[0]) * uint32_t(dx) + uint32_t(po.mr[1]) * uint32_t(dy) +
-                               uint32_t(po.mr[2]) * uint32_t(dz));
-        po.step_y[d] = int32_t(uint32_t(po.mr[3]) * uint32_t(dx) + uint32_t(po.mr[4]) * uint32_t(dy) +
-                               uint32_t(po.mr[5]) * uint32_t(dz));
-        po.step_z[d] = (uint32_t(po.mr[6]) * uint32_t(dx) + uint32_t(po.mr[7]) * uint32_t(dy) +
-                        uint32_t(po.mr[8]) * uint32_t(dz)) << 8;
-      }
+      detail::fixed_steps(pr.P, po.mr, po.step_x, po.step_y, po.step_z);
       po.cover_half_x = 0.5f * (std::fabs(pr.P[0]) + std::fabs(pr.P[1]) + std::fabs(pr.P[2]));
       po.cover_half_y = 0.5f * (std::fabs(pr.P[3]) + std::fabs(pr.P[4]) + std::fabs(pr.P[5]));
       if (spec.light_model == LightModel::engine) {
@@ -200,6 +191,7 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
         ++level_tables;
       }
       po.matrix = M;
+      po.location = L;
       // engine-details §7: jump groups are drawn while the running entry sum
       // is below the header's count; a plain chain is always drawn.
       po.first_chain = uint32_t(out.chains.size());

@@ -29,6 +29,7 @@ struct PreparedObject {
   const core::LodBlock* lod = nullptr;
   int part = 0, object = 0, lod_index = 0;
   core::Mat3f matrix{};        // the frame's object matrix M
+  core::Vec3f location{};      // the frame's location L, part and view offsets added
   float P[9]{};                // unrounded projection (rows: x px, y px, depth)
   float t[3]{};                // translation, scratch window (+128.5) and depth offset
   int32_t mr[9]{};             // P·256 rounded half away from zero (engine-details §2)

@@ -16,11 +16,16 @@ target_compile_definitions(cvrsplat_testutil PUBLIC
   CVRSPLAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CVRSPLAT_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
+# LABELS (optional) labels every discovered test, e.g. "batch" (.ci/test runs those under TSan).
 function(cvrsplat_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE cvrsplat_testutil ${T_LIBS} GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(T_LABELS)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS "${T_LABELS}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()
 
 cvrsplat_test(test_core SOURCES test_cvr_read.cpp test_real_decode.cpp)
@@ -42,3 +47,9 @@ cvrsplat_test(test_writer SOURCES test_cvr_write.cpp test_vox_import.cpp LIBS cv
 # Game units (issue 9): game-file parsers, colour tables, the vehicle builder's part lists.
 cvrsplat_test(test_units SOURCES test_game_files.cpp test_units.cpp test_unit_refs.cpp
   LIBS cvrsplat::units cvrsplat::imageio nlohmann_json::nlohmann_json)
+# Sheets and batch (issue 4); the batch tests also run under ThreadSanitizer (label batch).
+cvrsplat_test(test_sheet SOURCES test_sheet.cpp LIBS cvrsplat::sheet nlohmann_json::nlohmann_json)
+cvrsplat_test(test_batch SOURCES test_batch.cpp LIBS cvrsplat::sheet nlohmann_json::nlohmann_json
+  LABELS batch)
+target_compile_definitions(test_batch PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
+add_dependencies(test_batch cvrsplat)  # the interrupt test runs the built binary

@@ -218,6 +218,18 @@ TEST(Render, MaterialPathUsesTheTableWherePresent) {
   EXPECT_EQ(f.rgba.at(0, 0).a, 0);
 }
 
+TEST(Render, LambertLightsTheSideFacingTheLight) {
+  const core::Model m = one_voxel_model({0, 0, 0, 0, 4});  // normal code 0: straight up (+c2)
+  ViewSpec spec;
+  spec.light_model = render::LightModel::lambert;
+  spec.light = core::Vec3f{0, 0, 1};  // toward the light: up
+  EXPECT_EQ(render::render_view(Scene::of(m), spec).index.at(50, 50), m.shade_at(23, 4));
+  spec.light_travels = true;          // light travelling up: the top is unlit
+  EXPECT_EQ(render::render_view(Scene::of(m), spec).index.at(50, 50), m.shade_at(0, 4));
+  spec.light = core::Vec3f{1, 0, -1};  // travelling down at 45°: cos = 0.707
+  EXPECT_EQ(render::render_view(Scene::of(m), spec).index.at(50, 50), m.shade_at(16, 4));
+}
+
 TEST(Render, ColourTableOverrideCanDrawIndexZero) {
   const core::Model m = one_voxel_model({0, 0, 0, 0, 3});
   render::ColourTable zero{};

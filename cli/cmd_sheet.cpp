@@ -1,0 +1,233 @@
+// `cvrsplat sheet FILE... -o OUTDIR [options]`: one sprite sheet (PNG +
+// JSON) per input, rows = facings, columns = frames, on all cores
+// (docs/sheets.md). The work is render::SheetJob over render::run_batch; this
+// file only turns arguments into jobs.
+#include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "cli/commands.h"
+#include "cli/view_options.h"
+#include "render/batch.h"
+#include "render/recipe.h"
+#include "render/sheet_job.h"
+
+namespace cvrsplat::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// SIGINT/SIGTERM: let the writes in flight finish (each file appears whole or
+// not at all) and start nothing new.
+std::atomic<bool> g_cancel{false};
+extern "C" void on_signal(int) { g_cancel.store(true); }
+
+struct SheetArgs {
+  std::vector<std::string> inputs, parts, recipes;
+  std::string out_dir, name, facings = "all", frames = "all";
+  ViewArgs view;
+  render::SheetJobOptions job;
+  int jobs = 0, shadow_alpha = 60;
+  bool progress = false, no_progress = false;
+};
+
+bool parse_facings(const std::string& s, std::vector<int>& out) {
+  out.clear();
+  if (s == "all") {
+    for (int k = 0; k < 8; ++k) out.push_back(k);
+    return true;
+  }
+  size_t pos = 0;
+  while (pos <= s.size()) {
+    const size_t comma = std::min(s.find(',', pos), s.size());
+    const std::string item = s.substr(pos, comma - pos);
+    if (item.size() != 1 || item[0] < '0' || item[0] > '7') return false;
+    out.push_back(item[0] - '0');
+    pos = comma + 1;
+  }
+  return !out.empty();
+}
+
+bool parse_frames(const std::string& s, int& first, int& last) {
+  if (s == "all") {
+    first = 0;
+    last = -1;
+    return true;
+  }
+  int a = 0, b = 0;
+  char dash = 0, extra = 0;
+  const int n = std::sscanf(s.c_str(), "%d%c%d%c", &a, &dash, &b, &extra);
+  if (n == 1 && a >= 0) {
+    first = last = a;
+    return true;
+  }
+  if (n == 3 && dash == '-' && a >= 0 && b >= a) {
+    first = a;
+    last = b;
+    return true;
+  }
+  return false;
+}
+
+bool is_cvr(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext == ".cvr";
+}
+
+// Files as given; folders expand to their .cvr files (any case), sorted.
+std::vector<std::string> expand(const std::vector<std::string>& inputs, std::vector<std::string>& empty_dirs) {
+  std::vector<std::string> out;
+  for (const std::string& in : inputs) {
+    std::error_code ec;
+    if (!fs::is_directory(in, ec)) {
+      out.push_back(in);
+      continue;
+    }
+    std::vector<std::string> found;
+    for (const auto& e : fs::directory_iterator(in, ec))
+      if (e.is_regular_file(ec) && is_cvr(e.path())) found.push_back(e.path().string());
+    std::sort(found.begin(), found.end());
+    if (found.empty()) empty_dirs.push_back(in);
+    out.insert(out.end(), found.begin(), found.end());
+  }
+  return out;
+}
+
+int run_sheet(SheetArgs& a) {
+  if (!finish_view_options(a.view, "sheet")) return 2;
+  render::SheetSpec& spec = a.job.spec;
+  spec.view = a.view.spec;
+  spec.shadow_alpha = uint8_t(a.shadow_alpha);
+  if (!parse_facings(a.facings, spec.facings)) {
+    std::fprintf(stderr, "sheet: --facings takes all or a list of 0..7, e.g. 0,2,4\n");
+    return 2;
+  }
+  if (!parse_frames(a.frames, spec.first_frame, spec.last_frame)) {
+    std::fprintf(stderr, "sheet: --frames takes all, N or A-B with A <= B\n");
+    return 2;
+  }
+  if (a.inputs.empty() && a.parts.empty() && a.recipes.empty()) {
+    std::fprintf(stderr, "sheet: nothing to do: give FILEs or folders, --part or --recipe\n");
+    return 2;
+  }
+  if (!a.name.empty() && a.parts.empty()) {
+    std::fprintf(stderr, "sheet: --name names the --part assembly; give --part too\n");
+    return 2;
+  }
+  a.job.out_dir = a.out_dir;
+  std::error_code ec;
+  fs::create_directories(a.out_dir, ec);
+  if (!fs::is_directory(a.out_dir)) {
+    std::fprintf(stderr, "sheet: cannot create the output folder %s: %s\n", a.out_dir.c_str(),
+                 ec ? ec.message().c_str() : "a file of that name exists");
+    return 1;
+  }
+
+  std::vector<render::SheetInput> inputs;
+  std::vector<std::string> refusals;
+  std::vector<std::string> empty_dirs;
+  for (const std::string& f : expand(a.inputs, empty_dirs))
+    inputs.push_back(render::file_input(f, a.view.anim));
+  for (const std::string& r : a.recipes) {
+    auto in = render::read_recipe(r);
+    if (!in) {
+      render::SheetInput bad;
+      bad.label = r;
+      inputs.push_back(bad);
+      refusals.resize(inputs.size());
+      refusals.back() = in.error().to_string();
+      continue;
+    }
+    inputs.push_back(std::move(*in));
+  }
+  if (!a.parts.empty()) {
+    render::SheetInput assembly;
+    for (const std::string& p : a.parts) {
+      auto part = render::parse_part(p);
+      if (!part) {
+        std::fprintf(stderr, "sheet: %s\n", part.error().to_string().c_str());
+        return 2;
+      }
+      assembly.parts.push_back(std::move(*part));
+      assembly.label += (assembly.label.empty() ? "--part " : " --part ") + p;
+    }
+    assembly.name = a.name.empty() ? fs::path(assembly.parts[0].file).stem().string() : a.name;
+    inputs.push_back(std::move(assembly));
+  }
+  refusals.resize(inputs.size());
+
+  // Two inputs with the same name would write the same files: the later one is refused.
+  std::map<std::string, std::string> names;
+  std::vector<std::unique_ptr<render::BatchJob>> jobs;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    std::string refuse = refusals[i];
+    if (refuse.empty()) {
+      auto [it, fresh] = names.emplace(inputs[i].name, inputs[i].label);
+      if (!fresh)
+        refuse = "its sheet name '" + inputs[i].name + "' is already written by " + it->second;
+    }
+    jobs.push_back(render::make_sheet_job(std::move(inputs[i]), a.job, refuse));
+  }
+  for (const std::string& d : empty_dirs) std::fprintf(stderr, "sheet: no .cvr files in %s\n", d.c_str());
+
+  render::BatchOptions bo;
+  bo.jobs = a.jobs;
+  bo.progress = a.progress ? render::Progress::lines
+                           : a.no_progress ? render::Progress::none : render::Progress::automatic;
+  bo.cancel = &g_cancel;
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const render::BatchReport report = render::run_batch(jobs, bo);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (report.ok > 0) std::fprintf(stderr, "sheet: wrote to %s\n", a.out_dir.c_str());
+  if (report.exit_code() != 0) return report.exit_code();
+  return empty_dirs.empty() ? 0 : 1;
+}
+
+}  // namespace
+
+Command add_sheet(CLI::App& root) {
+  auto a = std::make_shared<SheetArgs>();
+  CLI::App* app = root.add_subcommand("sheet", "Sprite sheets (PNG + JSON) of .cvr models, on all cores");
+  app->add_option("FILE", a->inputs, ".cvr files and folders (their .cvr files, any case)");
+  app->add_option("-o,--output", a->out_dir, "output folder (created if missing)")->required();
+  app->add_option("--facings", a->facings, "rows: all, or a list such as 0,2,4")->capture_default_str();
+  app->add_option("--frames", a->frames, "columns: all, N, or A-B")->capture_default_str();
+  add_view_options(*app, a->view);
+  app->add_flag("--indexed", a->job.spec.indexed, "also NAME_indexed.png: 8-bit, the model's palette");
+  const std::map<std::string, render::MetaFormat> metas = {{"hash", render::MetaFormat::hash},
+                                                           {"array", render::MetaFormat::array}};
+  app->add_option("--meta", a->job.format, "hash (TexturePacker JSON Hash) | array (JSON Array)")
+      ->transform(CLI::CheckedTransformer(metas, CLI::ignore_case));
+  const std::map<std::string, render::SheetLayout> layouts = {{"grid", render::SheetLayout::grid},
+                                                              {"packed", render::SheetLayout::packed}};
+  app->add_option("--layout", a->job.spec.layout, "grid (equal cells) | packed (trimmed, stb_rect_pack)")
+      ->transform(CLI::CheckedTransformer(layouts, CLI::ignore_case));
+  app->add_option("--padding", a->job.spec.padding, "transparent pixels between and around cells")
+      ->capture_default_str()->check(CLI::Range(0, 64));
+  app->add_flag("--shadow", a->job.spec.shadow, "also NAME_shadow.png (+ JSON): the game's shadow");
+  app->add_flag("--composite", a->job.spec.composite, "also NAME_composite.png (+ JSON): unit over shadow");
+  app->add_option("--shadow-alpha", a->shadow_alpha, "alpha of shadow pixels (black)")
+      ->capture_default_str()->check(CLI::Range(1, 255));
+  app->add_option("--part", a->parts, "FILE[,anim=FILE][,offset=x:y:z][,frame=N]: one part of an assembly");
+  app->add_option("--name", a->name, "sheet name of the --part assembly (default: the first part)");
+  app->add_option("--recipe", a->recipes, "unit.json listing the parts (docs/sheets.md)");
+  app->add_option("-j,--jobs", a->jobs, "worker threads (default: every core)")->check(CLI::NonNegativeNumber);
+  app->add_flag("--progress", a->progress, "one JSON line per finished file on stdout");
+  app->add_flag("--no-progress", a->no_progress, "no progress bar, even on a terminal");
+  app->add_option("--png-level", a->job.png_level, "zlib level 0..9 (default 1: fast; 9 for archival)")
+      ->capture_default_str()->check(CLI::Range(0, 9));
+  return Command{app, [a] { return run_sheet(*a); }};
+}
+
+}  // namespace cvrsplat::cli

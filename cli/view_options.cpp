@@ -1,0 +1,77 @@
+#include "cli/view_options.h"
+
+#include <cstdio>
+#include <map>
+
+namespace cvrsplat::cli {
+namespace {
+
+bool to_vec3(const std::vector<float>& v, core::Vec3f& out) {
+  if (v.size() != 3) return false;
+  out = {v[0], v[1], v[2]};
+  return true;
+}
+
+}  // namespace
+
+void add_view_options(CLI::App& app, ViewArgs& a) {
+  app.add_option("--zoom", a.spec.zoom, "game zoom: scale 0.07*(zoom+16)/16, cell 100x75 scaled")
+      ->capture_default_str()
+      ->check(CLI::Range(-15, 1000));
+  app.add_option("--scale", a.scale, "pixels per scene unit, replaces the zoom's scale")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--scale-tweak", a.scale_tweak, "multiply the scale by N/D (unit tweaks, e.g. 10/8)");
+  app.add_option("--lod", a.spec.lod, "force LOD N (default: the game's rule)")->check(CLI::NonNegativeNumber);
+  app.add_option("--offset", a.offset, "x,y,z scene units added to every object location")
+      ->delimiter(',')->expected(3);
+  app.add_option("--anim", a.anim, "take the animation of this file by object index (A*.cvr)");
+  const std::map<std::string, render::LightModel> models = {
+      {"engine", render::LightModel::engine},
+      {"lambert", render::LightModel::lambert},
+      {"flat", render::LightModel::flat}};
+  app.add_option("--light-model", a.spec.light_model, "engine | lambert | flat")
+      ->transform(CLI::CheckedTransformer(models, CLI::ignore_case));
+  app.add_option("--light", a.light, "x,y,z light vector, world frame (default -1,1,1 /sqrt 3)")
+      ->delimiter(',')->expected(3);
+  app.add_flag("--light-travels", a.spec.light_travels,
+               "lambert: --light is the direction light travels (lit side faces -L)");
+  app.add_option("--level", a.spec.level, "flat: the level of every voxel, 0..23")
+      ->capture_default_str()->check(CLI::Range(0, 23));
+  const std::map<std::string, render::SplatMode> splats = {{"engine", render::SplatMode::engine},
+                                                           {"cover", render::SplatMode::cover}};
+  app.add_option("--splat", a.spec.splat, "engine (1x1/2x2) | cover (hole-free projected cube)")
+      ->transform(CLI::CheckedTransformer(splats, CLI::ignore_case));
+  const std::map<std::string, render::ColourPath> colours = {
+      {"palette", render::ColourPath::palette}, {"material", render::ColourPath::material}};
+  app.add_option("--color", a.spec.colour, "palette | material (R5G5B5 MATERIAL table)")
+      ->transform(CLI::CheckedTransformer(colours, CLI::ignore_case));
+}
+
+bool finish_view_options(ViewArgs& a, const char* cmd) {
+  render::ViewSpec& spec = a.spec;
+  if (a.scale > 0) spec.scale = a.scale;
+  if (!a.offset.empty() && !to_vec3(a.offset, spec.offset)) {
+    std::fprintf(stderr, "%s: --offset takes x,y,z\n", cmd);
+    return false;
+  }
+  if (!a.light.empty()) {
+    core::Vec3f l;
+    if (!to_vec3(a.light, l)) {
+      std::fprintf(stderr, "%s: --light takes x,y,z\n", cmd);
+      return false;
+    }
+    spec.light = l;
+  }
+  if (!a.scale_tweak.empty()) {
+    int num = 0, den = 0;
+    if (std::sscanf(a.scale_tweak.c_str(), "%d/%d", &num, &den) != 2 || num <= 0 || den <= 0) {
+      std::fprintf(stderr, "%s: --scale-tweak takes N/D with N, D >= 1\n", cmd);
+      return false;
+    }
+    spec.scale_num = num;
+    spec.scale_den = den;
+  }
+  return true;
+}
+
+}  // namespace cvrsplat::cli

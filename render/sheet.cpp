@@ -1,0 +1,167 @@
+#include "render/sheet.h"
+
+#include <algorithm>
+
+#include "render/shadow.h"
+
+namespace cvrsplat::render {
+
+// One rendered view on its own canvas: the canvas is the view's extent plus
+// one column and row, so the game's edge rule (engine-render §3) clips
+// nothing and placing it in the cell equals rendering into the cell.
+struct SheetBuilder::ViewOut {
+  PixelBox box, shadow_box;  // anchor-relative extents
+  Frame unit;
+  Frame shadow;
+};
+
+namespace {
+
+Canvas tight_canvas(const PixelBox& b) {
+  if (b.empty()) return Canvas{1, 1, 0, 0};
+  return Canvas{b.x1 - b.x0 + 2, b.y1 - b.y0 + 2, -b.x0, -b.y0};
+}
+
+// The per-thread preparation storage: views of one scene reuse it.
+PreparedView& scratch() {
+  thread_local PreparedView view;
+  return view;
+}
+
+// Calls FN(cell_x, cell_y, src_x, src_y) for every pixel of a frame that lies in the cell.
+template <class Fn>
+void each_in_cell(const Frame& f, const Canvas& cell, Fn&& fn) {
+  for (int y = 0; y < f.canvas.height; ++y) {
+    const int cy = y - f.canvas.ay + cell.ay;
+    if (cy < 0 || cy >= cell.height) continue;
+    for (int x = 0; x < f.canvas.width; ++x) {
+      const int cx = x - f.canvas.ax + cell.ax;
+      if (cx >= 0 && cx < cell.width) fn(cx, cy, x, y);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<int> sheet_frames(const Scene& scene, const SheetSpec& spec) {
+  const int n = scene_frames(scene);
+  const int first = std::max(spec.first_frame, 0);
+  const int last = spec.last_frame < 0 ? n - 1 : std::min(spec.last_frame, n - 1);
+  std::vector<int> out;
+  for (int f = first; f <= last; ++f) out.push_back(f);
+  return out;
+}
+
+SheetBuilder::SheetBuilder(const Scene& scene, const SheetSpec& spec)
+    : scene_(scene), spec_(spec), frames_(sheet_frames(scene, spec)) {
+  if (spec_.composite) spec_.shadow = true;
+  spec_.view.canvas.reset();
+  spec_.view.fit = false;
+  out_.resize(size_t(views()));
+}
+
+SheetBuilder::~SheetBuilder() = default;
+
+int SheetBuilder::views() const { return int(spec_.facings.size() * frames_.size()); }
+
+void SheetBuilder::render(int view) {
+  auto out = std::make_unique<ViewOut>();
+  ViewSpec s = spec_.view;
+  s.facing = spec_.facings[size_t(view) / frames_.size()];
+  s.frame = frames_[size_t(view) % frames_.size()];
+  PreparedView& pv = scratch();
+  const Canvas cell = game_cell(s.zoom);
+
+  prepare_view(scene_, s, cell, pv);
+  out->box = view_extent(pv);
+  prepare_view(scene_, s, tight_canvas(out->box), pv);
+  draw_prepared(pv, scene_.rgb(), out->unit, kOutIndex | kOutRgba);
+
+  if (spec_.shadow) {
+    prepare_shadow(scene_, s, cell, pv);
+    out->shadow_box = view_extent(pv);
+    prepare_shadow(scene_, s, tight_canvas(out->shadow_box), pv);
+    draw_shadow(pv, out->shadow);
+  }
+  out_[size_t(view)] = std::move(out);
+}
+
+Sheet SheetBuilder::finish() {
+  Sheet sheet;
+  sheet.facings = spec_.facings;
+  sheet.frames = frames_;
+  sheet.palette = scene_.rgb();
+  PixelBox all;
+  for (const auto& v : out_) {
+    all.add(v->box);
+    all.add(v->shadow_box);
+  }
+  sheet.cell = all.empty() ? Canvas{1, 1, 0, 0}
+                           : Canvas{all.x1 - all.x0 + 1, all.y1 - all.y0 + 1, -all.x0, -all.y0};
+  const Canvas& cell = sheet.cell;
+
+  // Trim boxes in cell coordinates: the pixels any layer draws.
+  std::vector<PixelBox> trims(out_.size());
+  for (size_t i = 0; i < out_.size(); ++i) {
+    const ViewOut& v = *out_[i];
+    auto add = [&](const Frame& f) {
+      each_in_cell(f, cell, [&](int cx, int cy, int x, int y) {
+        if (f.coverage.at(x, y)) trims[i].add(cx, cy);
+      });
+    };
+    add(v.unit);
+    if (spec_.shadow) add(v.shadow);
+  }
+  layout_sheet(spec_.layout, spec_.padding, cell, trims, sheet);
+
+  const int W = sheet.width, H = sheet.height;
+  sheet.rgba = ImageRgba8(W, H);
+  if (spec_.indexed) {
+    sheet.index = ImageU8(W, H);
+    sheet.coverage = ImageU8(W, H);
+  }
+  if (spec_.shadow) sheet.shadow = ImageRgba8(W, H);
+  if (spec_.composite) sheet.composite = ImageRgba8(W, H);
+  const Rgba8 shade{0, 0, 0, spec_.shadow_alpha};
+
+  for (size_t i = 0; i < out_.size(); ++i) {
+    const ViewOut& v = *out_[i];
+    const SheetCell& c = sheet.cells[i];
+    // Cell pixel (cx, cy) goes to sheet (c.x + cx − trim_x, …) when inside the frame.
+    auto dest = [&](int cx, int cy, int& dx, int& dy) {
+      dx = cx - c.trim_x;
+      dy = cy - c.trim_y;
+      if (dx < 0 || dy < 0 || dx >= c.w || dy >= c.h) return false;
+      dx += c.x;
+      dy += c.y;
+      return true;
+    };
+    if (spec_.shadow)
+      each_in_cell(v.shadow, cell, [&](int cx, int cy, int x, int y) {
+        int dx, dy;
+        if (!v.shadow.coverage.at(x, y) || !dest(cx, cy, dx, dy)) return;
+        sheet.shadow.at(dx, dy) = shade;
+        if (spec_.composite) sheet.composite.at(dx, dy) = shade;
+      });
+    each_in_cell(v.unit, cell, [&](int cx, int cy, int x, int y) {
+      int dx, dy;
+      if (!v.unit.coverage.at(x, y) || !dest(cx, cy, dx, dy)) return;
+      sheet.rgba.at(dx, dy) = v.unit.rgba.at(x, y);
+      // The game draws the unit over its own shadow (engine-details §4).
+      if (spec_.composite) sheet.composite.at(dx, dy) = v.unit.rgba.at(x, y);
+      if (spec_.indexed) {
+        sheet.index.at(dx, dy) = v.unit.index.at(x, y);
+        sheet.coverage.at(dx, dy) = 1;
+      }
+    });
+  }
+  return sheet;
+}
+
+Sheet make_sheet(const Scene& scene, const SheetSpec& spec) {
+  SheetBuilder b(scene, spec);
+  for (int i = 0; i < b.views(); ++i) b.render(i);
+  return b.finish();
+}
+
+}  // namespace cvrsplat::render

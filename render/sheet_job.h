@@ -1,0 +1,32 @@
+// cvrsplat::render — one sheet as a batch job (render/batch.h).
+//
+// open() loads the input's parts (and animation files), hashes them for the
+// metadata, refuses any output path that names one of its inputs, and
+// builds the scene; its steps are the sheet's views; close() lays out,
+// composes and writes the files (render/sheet_meta.h), then frees the
+// models. The `cvrsplat sheet` command and the unit catalogue both run
+// these; a job made with a non-empty `refuse` fails at open() with that
+// message (e.g. two inputs that would write the same file names).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "render/batch.h"
+#include "render/recipe.h"
+#include "render/sheet.h"
+#include "render/sheet_meta.h"
+
+namespace cvrsplat::render {
+
+struct SheetJobOptions {
+  SheetSpec spec;
+  MetaFormat format = MetaFormat::hash;
+  std::string out_dir = ".";
+  int png_level = 1;  // zlib level: encoding dominates a sheet's time
+};
+
+std::unique_ptr<BatchJob> make_sheet_job(SheetInput input, const SheetJobOptions& options,
+                                         std::string refuse = {});
+
+}  // namespace cvrsplat::render
