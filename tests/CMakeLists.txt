@@ -45,8 +45,10 @@ add_executable(make_golden_inputs make_golden_inputs.cpp)
 target_link_libraries(make_golden_inputs PRIVATE cvrsplat_golden_inputs)
 cvrsplat_test(test_writer SOURCES test_cvr_write.cpp test_vox_import.cpp LIBS cvrsplat_golden_inputs)
 # Game units (issue 9): game-file parsers, colour tables, the vehicle builder's part lists.
-cvrsplat_test(test_units SOURCES test_game_files.cpp test_units.cpp test_unit_refs.cpp
+cvrsplat_test(test_units SOURCES test_game_files.cpp test_units.cpp test_unit_refs.cpp test_unit_cli.cpp
   LIBS cvrsplat::units cvrsplat::imageio nlohmann_json::nlohmann_json)
+target_compile_definitions(test_units PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
+add_dependencies(test_units cvrsplat)  # the CLI test runs the built binary
 # Sheets and batch (issue 4); the batch tests also run under ThreadSanitizer (label batch).
 cvrsplat_test(test_sheet SOURCES test_sheet.cpp LIBS cvrsplat::sheet nlohmann_json::nlohmann_json)
 cvrsplat_test(test_batch SOURCES test_batch.cpp LIBS cvrsplat::sheet nlohmann_json::nlohmann_json

@@ -1,0 +1,88 @@
+// `cvrsplat unit` end to end: the built binary on the real game folder. Its
+// PNGs must hold the game's indices (the engine-refs unit images), its JSON
+// the parts list; bad names are usage errors (2), a missing part file an
+// input error (1) naming the unit and the file.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "render/png_io.h"
+#include "tests/testutil.h"
+
+namespace cvrsplat {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string output;
+};
+
+// Runs `cvrsplat ARGS`, stdout and stderr captured through a file.
+CliRun run_cvrsplat(const std::string& args, const fs::path& dir) {
+  const fs::path log = dir / "log.txt";
+  const std::string cmd = std::string(CVRSPLAT_EXE) + " " + args + " > '" + log.string() + "' 2>&1";
+  const int st = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream f(log);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  r.output = ss.str();
+  return r;
+}
+
+TEST(UnitCli, SpeederLaserMatchesTheGameAndListsItsParts) {
+  const std::string smac = test::smac_dir(), refs = test::refs_dir();
+  if (smac.empty() || refs.empty()) GTEST_SKIP() << "no ../shared/testdata/smac or engine-refs";
+  const fs::path out = fs::path(test::binary_dir()) / "unit_cli_out";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string base = "--smac '" + smac + "' -o '" + out.string() + "'";
+  const CliRun ok = run_cvrsplat("unit " + base + " --chassis SPEEDER --weapon laser --armour synthmetal --reactor fission", out);
+  ASSERT_EQ(ok.code, 0) << ok.output;
+  const std::string name = "Speeder-Laser-Synthmetal_Armor-Fission_Plant-slot1";
+  for (int f = 0; f < 8; ++f) {
+    auto mine = render::read_indexed_png((out / (name + "_f" + std::to_string(f) + ".png")).string());
+    ASSERT_TRUE(mine) << mine.error().to_string();
+    auto ref = render::read_indexed_png(refs + "/units/Speeder-Laser-Synthmetal_Armor-Fission_Reactor-slot1_f" +
+                                        std::to_string(f) + ".png");
+    ASSERT_TRUE(ref) << ref.error().to_string();
+    ASSERT_EQ(mine->indices.width(), ref->indices.width());
+    ASSERT_EQ(mine->indices.height(), ref->indices.height());
+    int diff = 0;
+    for (int y = 0; y < ref->indices.height(); ++y)
+      for (int x = 0; x < ref->indices.width(); ++x) {
+        // Undrawn pixels are the PNG's transparent index; the reference writes 0 there.
+        const uint8_t m = mine->indices.at(x, y);
+        diff += (mine->alpha[m] == 0 ? 0 : m) != ref->indices.at(x, y);
+      }
+    EXPECT_EQ(diff, 0) << "facing " << f;
+  }
+  std::ifstream jf(out / (name + ".json"));
+  ASSERT_TRUE(jf);
+  const auto j = nlohmann::json::parse(jf);
+  EXPECT_EQ(j["parts"].size(), 13u);
+  EXPECT_EQ(j["parts"][2]["file"], "VGMCP.cvr");
+  EXPECT_EQ(j["parts"][2]["variant"], "add_object_table");
+  EXPECT_EQ(j["parts"][2]["table"], "faction");
+  EXPECT_EQ(j["slot_name"], "GAIAN GREEN");
+
+  const CliRun bad = run_cvrsplat("unit " + base + " --chassis speeder --weapon phaser --armour synthmetal", out);
+  EXPECT_EQ(bad.code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("Singularity Laser"), std::string::npos) << bad.output;
+  const CliRun slot = run_cvrsplat("unit " + base + " --chassis speeder --weapon laser --armour synthmetal --faction 9", out);
+  EXPECT_EQ(slot.code, 2) << slot.output;
+  const CliRun missing = run_cvrsplat("unit " + base + " --chassis foil --weapon laser --armour synthmetal", out);
+  EXPECT_EQ(missing.code, 1) << missing.output;
+  EXPECT_NE(missing.output.find("Foil-Laser"), std::string::npos) << missing.output;
+  EXPECT_NE(missing.output.find("VFL.cvr"), std::string::npos) << missing.output;
+}
+
+}  // namespace
+}  // namespace cvrsplat
