@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "core/cvr_read.h"
@@ -126,6 +127,29 @@ void collect(const std::map<int, Node>& nodes, int id, const std::array<int, 9>&
   }
 }
 
+struct ModelSurface {
+  std::vector<SurfaceVoxel> voxels;
+  std::vector<uint8_t> colour;  // .vox colour index of each surface voxel
+};
+
+ModelSurface model_surface(const VoxModel& vm, int radius) {
+  // XYZI coordinates are bytes, so no voxel lies beyond 255: the grid never needs more,
+  // whatever SIZE declares (bounded memory for untrusted sizes).
+  VoxelGrid grid{std::min(vm.sx, 256), std::min(vm.sy, 256), std::min(vm.sz, 256), {}};
+  grid.filled.assign(size_t(grid.sx) * grid.sy * grid.sz, 0);
+  std::vector<uint8_t> colour(grid.filled.size(), 0);
+  for (const auto& v : vm.voxels) {
+    if (v[0] >= grid.sx || v[1] >= grid.sy || v[2] >= grid.sz) continue;  // outside its SIZE: ignored
+    const size_t i = (size_t(v[2]) * grid.sy + v[1]) * grid.sx + v[0];
+    grid.filled[i] = 1;
+    colour[i] = v[3];
+  }
+  ModelSurface out;
+  out.voxels = surface_voxels(grid, radius);
+  for (const SurfaceVoxel& s : out.voxels) out.colour.push_back(colour[(size_t(s.z) * grid.sy + s.y) * grid.sx + s.x]);
+  return out;
+}
+
 }  // namespace
 
 Result<VoxScene> parse_vox(std::span<const uint8_t> bytes, const std::string& label) {
@@ -216,6 +240,7 @@ Result<VoxScene> parse_vox(std::span<const uint8_t> bytes, const std::string& la
 Result<Model> model_from_vox(const VoxScene& scene, const VoxImportOptions& opt) {
   struct Placed { std::vector<std::array<int, 3>> pos; std::vector<Vec3f> normal; std::vector<uint8_t> colour; std::string name; };
   std::vector<Placed> placed;
+  std::vector<std::optional<ModelSurface>> surfaces(scene.models.size());
   int quarter = ((opt.rotate % 4) + 4) % 4;
   // .vox world (x, y, z) → c = (x, −y, z), then the quarter turns (see the header).
   auto to_c = [&](double x, double y, double z) {
@@ -227,18 +252,13 @@ Result<Model> model_from_vox(const VoxScene& scene, const VoxImportOptions& opt)
   for (size_t k = 0; k < scene.instances.size(); ++k) {
     const VoxInstance& in = scene.instances[k];
     const VoxModel& vm = scene.models[in.model];
-    VoxelGrid grid{vm.sx, vm.sy, vm.sz, std::vector<uint8_t>(size_t(vm.sx) * vm.sy * vm.sz, 0)};
-    std::vector<uint8_t> colour(grid.filled.size(), 0);
-    for (const auto& v : vm.voxels) {
-      if (v[0] >= vm.sx || v[1] >= vm.sy || v[2] >= vm.sz) continue;  // outside its SIZE: ignored
-      const size_t i = (size_t(v[2]) * vm.sy + v[1]) * vm.sx + v[0];
-      grid.filled[i] = 1;
-      colour[i] = v[3];
-    }
+    auto& surface = surfaces[in.model];  // instances of one model share its surface
+    if (!surface) surface = model_surface(vm, opt.normal_radius);
     Placed p;
     p.name = in.name.empty() ? opt.name + "_" + std::to_string(k) : in.name;
     const std::array<int, 3> centre{vm.sx / 2, vm.sy / 2, vm.sz / 2};
-    for (const SurfaceVoxel& s : surface_voxels(grid, opt.normal_radius)) {
+    for (size_t i = 0; i < surface->voxels.size(); ++i) {
+      const SurfaceVoxel& s = surface->voxels[i];
       const auto w = apply(in.rotation, {s.x - centre[0], s.y - centre[1], s.z - centre[2]});
       const auto c = to_c(w[0] + in.translation[0], w[1] + in.translation[1], w[2] + in.translation[2]);
       const std::array<int, 3> ci{int(c[0]), int(c[1]), int(c[2])};
@@ -249,7 +269,7 @@ Result<Model> model_from_vox(const VoxScene& scene, const VoxImportOptions& opt)
       const auto nc = to_c(R[0] * n[0] + R[1] * n[1] + R[2] * n[2], R[3] * n[0] + R[4] * n[1] + R[5] * n[2],
                            R[6] * n[0] + R[7] * n[1] + R[8] * n[2]);
       p.normal.push_back(Vec3f{float(nc[0]), float(nc[1]), float(nc[2])});
-      p.colour.push_back(colour[(size_t(s.z) * vm.sy + s.y) * vm.sx + s.x]);
+      p.colour.push_back(surface->colour[i]);
     }
     placed.push_back(std::move(p));
   }
