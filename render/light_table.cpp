@@ -36,6 +36,8 @@ const uint8_t* light_table() {
 // engine-render §1.1 steps 2–5, with the game's float constants
 // (0x67a354 = 23/(π/2), 0x67a350 = 89/(2π), 0x67a358 = 2π as float32).
 LightAngles quantise_light(double x, double y, double z) {
+  // A non-finite light (from a broken matrix in untrusted data) has no angle.
+  if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z)) return LightAngles{};
   if (z < 0) { x = -x; y = -y; z = -z; }  // hemisphere fold
   const double theta = z >= 1 ? 0.0 : std::acos(z);
   double phi = std::atan2(y, x);

@@ -27,19 +27,24 @@ PixelBox view_extent(const PreparedView& view) {
     const int hx = detail::cover_half_fixed(o.cover_half_x);
     const int hy = detail::cover_half_fixed(o.cover_half_y);
     PixelBox ob;
+    // Clamped to kMaxExtent px around the anchor, in 64 bits, so that
+    // absurd scales from untrusted files cannot overflow or ask for a
+    // canvas that cannot be allocated.
+    auto pix = [&](int64_t v, int anchor) {
+      return int(std::clamp<int64_t>((v >> 8) - anchor, -kMaxExtent, kMaxExtent));
+    };
     auto sink = [&](int32_t X, int32_t Y, uint16_t, unsigned) {
       if (foot == detail::Foot::cover) {
-        ob.add((X - hx) >> 8, (Y - hy) >> 8);
-        ob.add((X + hx) >> 8, (Y + hy) >> 8);
+        ob.add(pix(int64_t(X) - hx, ax), pix(int64_t(Y) - hy, ay));
+        ob.add(pix(int64_t(X) + hx, ax), pix(int64_t(Y) + hy, ay));
       } else {
-        ob.add(X >> 8, Y >> 8);
+        ob.add(pix(X, ax), pix(Y, ay));
       }
     };
     detail::walk_object(view, o, sink);
     if (foot == detail::Foot::block && !ob.empty()) { ++ob.x1; ++ob.y1; }
     box.add(ob);
   }
-  if (!box.empty()) { box.x0 -= ax; box.x1 -= ax; box.y0 -= ay; box.y1 -= ay; }
   return box;
 }
 

@@ -41,7 +41,9 @@ struct PixelBox {
   void add(const PixelBox& b);
 };
 
-// The footprint box of every voxel the prepared view plots, before clipping.
+// The footprint box of every voxel the prepared view plots, before clipping,
+// each side clamped to kMaxExtent pixels from the anchor.
+inline constexpr int kMaxExtent = 4096;
 PixelBox view_extent(const PreparedView& view);
 
 // The union of view_extent over the given facings and frames (spec's other

@@ -76,11 +76,13 @@ struct Plotter {
         for (int x = x0; x <= x0 + 1; ++x)
           if (x >= 0 && y >= 0 && x < width && y < height) pixel(x, y, z, index, rgb);
     } else {
-      const int x0 = (X - cover_hx) >> 8, x1 = (X + cover_hx) >> 8;
-      const int y0 = (Y - cover_hy) >> 8, y1 = (Y + cover_hy) >> 8;
+      // In 64 bits: X ± the half size must not overflow for any input.
+      const int64_t x0 = (int64_t(X) - cover_hx) >> 8, x1 = (int64_t(X) + cover_hx) >> 8;
+      const int64_t y0 = (int64_t(Y) - cover_hy) >> 8, y1 = (int64_t(Y) + cover_hy) >> 8;
       if (x0 < 0 || y0 < 0 || x1 >= width || y1 >= height) ++clipped;
-      for (int y = y0 < 0 ? 0 : y0; y <= y1 && y < height; ++y)
-        for (int x = x0 < 0 ? 0 : x0; x <= x1 && x < width; ++x) pixel(x, y, z, index, rgb);
+      for (int64_t y = y0 < 0 ? 0 : y0; y <= y1 && y < height; ++y)
+        for (int64_t x = x0 < 0 ? 0 : x0; x <= x1 && x < width; ++x)
+          pixel(int(x), int(y), z, index, rgb);
     }
   }
 };
@@ -97,6 +99,10 @@ inline uint64_t voxels_of(const PreparedView& v, const PreparedObject& o) {
   return n;
 }
 
-inline int cover_half_fixed(float half_px) { return int(half_px * 256.0f + 0.5f); }
+// Clamped so that absurd matrices from untrusted files stay defined.
+inline int cover_half_fixed(float half_px) {
+  const float v = half_px * 256.0f + 0.5f;
+  return v >= 0 && v < 1048576.0f ? int(v) : (v >= 1048576.0f ? 1048576 : 0);
+}
 
 }  // namespace cvrsplat::render::detail

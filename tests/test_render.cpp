@@ -286,6 +286,32 @@ TEST(Render, FitGrowsTheCanvasSoNothingIsClipped) {
   EXPECT_GE(first.ax, 50);
 }
 
+TEST(Render, AbsurdScalesAndMatricesStayDefined) {
+  // Untrusted files can carry any float: huge or NaN sizes and matrices must
+  // render (to nothing or to clamped boxes) without undefined behaviour.
+  for (float upp : {1e30f, -1e30f, std::nanf(""), 1e-30f}) {
+    core::Model m = one_voxel_model({3, -2, 7, 100, 1}, upp, 2);
+    m.objects[0].anim.matrix[1] = core::Mat3f{std::nanf(""), 0, 0, 0, 1e38f, 0, 0, 0, -1e38f};
+    for (int frame : {0, 1})
+      for (auto splat : {render::SplatMode::engine, render::SplatMode::cover})
+        for (auto lm : {render::LightModel::engine, render::LightModel::lambert}) {
+          ViewSpec spec;
+          spec.frame = frame;
+          spec.splat = splat;
+          spec.light_model = lm;
+          const Frame f = render::render_view(Scene::of(m), spec);
+          EXPECT_EQ(f.canvas, render::game_cell(0));
+        }
+    render::PreparedView v;  // the extent --fit would use stays clamped
+    render::prepare_view(Scene::of(m), ViewSpec{}, render::game_cell(0), v);
+    const render::PixelBox box = render::view_extent(v);
+    EXPECT_GE(box.x0, -render::kMaxExtent);
+    EXPECT_LE(box.x1, render::kMaxExtent + 1);
+    EXPECT_GE(box.y0, -render::kMaxExtent);
+    EXPECT_LE(box.y1, render::kMaxExtent + 1);
+  }
+}
+
 TEST(Render, LodRulePicksLod4OfVlightsAtZoom0) {
   const std::string path = test::find_ci(test::smac_dir(), "VLIGHTS.cvr");
   if (path.empty()) GTEST_SKIP() << "VLIGHTS.cvr not found (real data absent)";
