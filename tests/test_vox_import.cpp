@@ -206,6 +206,13 @@ TEST(VoxImport, PaletteShadeAndMaterial) {
   EXPECT_EQ(materials, (std::set<int>{10, 11}));
   ASSERT_TRUE(m.material.has_value());
   EXPECT_EQ(m.material->count, 236);
+  auto bytes = core::write_cvr(m);
+  ASSERT_TRUE(bytes.ok());
+  auto back = core::read_cvr(*bytes);
+  ASSERT_TRUE(back.ok() && back->material.has_value());
+  EXPECT_EQ(back->material->table, m.material->table);
+  EXPECT_EQ(back->shade, m.shade);
+  EXPECT_EQ(back->palette, m.palette);
   for (int k = 0; k < 2; ++k) {
     const core::Rgb8 in = s.palette[1 + k];
     // The input colour itself at the face level, exactly, in both tables.
@@ -352,4 +359,30 @@ TEST(VoxImport, CommittedConversionsAreWhatConvertWritesNow) {
     }
   }
   EXPECT_EQ(checked, 28u);
+}
+
+TEST(VoxImport, CorruptedFilesGiveErrorsOrModelsNeverCrashes) {
+  const std::string dir = test::voxels_dir();
+  if (dir.empty()) GTEST_SKIP() << "no .vox test data (set CVRSPLAT_VOXELS or ../shared/testdata/voxels)";
+  size_t parsed = 0, converted = 0;
+  for (const char* name : {"/openhv/battleship.vox", "/mmmm/chr_cop2.vox"}) {
+    const auto good = file_bytes(dir + name);
+    ASSERT_FALSE(good.empty());
+    std::mt19937 rng(7);
+    for (int iter = 0; iter < 120; ++iter) {
+      std::vector<uint8_t> b = good;
+      if (iter % 3 == 0) b.resize(rng() % b.size());  // truncated
+      const int flips = 1 + int(rng() % 8);
+      for (int f = 0; f < flips && !b.empty(); ++f) b[rng() % b.size()] = uint8_t(rng());
+      auto scene = core::parse_vox(b, "corrupt");
+      if (!scene.ok()) continue;
+      ++parsed;
+      core::VoxImportOptions o;
+      auto model = core::model_from_vox(*scene, o);
+      if (!model.ok()) continue;
+      ++converted;
+      EXPECT_TRUE(core::write_cvr(*model).ok());
+    }
+  }
+  std::printf("of 240 corrupted files %zu parsed and %zu converted\n", parsed, converted);
 }
