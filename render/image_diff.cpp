@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 
 namespace cvrsplat::render {
@@ -39,6 +40,8 @@ DiffStats compare_images(const ImageRgba8& a, const ImageRgba8& b, int threshold
   for (int y = 0; y < a.height(); ++y) {
     const Rgba8* pa = a.row(y);
     const Rgba8* pb = b.row(y);
+    // Equal rows are the common case in golden tests; skip them in one compare.
+    if (std::memcmp(pa, pb, sizeof(Rgba8) * size_t(a.width())) == 0) continue;
     for (int x = 0; x < a.width(); ++x) {
       int d[4];
       const int m = channel_diffs(pa[x], pb[x], d);

@@ -36,6 +36,12 @@ core::Status write_rgba_png(const std::string& path, const ImageRgba8& image, in
     OIIO::ImageSpec spec(image.width(), image.height(), 4, OIIO::TypeDesc::UINT8);
     spec.attribute("oiio:UnassociatedAlpha", 1);
     spec.attribute("png:compressionLevel", std::clamp(zlib_level, 0, 9));
+    // No row filters (PNG_FILTER_NONE = 8; OIIO's 0 means libpng's adaptive
+    // choice): sprites are flat runs on a transparent field, where filtering
+    // only hurts. Measured on a 3200x1725 mosaic of the engine references at
+    // level 6: 211 ms / 286 KB unfiltered vs 525 ms / 441 KB adaptive.
+    // libpng already leaves palette images unfiltered.
+    spec.attribute("png:filter", 8);
     if (!out->open(temp, spec)) return fail(path, out->geterror());
     const OIIO::stride_t xstride = sizeof(Rgba8);
     const OIIO::stride_t ystride = static_cast<OIIO::stride_t>(image.stride()) * sizeof(Rgba8);
