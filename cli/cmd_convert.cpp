@@ -1,5 +1,5 @@
 // `cvrsplat convert IN OUT.cvr [--units-per-voxel X] [--lods N] [--material]
-// [--name NAME] [--rotate K]`: MagicaVoxel .vox (or another .cvr, whose chains
+// [--name NAME] [--rotate K] [--bridge N]`: MagicaVoxel .vox (or another .cvr, whose chains
 // are rebuilt) → .cvr, written atomically. Prints one line per LOD block with
 // its voxel and jump-group counts.
 #include <cctype>
@@ -28,7 +28,7 @@ Command add_convert(CLI::App& root) {
   struct Args {
     std::string in, out, name;
     float upp = 0;
-    int lods = 1, rotate = 0;
+    int lods = 1, rotate = 0, bridge = 0;
     bool material = false;
   };
   auto args = std::make_shared<Args>();
@@ -42,6 +42,10 @@ Command add_convert(CLI::App& root) {
   app->add_option("--name", args->name, "DB/palette/scene name (default: the input's file name)");
   app->add_option("--rotate", args->rotate,
                   "quarter turns about the vertical axis, (c0,c1) -> (-c1,c0) each (default 0)");
+  app->add_option("--bridge", args->bridge,
+                  "join walks through up to N-1 voxels plotted again, as the game's exporter did "
+                  "(fewer jump groups; 0 = every voxel once, the default; 12 is a good value)")
+      ->check(CLI::Range(0, 255));
   return {app, [args]() -> int {
             core::Result<core::Model> model = core::Error{};
             const std::string name =
@@ -63,7 +67,9 @@ Command add_convert(CLI::App& root) {
               return 1;
             }
             core::WriteStats st;
-            auto ok = core::save_cvr(*model, args->out, {}, &st);
+            core::WriteOptions wo;
+            wo.bridge_steps = args->bridge;
+            auto ok = core::save_cvr(*model, args->out, wo, &st);
             if (!ok) {
               std::fprintf(stderr, "cvrsplat convert: %s\n", ok.error().to_string().c_str());
               return 1;
@@ -72,6 +78,7 @@ Command add_convert(CLI::App& root) {
             for (const auto& b : st.blocks) {
               std::printf("  object %zu lod %zu: %zu voxels, %s", b.object, b.lod, b.voxels,
                           b.groups ? (std::to_string(b.groups) + " jump groups").c_str() : "one chain");
+              if (b.repeats) std::printf(", %zu plotted again by bridges", b.repeats);
               if (b.count_raised) std::printf(" (header count set to all %u entries so the game draws every group)", b.declared);
               std::printf("\n");
             }

@@ -68,10 +68,89 @@ struct PosIndex {
   }
 };
 
+// Joins walks through voxels already in a walk, as the game's own exporter
+// does (its files repeat 2549 positions): from a chain's end, a breadth-first
+// search over occupied positions finds the nearest end of an unused walk
+// within max_steps steps; the positions between are plotted again (same
+// normal and colour, so the picture does not change). Longest walks first.
+std::vector<std::vector<uint32_t>> bridge_walks(std::vector<std::vector<uint32_t>> walks, const PosIndex& index,
+                                                std::span<const int16_t> x, std::span<const int16_t> y,
+                                                std::span<const int16_t> z, int max_steps) {
+  const uint32_t none = PosIndex::kNone;
+  const uint32_t n = uint32_t(x.size());
+  std::vector<uint32_t> end_of(n, none);  // 2·walk + (0 head, 1 tail)
+  for (uint32_t w = 0; w < walks.size(); ++w) {
+    end_of[walks[w].front()] = 2 * w;
+    if (walks[w].size() > 1) end_of[walks[w].back()] = 2 * w + 1;
+  }
+  std::vector<uint8_t> used(walks.size(), 0);
+  std::vector<uint32_t> seen(n, 0), parent(n, none), depth(n, 0);
+  uint32_t stamp = 0;
+  const auto& steps = direction_steps();
+  // The representative node of a position: the first node stored there.
+  auto rep = [&](int px, int py, int pz) {
+    uint32_t r = none;
+    index.at(px, py, pz, [&](uint32_t i) { if (r == none) r = i; });
+    return r;
+  };
+  // Nearest usable walk end from node s; fills parent links between.
+  auto search = [&](uint32_t s, uint32_t& found_node) {
+    ++stamp;
+    std::vector<uint32_t> queue{rep(x[s], y[s], z[s])};
+    seen[queue[0]] = stamp;
+    depth[queue[0]] = 0;
+    parent[queue[0]] = none;
+    for (size_t q = 0; q < queue.size(); ++q) {
+      const uint32_t r = queue[q];
+      if (int(depth[r]) >= max_steps) continue;
+      for (int d = 0; d < 26; ++d) {
+        const int px = x[r] + steps[d].dx, py = y[r] + steps[d].dy, pz = z[r] + steps[d].dz;
+        const uint32_t t = rep(px, py, pz);
+        if (t == none || seen[t] == stamp) continue;
+        seen[t] = stamp;
+        parent[t] = r;
+        depth[t] = depth[r] + 1;
+        uint32_t hit = none;
+        index.at(px, py, pz, [&](uint32_t i) {
+          if (hit == none && end_of[i] != none && !used[end_of[i] / 2]) hit = i;
+        });
+        if (hit != none) { found_node = hit; return t; }
+        queue.push_back(t);
+      }
+    }
+    return none;
+  };
+  std::vector<uint32_t> order(walks.size());
+  for (uint32_t w = 0; w < walks.size(); ++w) order[w] = w;
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) { return walks[a].size() > walks[b].size(); });
+  std::vector<std::vector<uint32_t>> out;
+  for (uint32_t w0 : order) {
+    if (used[w0]) continue;
+    used[w0] = 1;
+    std::vector<uint32_t> chain = std::move(walks[w0]);
+    for (int side = 0; side < 2; ++side) {
+      for (uint32_t hit; ;) {
+        const uint32_t last = search(chain.back(), hit);
+        if (last == none) break;
+        std::vector<uint32_t> between;  // positions strictly between the two ends
+        for (uint32_t r = parent[last]; r != none && parent[r] != none; r = parent[r]) between.push_back(r);
+        chain.insert(chain.end(), between.rbegin(), between.rend());
+        const uint32_t w = end_of[hit] / 2;
+        used[w] = 1;
+        if (end_of[hit] % 2) std::reverse(walks[w].begin(), walks[w].end());
+        chain.insert(chain.end(), walks[w].begin(), walks[w].end());
+      }
+      std::reverse(chain.begin(), chain.end());
+    }
+    out.push_back(std::move(chain));
+  }
+  return out;
+}
+
 }  // namespace
 
 ChainPlan plan_chains(std::span<const int16_t> x, std::span<const int16_t> y,
-                      std::span<const int16_t> z) {
+                      std::span<const int16_t> z, int max_bridge) {
   const uint32_t n = uint32_t(x.size());
   const PosIndex index(x, y, z);
   const auto& steps = direction_steps();
@@ -203,12 +282,12 @@ ChainPlan plan_chains(std::span<const int16_t> x, std::span<const int16_t> y,
     for (uint32_t k = head[w]; k != none; k = nxt[k]) walk.push_back(k);
     walks.push_back(std::move(walk));
   }
+  if (max_bridge > 0 && walks.size() > 1) walks = bridge_walks(std::move(walks), index, x, y, z, max_bridge);
   // Longest last (engine-details §7: the game stops drawing groups once the
   // entries already drawn reach the header count).
   std::stable_sort(walks.begin(), walks.end(),
                    [](const auto& a, const auto& b) { return a.size() < b.size(); });
   ChainPlan plan;
-  plan.order.reserve(n);
   for (const auto& w : walks) {
     plan.order.insert(plan.order.end(), w.begin(), w.end());
     plan.walk_sizes.push_back(uint32_t(w.size()));
@@ -216,14 +295,14 @@ ChainPlan plan_chains(std::span<const int16_t> x, std::span<const int16_t> y,
   return plan;
 }
 
-Result<LodBlock> chain_block(const LodBlock& in, bool stop_entries, BlockStats* stats) {
+Result<LodBlock> chain_block(const LodBlock& in, bool stop_entries, int bridge_steps, BlockStats* stats) {
   const Voxels& v = in.voxels;
   const size_t n = v.size();
   if (v.y.size() != n || v.z.size() != n || v.normal.size() != n || v.colour.size() != n)
     return fail("VOXEL_OBJECT", "voxel arrays of different lengths");
   for (size_t i = 0; i < n; ++i)
     if (v.normal[i] > 2047) return fail("VOXEL_OBJECT", "normal code above 2047");
-  const ChainPlan plan = plan_chains(v.x, v.y, v.z);
+  const ChainPlan plan = plan_chains(v.x, v.y, v.z, bridge_steps);
 
   LodBlock out;
   out.units_per_voxel = in.units_per_voxel;
@@ -287,6 +366,7 @@ Result<LodBlock> chain_block(const LodBlock& in, bool stop_entries, BlockStats* 
     out.bbox_min[a] = int16_t(lo[a]);
     out.bbox_extent[a] = int16_t(hi[a] - lo[a] + 1);
   }
+  const size_t written = out.voxels.size();  // n plus the bridges' repeats
   const uint32_t stop_flag = stop_entries ? kFlagStop : 0;
   if (out.chains.size() <= 1) {
     // One walk: the plain chain of §1.3, its start in the header's +0x20.
@@ -295,27 +375,28 @@ Result<LodBlock> chain_block(const LodBlock& in, bool stop_entries, BlockStats* 
     c.origin = Vec3s{};
     c.bbox_min = out.bbox_min;
     c.bbox_extent = out.bbox_extent;
-    c.entries = uint32_t(n) + stop;
+    c.entries = uint32_t(written) + stop;
     c.first = 0;
-    c.count = uint32_t(n);
+    c.count = uint32_t(written);
     out.start = c.start;
     out.chains.assign(1, c);
     out.declared_count = c.entries;  // flag 8 without jumps: entries incl. STOP
   } else {
     out.flags = kFlagJumpGroups | stop_flag;
     out.start = out.chains[0].start;  // real files: +0x20 = first group's start
-    out.declared_count = uint32_t(n);  // real voxels (§1.3)
+    out.declared_count = uint32_t(written);  // real voxels (§1.3)
     // engine-details §7: every group is drawn only if the entries before the
     // last group stay below +0x26; when the walks are too short for that,
     // declare all entries instead (the game then draws them all).
-    const uint64_t before_last = uint64_t(n) + stop * out.chains.size() - out.chains.back().entries;
+    const uint64_t before_last = uint64_t(written) + stop * out.chains.size() - out.chains.back().entries;
     if (before_last >= out.declared_count) {
-      out.declared_count = uint32_t(n + stop * out.chains.size());
+      out.declared_count = uint32_t(written + stop * out.chains.size());
       if (stats) stats->count_raised = true;
     }
   }
   if (stats) {
-    stats->voxels = n;
+    stats->voxels = written;
+    stats->repeats = written - n;
     stats->groups = out.jump_groups() ? out.chains.size() : 0;
     stats->declared = out.declared_count;
   }
@@ -433,7 +514,7 @@ Result<std::vector<uint8_t>> write_cvr(const Model& model, const WriteOptions& o
         bs.groups = obj.lods[l].jump_groups() ? obj.lods[l].chains.size() : 0;
         bs.declared = obj.lods[l].declared_count;
       } else {
-        auto b = chain_block(obj.lods[l], stops, &bs);
+        auto b = chain_block(obj.lods[l], stops, options.bridge_steps, &bs);
         if (!b) return fail(where, b.error().message);
         blocks[o].push_back(std::move(b.value()));
       }

@@ -34,6 +34,11 @@ namespace cvrsplat::core {
 
 struct WriteOptions {
   bool keep_chains = false;  // write the decoded chains/dirs as they are
+  // 0: every voxel is written once. N > 0: walks may also be joined through up
+  // to N-1 voxels already written, which are plotted again (same position,
+  // normal and colour), as the game's exporter did; fewer jump groups, and the
+  // decoded voxels then hold those repeats (the set of distinct voxels is the same).
+  int bridge_steps = 0;
 };
 
 // What the writer did with one LOD block.
@@ -41,6 +46,7 @@ struct BlockStats {
   size_t object = 0, lod = 0;
   size_t voxels = 0;
   size_t groups = 0;           // jump groups (0: one plain chain)
+  size_t repeats = 0;          // voxels plotted again by bridges
   uint32_t declared = 0;       // the +0x26 value written
   bool count_raised = false;   // +0x26 set to all entries so the game draws every group
 };
@@ -58,20 +64,24 @@ Status save_cvr(const Model& model, const std::string& path, const WriteOptions&
 // An order of voxel indices split into walks: within a walk each voxel is a
 // 26-neighbour of the one before. Greedy path cover (Warnsdorff: extend to
 // the unvisited neighbour with the fewest unvisited neighbours, at both ends
-// of the walk). Repeated positions are separate nodes. walks are sorted by
-// length, longest last.
+// of the walk, with Pósa rotations when stuck), then short walks spliced
+// into longer ones. Repeated positions are separate nodes. With max_bridge
+// > 0, walks are joined through at most max_bridge-1 occupied positions
+// (WriteOptions::bridge_steps), whose indices then appear again in order.
+// Walks are sorted by length, longest last.
 struct ChainPlan {
   std::vector<uint32_t> order;
   std::vector<uint32_t> walk_sizes;  // sums to order.size()
 };
 ChainPlan plan_chains(std::span<const int16_t> x, std::span<const int16_t> y,
-                      std::span<const int16_t> z);
+                      std::span<const int16_t> z, int max_bridge = 0);
 
 // Rebuilds a block's chains for writing: voxels reordered along the walks,
 // dir codes, chain starts, group and block bounding boxes, flags (2 and 8 as
 // needed; flag 1 is the writer's) and the +0x26 count. Error if a coordinate
 // step leaves int16.
-Result<LodBlock> chain_block(const LodBlock& block, bool stop_entries, BlockStats* stats = nullptr);
+Result<LodBlock> chain_block(const LodBlock& block, bool stop_entries, int bridge_steps = 0,
+                             BlockStats* stats = nullptr);
 
 // A coarser copy of a block: units per voxel x factor, each voxel v goes to
 // round(v / factor) (the real LOD chains grow by 1.3 per level, cvr-format

@@ -167,10 +167,16 @@ TEST(CvrWrite, PlannedWalksAreConnectedAndCoverEveryVoxelOnce) {
     y.push_back(int16_t((h >> 8) % 13));
     z.push_back(int16_t((h >> 16) % 11));
   }
-  const auto plan = core::plan_chains(x, y, z);
+  for (int bridge : {0, 12}) {
+  const auto plan = core::plan_chains(x, y, z, bridge);
   std::vector<uint32_t> sorted = plan.order;
   std::sort(sorted.begin(), sorted.end());
-  for (uint32_t i = 0; i < sorted.size(); ++i) ASSERT_EQ(sorted[i], i);
+  if (bridge == 0) {
+    for (uint32_t i = 0; i < sorted.size(); ++i) ASSERT_EQ(sorted[i], i);
+  } else {  // every voxel at least once; repeats only bridge
+    sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+    ASSERT_EQ(sorted.size(), x.size());
+  }
   size_t at = 0;
   for (size_t w = 0; w < plan.walk_sizes.size(); ++w) {
     if (w > 0) {
@@ -183,7 +189,8 @@ TEST(CvrWrite, PlannedWalksAreConnectedAndCoverEveryVoxelOnce) {
     }
     at += plan.walk_sizes[w];
   }
-  EXPECT_EQ(at, x.size());
+  EXPECT_EQ(at, plan.order.size());
+  }
 }
 
 TEST(CvrWrite, GroupCountRuleLongestGroupLast) {
@@ -319,4 +326,34 @@ TEST(CvrWrite, RealFilesReencodeToTheSameVoxels) {
   EXPECT_EQ(files_with_repeats, 74u);
   EXPECT_EQ(repeats, 2549u);
   std::printf("chains in the real files: %zu; after re-encoding: %zu\n", groups_in, groups_out);
+}
+
+TEST(CvrWrite, RealFilesBridgedKeepTheirDistinctVoxelsWithFewerGroups) {
+  REQUIRE_SMAC();
+  size_t chains_real = 0, chains_plain = 0, chains_bridged = 0, repeats = 0;
+  core::WriteOptions bridged;
+  bridged.bridge_steps = 12;
+  for (const auto& path : test::smac_cvr_files()) {
+    auto m = core::load_cvr(path);
+    ASSERT_TRUE(m.ok()) << m.error().to_string();
+    core::WriteStats plain_st, st;
+    encode(*m, {}, &plain_st);
+    const core::Model d = decode(encode(*m, bridged, &st));
+    for (const auto& b : plain_st.blocks) chains_plain += std::max<size_t>(b.groups, 1);
+    for (const auto& b : st.blocks) {
+      chains_bridged += std::max<size_t>(b.groups, 1);
+      repeats += b.repeats;
+    }
+    for (size_t o = 0; o < d.objects.size(); ++o)
+      for (size_t l = 0; l < d.objects[o].lods.size(); ++l) {
+        const auto& in = m->objects[o].lods[l];
+        chains_real += in.jump_groups() ? in.chains.size() : 1;
+        const auto vin = voxels_of(in), vout = voxels_of(d.objects[o].lods[l]);
+        EXPECT_EQ(std::set<Vox>(vin.begin(), vin.end()), std::set<Vox>(vout.begin(), vout.end())) << path;
+        EXPECT_EQ(d.objects[o].lods[l].chains_drawn_by_engine(), d.objects[o].lods[l].chains.size()) << path;
+      }
+  }
+  EXPECT_LT(chains_bridged * 2, chains_plain);
+  std::printf("chains: real files %zu, re-encoded %zu, bridged %zu (%zu voxels plotted again)\n", chains_real,
+              chains_plain, chains_bridged, repeats);
 }
