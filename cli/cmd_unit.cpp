@@ -1,49 +1,146 @@
-// `cvrsplat unit --chassis … --weapon … --armour … --reactor … --smac DIR -o OUTDIR`:
-// one unit the way the game's vehicle builder assembles it (engine-details §5,
-// render/units), drawn at each facing as an 8-bit PNG with the game palette
-// (NAME_f<k>.png) plus NAME.json with the parts list. Component names are
-// alpha.txt's, case-insensitive, full or short ("speeder", "chaos_gun",
-// "synthmetal", "fusion"); an unknown name lists the valid ones.
+// `cvrsplat unit` and `cvrsplat units`: the game's units, built from their
+// parts as its vehicle builder does (engine-details §5, render/units), as
+// sprite sheets (render/sheet.h) named after the unit, with NAME.unit.json
+// listing the parts. `unit` draws one design (or a native); `--views` writes
+// instead one 8-bit PNG per facing at the game's cell (NAME_f<k>.png), the
+// images the game itself draws. `units` draws every design the game allows
+// (render/units/unit_catalogue.h), or the filtered subset, on all cores, a
+// failing unit never stopping the others, plus index.json listing every
+// sheet. Component names are alpha.txt's, case-insensitive, full or short.
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/view_options.h"
 #include "render/atomic_file.h"
 #include "render/png_io.h"
 #include "render/render.h"
 #include "render/units/unit_catalogue.h"
 #include "render/units/unit_json.h"
 #include "render/units/unit_scene.h"
+#include "render/units/unit_sheet_job.h"
 
 namespace cvrsplat::cli {
 namespace {
 
-struct UnitArgs {
-  std::string smac, out, chassis, weapon, armour, reactor = "Fission", native;
-  std::vector<std::string> abilities;
+namespace fs = std::filesystem;
+
+std::atomic<bool> g_unit_cancel{false};
+extern "C" void on_unit_signal(int) { g_unit_cancel.store(true); }
+
+// Options both commands share.
+struct UnitCommon {
+  std::string smac, out;
+  int faction = 1, counter = 0;
   std::vector<int> facings{0, 1, 2, 3, 4, 5, 6, 7};
-  int faction = 1, counter = 0, zoom = 0;
-  bool fit = false;
+  bool animate = false, indexed = false, shadow = false, composite = false, progress = false, no_progress = false;
+  int padding = 1, png_level = 1, jobs = 0;
+  std::string layout = "grid", meta = "hash";
+  ViewArgs view;
 };
 
-int fail(const std::string& what) {
-  std::fprintf(stderr, "unit: %s\n", what.c_str());
-  return 1;
+struct UnitArgs {
+  UnitCommon c;
+  std::string chassis, weapon, armour, reactor = "Fission", native;
+  std::vector<std::string> abilities;
+  bool views = false;
+};
+
+struct UnitsArgs {
+  UnitCommon c;
+  std::vector<std::string> chassis, weapons, armours, reactors;
+  bool natives = false;
+};
+
+int fail(const char* cmd, const std::string& what, int code = 1) {
+  std::fprintf(stderr, "%s: %s\n", cmd, what.c_str());
+  return code;
 }
 
-// The spec from the names, or a usage message (exit 2).
+void add_common(CLI::App& app, UnitCommon& c) {
+  app.add_option("--smac", c.smac, "game folder: the .cvr files, alpha.txt, palette.pcx, system.txt (any case)")
+      ->required();
+  app.add_option("-o,--output", c.out, "output folder (created if missing)")->required();
+  app.add_option("--faction", c.faction,
+                 "faction slot 0..7, the player number (system.txt: 0 alien red, 1 Gaian green, 2 Labyrinth "
+                 "blue, 3 Archon white, 4 Morgan yellow, 5 Spartan black, 6 Conclavist orange, 7 Keeper purple)")
+      ->capture_default_str()->check(CLI::Range(0, 7));
+  app.add_option("--counter", c.counter, "the game's animation counter (frame of the animated parts)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--facings", c.facings, "sheet rows / views: facings 0..7, e.g. 0,2,4")
+      ->delimiter(',')->check(CLI::Range(0, 7));
+  app.add_flag("--animate", c.animate, "columns = counters 0..N-1 (the animated parts' frames)");
+  add_view_options(app, c.view);
+  app.add_flag("--indexed", c.indexed, "also NAME_indexed.png: 8-bit, the game palette");
+  app.add_flag("--shadow", c.shadow, "also NAME_shadow.png (+ JSON): the game's shadow");
+  app.add_flag("--composite", c.composite, "also NAME_composite.png (+ JSON): unit over shadow");
+  app.add_option("--layout", c.layout, "grid | packed")->check(CLI::IsMember({"grid", "packed"}, CLI::ignore_case));
+  app.add_option("--meta", c.meta, "hash | array (TexturePacker JSON Hash / Array)")
+      ->check(CLI::IsMember({"hash", "array"}, CLI::ignore_case));
+  app.add_option("--padding", c.padding, "transparent pixels between and around cells")->check(CLI::Range(0, 64));
+  app.add_option("--png-level", c.png_level, "zlib level 0..9")->check(CLI::Range(0, 9));
+  app.add_option("-j,--jobs", c.jobs, "worker threads (default: every core)")->check(CLI::NonNegativeNumber);
+  app.add_flag("--progress", c.progress, "one JSON line per finished sheet on stdout");
+  app.add_flag("--no-progress", c.no_progress, "no progress bar, even on a terminal");
+}
+
+render::SheetJobOptions sheet_options(const UnitCommon& c) {
+  render::SheetJobOptions o;
+  o.spec.view = c.view.spec;
+  o.spec.facings = c.facings;
+  o.spec.indexed = c.indexed, o.spec.shadow = c.shadow, o.spec.composite = c.composite;
+  o.spec.padding = c.padding;
+  o.spec.layout = c.layout == "packed" ? render::SheetLayout::packed : render::SheetLayout::grid;
+  o.format = c.meta == "array" ? render::MetaFormat::array : render::MetaFormat::hash;
+  o.out_dir = c.out;
+  o.png_level = c.png_level;
+  return o;
+}
+
+// Loads the folder's unit data and makes the output folder.
+core::Result<render::UnitData> prepare(const char* cmd, const UnitCommon& c) {
+  auto data = render::load_unit_data(c.smac);
+  if (!data) return data.error();
+  for (const auto& w : data->warnings) std::fprintf(stderr, "%s: warning: %s\n", cmd, w.c_str());
+  std::error_code ec;
+  fs::create_directories(c.out, ec);
+  if (!fs::is_directory(c.out)) return core::Error{c.out, {}, 0, "cannot create the output folder"};
+  return data;
+}
+
+render::BatchReport run_jobs(std::vector<std::unique_ptr<render::BatchJob>>& jobs, const UnitCommon& c,
+                             const char* what) {
+  render::BatchOptions bo;
+  bo.jobs = c.jobs;
+  bo.what = what;
+  bo.progress = c.progress ? render::Progress::lines : c.no_progress ? render::Progress::none : render::Progress::automatic;
+  bo.cancel = &g_unit_cancel;
+  std::signal(SIGINT, on_unit_signal);
+  std::signal(SIGTERM, on_unit_signal);
+  render::BatchReport r = render::run_batch(jobs, bo);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  return r;
+}
+
+// ---- unit ----
+
 core::Result<render::UnitSpec> parse_spec(const render::Components& comp, const UnitArgs& a) {
   render::UnitSpec s;
-  s.faction = a.faction, s.counter = a.counter;
+  s.faction = a.c.faction, s.counter = a.c.counter;
   if (!a.native.empty()) {
     const std::string n = render::normalise_name(a.native);
-    s.native = n == "worms" || n == "mind worms" ? render::kNativeMindWorms
-               : n == "isle" || n == "isle of the deep" ? render::kNativeIsle
-               : n == "locusts" || n == "locusts of chiron" ? render::kNativeLocusts
-                                                            : 0;
+    s.native = n == "worms" || n == "mind worms"                 ? render::kNativeMindWorms
+               : n == "isle" || n == "isle of the deep"          ? render::kNativeIsle
+               : n == "locusts" || n == "locusts of chiron"      ? render::kNativeLocusts
+                                                                 : 0;
     if (!s.native) return core::Error{{}, {}, 0, "--native takes worms, isle or locusts"};
     return s;
   }
@@ -66,63 +163,140 @@ core::Result<render::UnitSpec> parse_spec(const render::Components& comp, const 
   return s;
 }
 
-int run_unit(const UnitArgs& a) {
-  if (a.faction < 0 || a.faction > 7) {
-    std::fprintf(stderr, "unit: --faction takes a slot 0..7\n");
-    return 2;
-  }
-  if (a.counter < 0 || a.zoom < -15) {
-    std::fprintf(stderr, "unit: --counter must be >= 0 and --zoom >= -15\n");
-    return 2;
-  }
-  auto data = render::load_unit_data(a.smac);
-  if (!data) return fail(data.error().to_string());
-  for (const auto& w : data->warnings) std::fprintf(stderr, "unit: warning: %s\n", w.c_str());
-  auto spec = parse_spec(data->components, a);
-  if (!spec) {
-    std::fprintf(stderr, "unit: %s\n", spec.error().message.c_str());
-    return 2;
-  }
-  auto unit = render::build_unit(data->components, spec.value(), data->offsets);
-  if (!unit) return fail(unit.error().to_string());
-  if (!unit->spec.native)
-    if (auto ok = render::design_allowed(data->components, unit->spec); !ok)
-      std::fprintf(stderr, "unit: warning: %s: the game does not allow this design: %s\n", unit->name.c_str(),
-                   ok.error().message.c_str());
+// --views: one PNG per facing at the game's cell, as the game draws it.
+int write_views(const render::UnitData& data, const render::Unit& unit, const UnitCommon& c) {
   render::ModelCache cache;
-  auto scene = render::unit_scene(data.value(), unit.value(), cache);
-  if (!scene) return fail(scene.error().to_string());
-
-  std::error_code ec;
-  std::filesystem::create_directories(a.out, ec);
-  if (ec) return fail(a.out + ": cannot create the folder: " + ec.message());
+  auto scene = render::unit_scene(data, unit, cache);
+  if (!scene) return fail("unit", scene.error().to_string());
   std::vector<std::string> images;
   render::PreparedView scratch;
   render::Frame frame, overlay;
-  for (int facing : a.facings) {
-    render::ViewSpec v = unit->view(a.zoom);
-    v.facing = facing, v.fit = a.fit;
+  for (int facing : c.facings) {
+    render::ViewSpec v = c.view.spec;
+    v.facing = facing, v.scale_num = unit.scale_num, v.scale_den = unit.scale_den;
     render::render_view(scene->scene, v, scratch, frame, render::kOutIndex);
     if (!scene->overlay.parts.empty()) {  // Probability Sheath: the second pass (engine-details §3.4)
       v.canvas = frame.canvas;
       render::render_view(scene->overlay, v, scratch, overlay, render::kOutIndex);
-      render::compose_sheath(frame, overlay, data->colours.sheath);
+      render::compose_sheath(frame, overlay, data.colours.sheath);
     }
-    const std::string file = unit->name + "_f" + std::to_string(facing) + ".png";
-    if (auto st = render::write_indexed_png(a.out + "/" + file, frame.index, &frame.coverage, data->palette.rgb);
-        !st)
-      return fail(st.error().to_string());
+    const std::string file = unit.name + "_f" + std::to_string(facing) + ".png";
+    if (auto st = render::write_indexed_png(c.out + "/" + file, frame.index, &frame.coverage, data.palette.rgb); !st)
+      return fail("unit", st.error().to_string());
     images.push_back(file);
   }
-  const std::string slot = data->slot_names[static_cast<size_t>(unit->spec.faction)];
-  const std::string json = render::unit_json(data->components, unit.value(), slot, images);
-  const std::string json_path = a.out + "/" + unit->name + ".json";
-  if (auto st = render::write_file_atomic(json_path, {reinterpret_cast<const uint8_t*>(json.data()), json.size()});
-      !st)
-    return fail(st.error().to_string());
-  std::printf("%s: %zu parts, %zu images in %s\n", unit->name.c_str(), unit->parts.size(), images.size(),
-              a.out.c_str());
+  const std::string json = render::unit_json(data.components, unit,
+                                             data.slot_names[static_cast<size_t>(unit.spec.faction)], images);
+  const std::string path = c.out + "/" + unit.name + ".unit.json";
+  if (auto st = render::write_file_atomic(path, {reinterpret_cast<const uint8_t*>(json.data()), json.size()}); !st)
+    return fail("unit", st.error().to_string());
+  std::printf("%s: %zu parts, %zu views in %s\n", unit.name.c_str(), unit.parts.size(), images.size(),
+              c.out.c_str());
   return 0;
+}
+
+int run_unit(UnitArgs& a) {
+  if (!finish_view_options(a.c.view, "unit")) return 2;
+  auto data = prepare("unit", a.c);
+  if (!data) return fail("unit", data.error().to_string());
+  auto spec = parse_spec(data->components, a);
+  if (!spec) return fail("unit", spec.error().message, 2);
+  auto unit = render::build_unit(data->components, spec.value(), data->offsets);
+  if (!unit) return fail("unit", unit.error().to_string());
+  if (!unit->spec.native)
+    if (auto ok = render::design_allowed(data->components, unit->spec); !ok)
+      std::fprintf(stderr, "unit: warning: %s: the game does not allow this design: %s\n", unit->name.c_str(),
+                   ok.error().message.c_str());
+  if (!unit->overlay.empty() && !a.views)
+    std::fprintf(stderr, "unit: warning: the Probability Sheath overlay is drawn only with --views\n");
+  if (a.views) return write_views(data.value(), unit.value(), a.c);
+  std::vector<std::unique_ptr<render::BatchJob>> jobs;
+  jobs.push_back(render::make_unit_sheet_job(data.value(), std::make_shared<render::ModelCache>(), spec.value(),
+                                             sheet_options(a.c), a.c.animate));
+  return run_jobs(jobs, a.c, "unit").exit_code();
+}
+
+// ---- units ----
+
+template <class Find>
+core::Result<std::vector<int>> ids_of(const std::vector<std::string>& names, Find find) {
+  std::vector<int> out;
+  for (const auto& n : names) {
+    auto id = find(n);
+    if (!id) return id.error();
+    out.push_back(id.value());
+  }
+  return out;
+}
+
+int run_units(UnitsArgs& a) {
+  if (!finish_view_options(a.c.view, "units")) return 2;
+  auto data = prepare("units", a.c);
+  if (!data) return fail("units", data.error().to_string());
+  const render::Components& comp = data->components;
+  render::CatalogueFilter f;
+  f.faction = a.c.faction, f.counter = a.c.counter, f.natives = a.natives;
+  auto ch = ids_of(a.chassis, [&](const std::string& n) { return comp.find_chassis(n); });
+  auto we = ids_of(a.weapons, [&](const std::string& n) { return comp.find_weapon(n); });
+  auto ar = ids_of(a.armours, [&](const std::string& n) { return comp.find_armour(n); });
+  auto re = ids_of(a.reactors, [&](const std::string& n) { return comp.find_reactor(n); });
+  for (const auto* r : {&ch, &we, &ar, &re})
+    if (!*r) return fail("units", r->error().message, 2);
+  f.chassis = ch.value(), f.weapons = we.value(), f.armours = ar.value(), f.reactors = re.value();
+  const std::vector<render::UnitSpec> specs = render::unit_catalogue(comp, f);
+  if (specs.empty()) return fail("units", "no design the game allows matches the filter", 2);
+
+  auto cache = std::make_shared<render::ModelCache>();
+  const render::SheetJobOptions opt = sheet_options(a.c);
+  std::vector<std::unique_ptr<render::BatchJob>> jobs;
+  for (const auto& s : specs) jobs.push_back(render::make_unit_sheet_job(data.value(), cache, s, opt, a.c.animate));
+  const render::BatchReport report = run_jobs(jobs, a.c, "units");
+
+  // index.json: every unit with its files, or why it failed (job order = catalogue order).
+  nlohmann::ordered_json index;
+  index["smac"] = a.c.smac;
+  index["faction_slot"] = a.c.faction;
+  index["counter"] = a.c.counter;
+  nlohmann::ordered_json units = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < specs.size(); ++i) {
+    nlohmann::ordered_json u;
+    u["name"] = render::unit_name(comp, specs[i]);
+    u["ids"] = {specs[i].chassis, specs[i].weapon, specs[i].armour, specs[i].reactor};
+    if (specs[i].native) u["native"] = specs[i].native;
+    nlohmann::ordered_json files = nlohmann::ordered_json::array();
+    if (i < report.written.size())
+      for (const auto& p : report.written[i]) files.push_back(fs::path(p).filename().string());
+    u["files"] = files;
+    for (const auto& fl : report.failures)
+      if (fl.label == u["name"]) u["error"] = fl.message;
+    units.push_back(std::move(u));
+  }
+  index["units"] = std::move(units);
+  index["ok"] = report.ok;
+  index["failed"] = report.failed;
+  const std::string json = index.dump(1) + "\n";
+  if (auto st = render::write_file_atomic(a.c.out + "/index.json",
+                                          {reinterpret_cast<const uint8_t*>(json.data()), json.size()});
+      !st)
+    return fail("units", st.error().to_string());
+  return report.exit_code();
+}
+
+void add_design_help(CLI::App& app, std::string& chassis, std::string& weapon, std::string& armour,
+                     std::string& reactor) {
+  app.add_option("--chassis", chassis,
+                 "alpha.txt #CHASSIS: Infantry, Speeder, Hovertank, Foil, Cruiser, Needlejet, Copter, Gravship, "
+                 "Missile");
+  app.add_option("--weapon", weapon,
+                 "alpha.txt #WEAPONS, full or short name: Hand Weapons, Laser, Particle Impactor, Gatling Laser, "
+                 "Missile Launcher, Chaos Gun, Fusion Laser, Tachyon Bolt, Plasma Shard, Quantum Laser, Graviton "
+                 "Gun, Singularity Laser, Psi Attack, Planet Buster, Colony Module, Terraforming Unit, Troop "
+                 "Transport, Supply Transport, Probe Team, Alien Artifact, Conventional Payload");
+  app.add_option("--armour,--armor", armour,
+                 "alpha.txt #DEFENSES, full or short name: No Armor (Scout), Synthmetal, Plasma Steel, Silksteel, "
+                 "Photon Wall, Probability Sheath, Neutronium, Antimatter, Stasis, Psi");
+  app.add_option("--reactor", reactor, "alpha.txt #REACTORS: Fission, Fusion, Quantum, Singularity")
+      ->capture_default_str();
 }
 
 }  // namespace
@@ -130,38 +304,30 @@ int run_unit(const UnitArgs& a) {
 Command add_unit(CLI::App& root) {
   auto a = std::make_shared<UnitArgs>();
   CLI::App* app = root.add_subcommand(
-      "unit", "Build one unit from its parts as the game's vehicle builder does and draw each facing");
-  app->add_option("--smac", a->smac, "game folder: the .cvr files, alpha.txt, palette.pcx, system.txt (any case)")
-      ->required();
-  app->add_option("-o,--output", a->out, "output folder (NAME_f<k>.png per facing and NAME.json)")->required();
-  app->add_option("--chassis", a->chassis,
-                  "alpha.txt #CHASSIS: Infantry, Speeder, Hovertank, Foil, Cruiser, Needlejet, Copter, Gravship, "
-                  "Missile");
-  app->add_option("--weapon", a->weapon,
-                  "alpha.txt #WEAPONS, full or short name: Hand Weapons, Laser, Particle Impactor, Gatling Laser, "
-                  "Missile Launcher, Chaos Gun, Fusion Laser, Tachyon Bolt, Plasma Shard, Quantum Laser, Graviton "
-                  "Gun, Singularity Laser, Psi Attack, Planet Buster, Colony Module, Terraforming Unit, Troop "
-                  "Transport, Supply Transport, Probe Team, Alien Artifact, Conventional Payload");
-  app->add_option("--armour,--armor", a->armour,
-                  "alpha.txt #DEFENSES, full or short name: No Armor (Scout), Synthmetal, Plasma (Steel), "
-                  "Silksteel, Photon (Wall), Probability (Sheath), Neutronium, Antimatter, Stasis, Psi");
-  app->add_option("--reactor", a->reactor, "alpha.txt #REACTORS: Fission, Fusion, Quantum, Singularity")
-      ->capture_default_str();
+      "unit", "One unit built from its parts as the game's vehicle builder does, as a sprite sheet");
+  add_common(*app, a->c);
+  add_design_help(*app, a->chassis, a->weapon, a->armour, a->reactor);
   app->add_option("--ability", a->abilities,
                   "alpha.txt #ABILITIES (repeatable); with models: Super Former, Air Superiority, Carrier Deck, "
                   "Comm Jammer, Antigrav Struts, Fungicide Tanks, Heavy Artillery, Hypnotic Trance, Repair Bay, "
                   "Drop Pods");
   app->add_option("--native", a->native, "a native instead of a design: worms, isle, locusts");
-  app->add_option("--faction", a->faction,
-                  "faction slot 0..7 (the player number; system.txt: 0 alien, 1 Gaian green, 2 Labyrinth blue, "
-                  "3 Archon white, 4 Morgan yellow, 5 Spartan black, 6 Conclavist orange, 7 Keeper purple)")
-      ->capture_default_str();
-  app->add_option("--counter", a->counter, "the game's animation counter (frames of the animated parts)")
-      ->capture_default_str();
-  app->add_option("--zoom", a->zoom, "zoom: scale 0.07*(zoom+16)/16, cell 100x75 scaled alike")->capture_default_str();
-  app->add_option("--facings", a->facings, "facings to draw (0..7)")->delimiter(',');
-  app->add_flag("--fit", a->fit, "grow the canvas to the unit's extent over all facings");
+  app->add_flag("--views", a->views, "one 8-bit PNG per facing at the game's cell instead of a sheet");
   return Command{app, [a] { return run_unit(*a); }};
 }
+
+Command add_units(CLI::App& root) {
+  auto a = std::make_shared<UnitsArgs>();
+  CLI::App* app = root.add_subcommand(
+      "units", "Every unit design the game allows (or a filtered subset) as sprite sheets, plus index.json");
+  add_common(*app, a->c);
+  app->add_option("--chassis", a->chassis, "only these chassis (names, comma-separated)")->delimiter(',');
+  app->add_option("--weapon", a->weapons, "only these weapons / modules")->delimiter(',');
+  app->add_option("--armour,--armor", a->armours, "only these armours")->delimiter(',');
+  app->add_option("--reactor", a->reactors, "only these reactors")->delimiter(',');
+  app->add_flag("--natives", a->natives, "also Mind Worms, Isle of the Deep, Locusts of Chiron");
+  return Command{app, [a] { return run_units(*a); }};
+}
+
 
 }  // namespace cvrsplat::cli

@@ -21,6 +21,7 @@ Command add_sheet(CLI::App& root);
 Command add_dump(CLI::App& root);
 Command add_diff(CLI::App& root);
 Command add_unit(CLI::App& root);
+Command add_units(CLI::App& root);
 Command add_convert(CLI::App& root);
 
 }  // namespace cvrsplat::cli

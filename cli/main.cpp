@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
       add_dump(root),
       add_diff(root),
       add_unit(root),
+      add_units(root),
       add_convert(root),
   };
   try {

@@ -64,6 +64,8 @@ add_library(cvrsplat_units
   units/unit_catalogue.cpp
   units/unit_scene.cpp
   units/unit_json.cpp
+  units/unit_sheet_job.cpp
 )
 add_library(cvrsplat::units ALIAS cvrsplat_units)
-target_link_libraries(cvrsplat_units PUBLIC cvrsplat::core cvrsplat::render PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(cvrsplat_units PUBLIC cvrsplat::core cvrsplat::render cvrsplat::sheet
+  PRIVATE nlohmann_json::nlohmann_json)

@@ -1,7 +1,9 @@
-// `cvrsplat unit` end to end: the built binary on the real game folder. Its
-// PNGs must hold the game's indices (the engine-refs unit images), its JSON
-// the parts list; bad names are usage errors (2), a missing part file an
-// input error (1) naming the unit and the file.
+// `cvrsplat unit` and `cvrsplat units` end to end: the built binary on the
+// real game folder. unit --views PNGs must hold the game's indices (the
+// engine-refs unit images), its JSON the parts list; a sheet lists its parts
+// in meta.cvrsplat.sources; bad names are usage errors (2), a missing part
+// file an input error (1) naming the unit and the file; `units --chassis
+// speeder` writes one sheet per allowed design and an index of them all.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -44,7 +46,8 @@ TEST(UnitCli, SpeederLaserMatchesTheGameAndListsItsParts) {
   fs::remove_all(out);
   fs::create_directories(out);
   const std::string base = "--smac '" + smac + "' -o '" + out.string() + "'";
-  const CliRun ok = run_cvrsplat("unit " + base + " --chassis SPEEDER --weapon laser --armour synthmetal --reactor fission", out);
+  const CliRun ok =
+      run_cvrsplat("unit " + base + " --views --chassis SPEEDER --weapon laser --armour synthmetal --reactor fission", out);
   ASSERT_EQ(ok.code, 0) << ok.output;
   const std::string name = "Speeder-Laser-Synthmetal_Armor-Fission_Plant-slot1";
   for (int f = 0; f < 8; ++f) {
@@ -64,7 +67,7 @@ TEST(UnitCli, SpeederLaserMatchesTheGameAndListsItsParts) {
       }
     EXPECT_EQ(diff, 0) << "facing " << f;
   }
-  std::ifstream jf(out / (name + ".json"));
+  std::ifstream jf(out / (name + ".unit.json"));
   ASSERT_TRUE(jf);
   const auto j = nlohmann::json::parse(jf);
   EXPECT_EQ(j["parts"].size(), 13u);
@@ -82,6 +85,57 @@ TEST(UnitCli, SpeederLaserMatchesTheGameAndListsItsParts) {
   EXPECT_EQ(missing.code, 1) << missing.output;
   EXPECT_NE(missing.output.find("Foil-Laser"), std::string::npos) << missing.output;
   EXPECT_NE(missing.output.find("VFL.cvr"), std::string::npos) << missing.output;
+}
+
+TEST(UnitCli, SheetListsThePartsInItsMeta) {
+  const std::string smac = test::smac_dir();
+  if (smac.empty()) GTEST_SKIP() << "no ../shared/testdata/smac";
+  const fs::path out = fs::path(test::binary_dir()) / "unit_cli_sheet";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const CliRun r = run_cvrsplat("unit --smac '" + smac + "' -o '" + out.string() +
+                                    "' --no-progress --indexed --animate --chassis infantry --weapon laser --armour photon",
+                                out);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::string name = "Infantry-Laser-Photon_Wall-Fission_Plant-slot1";
+  for (const char* suffix : {".png", "_indexed.png", ".unit.json"}) EXPECT_TRUE(fs::exists(out / (name + suffix))) << suffix;
+  std::ifstream jf(out / (name + ".json"));
+  ASSERT_TRUE(jf);
+  const auto j = nlohmann::json::parse(jf);
+  const auto& sources = j["meta"]["cvrsplat"]["sources"];
+  ASSERT_EQ(sources.size(), 7u);  // VI VW01 VGMT VGMTP viptawal vipta01 viptr00
+  EXPECT_EQ(fs::path(sources[4]["file"].get<std::string>()).filename(), "Viptawal.cvr");
+  EXPECT_EQ(j["frames"].size(), 8u * 15u);  // counters 0..14: VI's cnt % 15
+}
+
+TEST(UnitCli, UnitsSpeederWritesEveryAllowedDesignAndAnIndex) {
+  const std::string smac = test::smac_dir();
+  if (smac.empty()) GTEST_SKIP() << "no ../shared/testdata/smac";
+  const fs::path out = fs::path(test::binary_dir()) / "units_cli_speeder";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const CliRun r = run_cvrsplat("units --smac '" + smac + "' -o '" + out.string() + "' --chassis speeder --no-progress", out);
+  // Some designs need files the test data lacks (VW02, vpt): those fail, the others are written.
+  EXPECT_EQ(r.code, 1) << r.output;
+  std::ifstream jf(out / "index.json");
+  ASSERT_TRUE(jf) << r.output;
+  const auto index = nlohmann::json::parse(jf);
+  ASSERT_EQ(index["units"].size(), 18u * 10u * 4u);  // render::unit_catalogue's speeders
+  int ok = 0, failed = 0;
+  for (const auto& u : index["units"]) {
+    if (u.contains("error")) {
+      ++failed;
+      EXPECT_NE(u["error"].get<std::string>().find("missing"), std::string::npos) << u.dump();
+      continue;
+    }
+    ++ok;
+    ASSERT_EQ(u["files"].size(), 3u) << u.dump();
+    for (const auto& f : u["files"]) EXPECT_TRUE(fs::exists(out / f.get<std::string>())) << f;
+  }
+  EXPECT_EQ(ok, index["ok"].get<int>());
+  EXPECT_EQ(failed, index["failed"].get<int>());
+  EXPECT_GT(ok, 0);
+  std::printf("units --chassis speeder: %d sheets, %d designs lack files\n", ok, failed);
 }
 
 }  // namespace

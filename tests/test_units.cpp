@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <sstream>
 
 #include "core/cvr_read.h"
@@ -16,6 +17,7 @@
 #include "render/units/unit_assets.h"
 #include "render/units/unit_builder.h"
 #include "render/units/unit_catalogue.h"
+#include "render/units/unit_scene.h"
 #include "tests/testutil.h"
 
 namespace cvrsplat {
@@ -376,33 +378,47 @@ TEST(UnitOffsets, DeltasOfTheAnimationFiles) {
   EXPECT_EQ(ht.parts[7].offset, data()->offsets.ht_gun);
 }
 
-// ---- every unit whose files are present resolves ----
+// ---- every unit whose files are present renders ----
 
-TEST(UnitAssets, ResolvesPartsOrNamesTheMissingFiles) {
+TEST(UnitAssets, EveryUnitWithItsFilesRendersInAllFacings) {
   NEED_DATA();
   render::ModelCache cache;
   render::CatalogueFilter f;
   f.natives = true;
-  int resolved = 0, missing = 0;
+  f.reactors = {1};  // the reactor swaps one file (VRCP0r, VR0r): one of them keeps this test quick
+  std::map<std::string, int> missing;
+  int drawn = 0, lacking = 0;
+  render::PreparedView scratch;
+  render::Frame frame;
   for (const auto& s : render::unit_catalogue(data()->components, f)) {
     auto u = render::build_unit(data()->components, s, data()->offsets);
     ASSERT_TRUE(u);
-    auto parts = render::resolve_parts(*data(), u.value(), u->parts, cache);
-    if (render::missing_files(*data(), u.value()).empty()) {
-      ASSERT_TRUE(parts) << parts.error().to_string();
-      for (const auto& p : parts.value()) {
-        ASSERT_NE(p.model, nullptr);
-        EXPECT_EQ(p.table == nullptr, p.part.table == PartTable::kOwn);
-      }
-      ++resolved;
-    } else {
-      ASSERT_FALSE(parts);
-      EXPECT_NE(parts.error().message.find(u->name), std::string::npos);
-      ++missing;
+    auto scene = render::unit_scene(*data(), u.value(), cache);
+    const auto lack = render::missing_files(*data(), u.value());
+    if (!lack.empty()) {
+      ASSERT_FALSE(scene);
+      EXPECT_NE(scene.error().message.find(u->name), std::string::npos);
+      EXPECT_NE(scene.error().message.find(lack[0]), std::string::npos);
+      for (const auto& m : lack) ++missing[m];
+      ++lacking;
+      continue;
     }
+    ASSERT_TRUE(scene) << scene.error().to_string();
+    for (const auto& p : scene->parts) EXPECT_EQ(p.table == nullptr, p.part.table == PartTable::kOwn);
+    for (int facing = 0; facing < 8; ++facing) {
+      render::ViewSpec v = u->view(0);
+      v.facing = facing, v.canvas = render::Canvas{300, 240, 150, 160};  // larger than any unit at zoom 0
+      render::render_view(scene->scene, v, scratch, frame, render::kOutIndex);
+      EXPECT_GT(frame.clip.voxels, 0u) << u->name;
+      EXPECT_EQ(frame.clip.clipped, 0u) << u->name;
+    }
+    ++drawn;
   }
-  std::printf("catalogue: %d units resolve, %d lack files in the test data\n", resolved, missing);
-  EXPECT_GT(resolved, 0);
+  std::string lacks;
+  for (const auto& [file, n] : missing) lacks += " " + file + " (" + std::to_string(n) + ")";
+  std::printf("catalogue (Fission): %d units drawn in 8 facings; %d skipped, missing:%s\n", drawn, lacking,
+              lacks.c_str());
+  EXPECT_GT(drawn, 0);
 }
 
 }  // namespace

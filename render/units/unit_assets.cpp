@@ -7,6 +7,7 @@
 #include "core/cvr_read.h"
 #include "core/game_text.h"
 #include "core/pcx.h"
+#include "core/sha256.h"
 
 namespace cvrsplat::render {
 namespace {
@@ -111,6 +112,17 @@ core::Result<std::shared_ptr<const core::Model>> ModelCache::get(const core::Gam
   std::lock_guard<std::mutex> lock(mu_);
   auto [it, inserted] = models_.emplace(key, std::make_shared<const core::Model>(std::move(m.value())));
   return it->second;
+}
+
+core::Result<std::string> ModelCache::sha256(const std::string& path) {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (auto it = hashes_.find(path); it != hashes_.end()) return it->second;
+  }
+  auto h = core::sha256_file(path);
+  if (!h) return h.error();
+  std::lock_guard<std::mutex> lock(mu_);
+  return hashes_.emplace(path, h.value()).first->second;
 }
 
 std::vector<std::string> missing_files(const UnitData& data, const Unit& unit) {

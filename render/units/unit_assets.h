@@ -47,10 +47,13 @@ const char* offset_source_file(PartOffset o);
 class ModelCache {
  public:
   core::Result<std::shared_ptr<const core::Model>> get(const core::GameDir& dir, const std::string& file);
+  // SHA-256 (hex) of the file at PATH, computed once.
+  core::Result<std::string> sha256(const std::string& path);
 
  private:
   std::mutex mu_;
   std::map<std::string, std::shared_ptr<const core::Model>> models_;  // by lower-case name
+  std::map<std::string, std::string> hashes_;                          // by path
 };
 
 struct ResolvedPart {

@@ -70,6 +70,7 @@ struct Builder {
     p.offset_from = r.offset;
     p.offset = offset_of(r.offset, offsets);
     p.frame = r.frame == FrameRule::kCounter ? c.counter : r.frame == FrameRule::kCounterMod15 ? c.counter % 15 : 0;
+    p.frame_rule = r.frame;
     p.rule = cite;
     out.push_back(std::move(p));
   }
@@ -199,12 +200,12 @@ core::Result<Unit> build_unit(const Components& comp, const UnitSpec& in, const 
     if (s.native == kNativeLocusts) {
       const int l = std::clamp(level, 0, 7);
       u.scale_num *= 5 + l, u.scale_den *= 8;
-      p.file = "nlc.cvr", p.frame = s.counter;
+      p.file = "nlc.cvr", p.frame = s.counter, p.frame_rule = FrameRule::kCounter;
     } else {
       const int l = std::clamp(level, 0, 6);
       u.scale_num *= (s.native == kNativeMindWorms ? 12 : 6) + l, u.scale_den *= 8;
       p.file = s.native == kNativeMindWorms ? "nw.cvr" : "ni.cvr";
-      p.frame = 30 + s.counter % 5;
+      p.frame = 30 + s.counter % 5, p.frame_rule = FrameRule::kNative;
     }
     u.scale_rules.push_back("engine-units §2.5 native size (level " + std::to_string(level) + ")");
     u.parts.push_back(std::move(p));

@@ -44,6 +44,14 @@ enum class AddVariant : uint8_t {
 };
 const char* variant_name(AddVariant v);  // "add_object", "add_object_offset", ...
 
+// How a part's frame follows the animation counter cnt (§5.1–5.2, engine-units §2.5).
+enum class FrameRule : uint8_t {
+  kZero,          // 0
+  kCounter,       // cnt (vsptb, vsptf, viptawal…, nlc)
+  kCounterMod15,  // cnt % 15 (VI, vpt, vipta0x, VCTB)
+  kNative,        // 30 + cnt % 5 (nw, ni)
+};
+
 struct UnitPart {
   std::string file;
   PartTable table = PartTable::kOwn;
@@ -51,6 +59,7 @@ struct UnitPart {
   PartOffset offset_from = PartOffset::kNone;
   core::Vec3f offset{};                    // resolved from offset_from
   int frame = 0;
+  FrameRule frame_rule = FrameRule::kZero;
   std::string rule;                        // the table row that added it, e.g. "§5.2 Speeder"
 
   AddVariant variant() const;

@@ -31,8 +31,6 @@ enum class When : uint8_t {
 
 // How the file name ends: "VRCP0" + (r-1), "VSPA0" + class, "vipta0" + (class-1).
 enum class Digit : uint8_t { kNone, kReactorMinus1, kClass, kClassMinus1 };
-// Frame passed to add_object (§5.2).
-enum class FrameRule : uint8_t { kZero, kCounter, kCounterMod15 };
 
 struct PartRule {
   const char* file;
