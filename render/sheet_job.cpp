@@ -11,7 +11,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class SheetJob final : public BatchJob {
+class SheetJob final : public SheetBuilderJob {
  public:
   SheetJob(SheetInput in, const SheetJobOptions& o, std::string refuse)
       : in_(std::move(in)), opt_(o), refuse_(std::move(refuse)) {}
@@ -61,15 +61,8 @@ class SheetJob final : public BatchJob {
     return builder_->views();
   }
 
-  core::Status step(int i) override {
-    builder_->render(i);
-    return core::Ok{};
-  }
-
   core::Result<std::vector<std::string>> close() override {
-    const Sheet sheet = builder_->finish();
-    builder_.reset();
-    auto written = write_sheet_files(sheet, opt_.spec, meta_, opt_.out_dir, opt_.png_level);
+    auto written = write_sheet(opt_.spec, meta_, opt_);
     scene_.parts.clear();
     models_.clear();
     return written;
@@ -98,10 +91,22 @@ class SheetJob final : public BatchJob {
   SheetMeta meta_;
   std::vector<std::unique_ptr<core::Model>> models_;
   Scene scene_;
-  std::unique_ptr<SheetBuilder> builder_;
 };
 
 }  // namespace
+
+core::Status SheetBuilderJob::step(int i) {
+  builder_->render(i);
+  return core::Ok{};
+}
+
+core::Result<std::vector<std::string>> SheetBuilderJob::write_sheet(const SheetSpec& spec,
+                                                                    const SheetMeta& meta,
+                                                                    const SheetJobOptions& o) {
+  const Sheet sheet = builder_->finish();
+  builder_.reset();
+  return write_sheet_files(sheet, spec, meta, o.out_dir, o.png_level);
+}
 
 std::unique_ptr<BatchJob> make_sheet_job(SheetInput input, const SheetJobOptions& options,
                                          std::string refuse) {

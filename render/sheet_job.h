@@ -26,6 +26,19 @@ struct SheetJobOptions {
   int png_level = 1;  // zlib level: encoding dominates a sheet's time
 };
 
+// The part every sheet job shares (also the unit catalogue's): the steps
+// are the builder's views; write_sheet() finishes the sheet, frees the
+// builder and writes the files. Subclasses make builder_ in open().
+class SheetBuilderJob : public BatchJob {
+ public:
+  core::Status step(int i) override;
+
+ protected:
+  core::Result<std::vector<std::string>> write_sheet(const SheetSpec& spec, const SheetMeta& meta,
+                                                     const SheetJobOptions& options);
+  std::unique_ptr<SheetBuilder> builder_;
+};
+
 std::unique_ptr<BatchJob> make_sheet_job(SheetInput input, const SheetJobOptions& options,
                                          std::string refuse = {});
 

@@ -47,7 +47,11 @@ Json frame_json(const Sheet& s, const SheetCell& c) {
   f["trimmed"] = c.trimmed;
   f["spriteSourceSize"] = rect(c.trim_x, c.trim_y, c.w, c.h);
   f["sourceSize"] = Json{{"w", s.cell.width}, {"h", s.cell.height}};
-  f["pivot"] = Json{{"x", double(s.cell.ax) / s.cell.width}, {"y", double(s.cell.ay) / s.cell.height}};
+  // Normalised to sourceSize (the untrimmed cell), as TexturePacker writes
+  // it; PixiJS and older Phaser read the same point as "anchor".
+  const Json pivot{{"x", double(s.cell.ax) / s.cell.width}, {"y", double(s.cell.ay) / s.cell.height}};
+  f["pivot"] = pivot;
+  f["anchor"] = pivot;
   return f;
 }
 

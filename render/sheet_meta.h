@@ -2,7 +2,8 @@
 //
 // sheet_json writes the TexturePacker "JSON Hash" layout that Phaser and
 // PixiJS read (`frames.{name}` with frame, rotated:false, trimmed,
-// spriteSourceSize, sourceSize, pivot normalised to the cell), or with
+// spriteSourceSize, sourceSize, pivot normalised to the cell and the same
+// point as "anchor" for PixiJS), or with
 // MetaFormat::array the "JSON Array" variant (`frames: [{filename, …}]`).
 // `meta` has app, version, image, format, size, scale, Aseprite-style
 // frameTags (one per facing, frames in sheet order) and a `cvrsplat` block:

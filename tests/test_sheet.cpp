@@ -95,6 +95,7 @@ TEST(Sheet, JsonAgreesWithPng) {
       EXPECT_LE(int(f["spriteSourceSize"]["y"]) + h, sh);
       EXPECT_DOUBLE_EQ(f["pivot"]["x"].get<double>() * sw, ax);
       EXPECT_DOUBLE_EQ(f["pivot"]["y"].get<double>() * sh, ay);
+      EXPECT_EQ(f["anchor"], f["pivot"]);
       for (int yy = y; yy < y + h; ++yy)
         for (int xx = x; xx < x + w; ++xx) ++owner.at(xx, yy);
     }
