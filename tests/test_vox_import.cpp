@@ -386,3 +386,58 @@ TEST(VoxImport, CorruptedFilesGiveErrorsOrModelsNeverCrashes) {
   }
   std::printf("of 240 corrupted files %zu parsed and %zu converted\n", parsed, converted);
 }
+
+TEST(VoxImport, SceneGraphTranslationsAndRotations) {
+  auto str = [](test::Bytes& b, const std::string& s) { b.u32(uint32_t(s.size())).str(s); };
+  auto chunk = [](const char* id, const test::Bytes& content) {
+    test::Bytes c;
+    c.raw({uint8_t(id[0]), uint8_t(id[1]), uint8_t(id[2]), uint8_t(id[3])}).u32(uint32_t(content.size())).u32(0);
+    return c.raw(content.b);
+  };
+  auto trn = [&](int id, int child, const std::string& name, const std::string& r, const std::string& t) {
+    test::Bytes c;
+    c.u32(uint32_t(id));
+    c.u32(name.empty() ? 0 : 1);
+    if (!name.empty()) { str(c, "_name"); str(c, name); }
+    c.u32(uint32_t(child)).u32(0xffffffffu).u32(0).u32(1);
+    c.u32(uint32_t(!r.empty() + !t.empty()));
+    if (!r.empty()) { str(c, "_r"); str(c, r); }
+    if (!t.empty()) { str(c, "_t"); str(c, t); }
+    return chunk("nTRN", c);
+  };
+  test::Bytes size, xyzi, grp, shp1, shp2;
+  size.u32(3).u32(1).u32(1);
+  xyzi.u32(3).raw({0, 0, 0, 1, 1, 0, 0, 1, 2, 0, 0, 1});  // a bar along x
+  grp.u32(1).u32(0).u32(2).u32(2).u32(4);
+  shp1.u32(3).u32(0).u32(1).u32(0).u32(0);
+  shp2.u32(5).u32(0).u32(1).u32(0).u32(0);
+  // The spec's example rotation: rows (0 1 0), (0 0 -1), (-1 0 0).
+  const int r = (1 << 0) | (2 << 2) | (0 << 4) | (1 << 5) | (1 << 6);
+  test::Bytes children;
+  for (const auto& c : {chunk("SIZE", size), chunk("XYZI", xyzi), trn(0, 1, "", "", ""), chunk("nGRP", grp),
+                        trn(2, 3, "plain", "", "10 0 0"), chunk("nSHP", shp1),
+                        trn(4, 5, "turned", std::to_string(r), "-10 0 5"), chunk("nSHP", shp2)})
+    children.raw(c.b);
+  test::Bytes file;
+  file.raw({'V', 'O', 'X', ' '}).u32(200).raw({'M', 'A', 'I', 'N'}).u32(0).u32(uint32_t(children.size())).raw(children.b);
+  auto scene = core::parse_vox(file.b, "graph");
+  ASSERT_TRUE(scene.ok()) << scene.error().to_string();
+  ASSERT_EQ(scene->instances.size(), 2u);
+  EXPECT_EQ(scene->instances[0].name, "plain");
+  EXPECT_EQ(scene->instances[0].translation, (std::array<int, 3>{10, 0, 0}));
+  EXPECT_EQ(scene->instances[1].name, "turned");
+  EXPECT_EQ(scene->instances[1].rotation, (std::array<int, 9>{0, 1, 0, 0, 0, -1, -1, 0, 0}));
+  EXPECT_EQ(scene->instances[1].translation, (std::array<int, 3>{-10, 0, 5}));
+  const core::Model m = convert(*scene);
+  ASSERT_EQ(m.objects.size(), 2u);
+  auto positions = [&](size_t o) {
+    std::set<std::array<int, 3>> s;
+    const auto& v = m.objects[o].lods[0].voxels;
+    for (size_t i = 0; i < v.size(); ++i) s.insert({v.x[i], v.y[i], v.z[i]});
+    return s;
+  };
+  // World points: plain = (9..11, 0, 0); turned = R·(-1..1, 0, 0) + (-10, 0, 5) = (-10, 0, 4..6).
+  // c = (x, -y, z), then shifted: c0 spans -10..11 (extent 22 -> min -11, shift -1), c2 starts at 0.
+  EXPECT_EQ(positions(0), (std::set<std::array<int, 3>>{{8, 0, 0}, {9, 0, 0}, {10, 0, 0}}));
+  EXPECT_EQ(positions(1), (std::set<std::array<int, 3>>{{-11, 0, 4}, {-11, 0, 5}, {-11, 0, 6}}));
+}
