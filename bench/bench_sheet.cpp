@@ -1,0 +1,134 @@
+// BM_Sheet: whole sheets rendered (views + layout, no PNG) with 1 and 2
+// threads; BM_PngEncode: that sheet written as RGBA PNG at each zlib level;
+// BM_VoxImport: the largest bundled .vox; BM_Encode: .cvr encoding.
+#include <benchmark/benchmark.h>
+
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <thread>
+
+#include "bench/util.h"
+#include "core/cvr_read.h"
+#include "core/cvr_write.h"
+#include "core/vox_import.h"
+#include "render/png_io.h"
+#include "render/sheet.h"
+
+namespace {
+
+using namespace cvrsplat;
+
+render::Sheet render_sheet(const render::Scene& scene, const render::SheetSpec& spec, int threads) {
+  render::SheetBuilder builder(scene, spec);
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int v; (v = next.fetch_add(1)) < builder.views();) builder.render(v);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& t : pool) t.join();
+  return builder.finish();
+}
+
+void register_sheet(const std::string& name) {
+  const std::string path = bench::real_file(name);
+  if (path.empty()) return;
+  auto loaded = core::load_cvr(path);
+  if (!loaded) return;
+  auto model = std::make_shared<core::Model>(std::move(loaded).value());
+  for (int threads : {1, 2}) {
+    benchmark::RegisterBenchmark(("BM_Sheet/" + name + "/threads:" + std::to_string(threads)).c_str(),
+                                 [model, threads](benchmark::State& state) {
+                                   const auto scene = render::Scene::of(*model);
+                                   render::SheetSpec spec;
+                                   int views = 0;
+                                   for (auto _ : state) {
+                                     auto sheet = render_sheet(scene, spec, threads);
+                                     views = int(sheet.cells.size());
+                                     benchmark::DoNotOptimize(sheet.rgba.row(0));
+                                   }
+                                   state.counters["views"] = views;
+                                   state.counters["views/s"] = benchmark::Counter(
+                                       views, benchmark::Counter::kIsIterationInvariantRate);
+                                 })
+        ->Unit(benchmark::kMillisecond)
+        ->UseRealTime();
+  }
+  for (int level : {0, 1, 3, 6, 9}) {
+    benchmark::RegisterBenchmark(("BM_PngEncode/" + name + "/level:" + std::to_string(level)).c_str(),
+                                 [model, level](benchmark::State& state) {
+                                   const auto scene = render::Scene::of(*model);
+                                   const auto sheet = render_sheet(scene, render::SheetSpec{}, 1);
+                                   const auto out = std::filesystem::temp_directory_path() /
+                                                    ("cvrsplat_bench_" + std::to_string(level) + ".png");
+                                   for (auto _ : state) {
+                                     auto s = render::write_rgba_png(out.string(), sheet.rgba, level);
+                                     if (!s) state.SkipWithError(s.error().to_string().c_str());
+                                   }
+                                   state.counters["bytes"] = double(std::filesystem::file_size(out));
+                                   const double px = double(sheet.rgba.width()) * sheet.rgba.height();
+                                   state.counters["pixels/s"] =
+                                       benchmark::Counter(px, benchmark::Counter::kIsIterationInvariantRate);
+                                   std::filesystem::remove(out);
+                                 })
+        ->Unit(benchmark::kMillisecond);
+  }
+}
+
+std::string largest_vox() {
+  const char* e = std::getenv("CVRSPLAT_VOXELS");
+  const std::filesystem::path dir = (e && *e) ? e : CVRSPLAT_DEFAULT_VOXELS;
+  std::string best;
+  uintmax_t size = 0;
+  std::error_code ec;
+  for (const auto& f : std::filesystem::recursive_directory_iterator(dir, ec))
+    if (f.path().extension() == ".vox" && f.file_size() > size) {
+      size = f.file_size();
+      best = f.path().string();
+    }
+  return best;
+}
+
+void BM_VoxImport(benchmark::State& state) {
+  const std::string path = largest_vox();
+  if (path.empty()) return state.SkipWithError("no .vox models (set CVRSPLAT_VOXELS)");
+  auto bytes = core::read_file_bytes(path);
+  if (!bytes) return state.SkipWithError(bytes.error().to_string().c_str());
+  size_t voxels = 0;
+  for (auto _ : state) {
+    auto scene = core::parse_vox(*bytes, path);
+    if (!scene) return state.SkipWithError(scene.error().to_string().c_str());
+    voxels = 0;
+    for (const auto& m : scene->models) voxels += m.voxels.size();
+    auto model = core::model_from_vox(*scene, core::VoxImportOptions{});
+    if (!model) return state.SkipWithError(model.error().to_string().c_str());
+    benchmark::DoNotOptimize(model);
+  }
+  state.SetLabel(std::filesystem::path(path).filename().string());
+  state.counters["voxels/s"] = benchmark::Counter(double(voxels), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_VoxImport)->Unit(benchmark::kMillisecond);
+
+void BM_Encode(benchmark::State& state, const char* name) {
+  const std::string path = bench::real_file(name);
+  if (path.empty()) return state.SkipWithError("no real game files (set CVRSPLAT_SMAC)");
+  auto m = core::load_cvr(path);
+  if (!m) return state.SkipWithError(m.error().to_string().c_str());
+  size_t voxels = 0;
+  for (const auto& o : m->objects)
+    for (const auto& l : o.lods) voxels += l.voxels.size();
+  for (auto _ : state) {
+    auto bytes = core::write_cvr(*m);
+    if (!bytes) return state.SkipWithError(bytes.error().to_string().c_str());
+    benchmark::DoNotOptimize(bytes);
+  }
+  state.counters["voxels/s"] = benchmark::Counter(double(voxels), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK_CAPTURE(BM_Encode, VI, "VI.cvr")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Encode, VJT01, "VJT01.cvr")->Unit(benchmark::kMillisecond);
+
+const int registered = (register_sheet("VI.cvr"), register_sheet("Ni.cvr"), 0);
+
+}  // namespace
