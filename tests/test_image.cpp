@@ -1,6 +1,7 @@
 // Image buffers, PNG round trips, atomic output files, SHA-256.
 #include <gtest/gtest.h>
 #include <png.h>
+#include <zlib.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -254,6 +255,28 @@ TEST(Png, TruncatedIndexedFileIsAnError) {
   auto r = render::read_indexed_png(path);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().file, path);
+}
+
+// A header claiming 100000 × 1 pixels is refused before anything is allocated
+// for it (libpng user limits, 32768 per side), by both readers.
+TEST(Png, OversizedHeaderIsAnError) {
+  TempDir dir;
+  const std::string path = dir.file("huge.png");
+  ASSERT_TRUE(render::write_indexed_png(path, ImageU8(1, 1), nullptr, test_palette(), 6).ok());
+  std::string b = slurp(path);
+  ASSERT_EQ(b.substr(12, 4), "IHDR");
+  const uint32_t width = 100000;
+  for (int i = 0; i < 4; ++i) b[16 + i] = char(width >> (24 - 8 * i));
+  const uint32_t crc = uint32_t(::crc32(0, reinterpret_cast<const Bytef*>(b.data() + 12), 17));
+  for (int i = 0; i < 4; ++i) b[29 + i] = char(crc >> (24 - 8 * i));
+  std::ofstream(path, std::ios::binary) << b;
+  auto r = render::read_indexed_png(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().file, path);
+  EXPECT_NE(r.error().message.find("IHDR"), std::string::npos) << r.error().message;
+  auto rgba = render::read_rgba_png(path);
+  ASSERT_FALSE(rgba.ok());
+  EXPECT_NE(rgba.error().message.find("100000x1"), std::string::npos) << rgba.error().message;
 }
 
 TEST(Png, LowBitDepthPaletteIsUnpacked) {
