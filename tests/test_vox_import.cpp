@@ -140,6 +140,15 @@ TEST(NormalCode, EveryCodeEncodesToAVectorWithItsOwnDirection) {
   EXPECT_EQ(core::encode_normal({0, 0, 0}), 0);
 }
 
+TEST(EngineLevel, DocumentedSamplesOfTheDefaultLight) {
+  // engine-render §1.3: the default light gives a2L = 14, a1L = 33 and these levels.
+  const auto a = core::light_angles({-0.57735f, 0.57735f, 0.57735f});
+  EXPECT_EQ(a, (std::array<int, 2>{14, 33}));
+  const std::pair<int, int> samples[] = {{0, 8}, {44, 10}, {89, 7}, {1000, 13}, {2047, 9}};
+  for (const auto& [n, level] : samples) EXPECT_EQ(core::engine_level(14, 33, uint16_t(n)), level) << n;
+  EXPECT_EQ(core::face_level(), 22);  // the one-band offset of §1.3 keeps it below 23
+}
+
 TEST(VoxImport, FlatFacesOfACubeHaveOneCodeAndOneLevel) {
   const int n = 20, r = 3;
   core::VoxImportOptions o;
