@@ -98,24 +98,23 @@ render::SheetJobOptions options(const fs::path& out) {
 TEST(Batch, RealFilesAndOneCorruptFile) {
   const std::string smac = test::smac_dir();
   if (smac.empty()) GTEST_SKIP() << "no real game files (set CVRSPLAT_SMAC)";
-  // The six smallest real files keep this fast (also under ThreadSanitizer).
-  std::vector<std::pair<uintmax_t, std::string>> sized;
-  for (const auto& e : fs::directory_iterator(smac))
-    if (e.path().extension() == ".cvr" || e.path().extension() == ".CVR")
-      sized.push_back({e.file_size(), e.path().string()});
-  std::sort(sized.begin(), sized.end());
-  ASSERT_GE(sized.size(), 6u);
+  // Six real files spread over the sorted list (small and large, animated
+  // and animation-only) keep this fast, also under ThreadSanitizer.
+  const std::vector<std::string> all = test::smac_cvr_files();
+  ASSERT_GE(all.size(), 6u);
+  std::vector<std::string> real;
+  for (size_t i = 0; i < 6; ++i) real.push_back(all[i * (all.size() - 1) / 5]);
   const fs::path dir = temp_dir("real");
   const fs::path bad = dir / "corrupt.cvr";
   {
-    std::string bytes = slurp(sized[0].second);
+    std::string bytes = slurp(real[0]);
     bytes.resize(bytes.size() / 2);  // cut in half: its FILE size no longer matches
     std::ofstream(bad, std::ios::binary) << bytes;
   }
   std::vector<std::string> files;
-  for (int i = 0; i < 3; ++i) files.push_back(sized[size_t(i)].second);
+  files.insert(files.end(), real.begin(), real.begin() + 3);
   files.push_back(bad.string());
-  for (int i = 3; i < 6; ++i) files.push_back(sized[size_t(i)].second);
+  files.insert(files.end(), real.begin() + 3, real.end());
   render::SheetJobOptions opt = options(dir / "out");
   fs::create_directories(opt.out_dir);
   opt.spec.facings = {0, 3, 6};
