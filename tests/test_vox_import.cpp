@@ -15,6 +15,7 @@
 #include "core/normal_code.h"
 #include "core/shade_palette.h"
 #include "core/vox_import.h"
+#include "render/light_table.h"
 #include "tests/testutil.h"
 
 namespace fs = std::filesystem;
@@ -147,6 +148,20 @@ TEST(EngineLevel, DocumentedSamplesOfTheDefaultLight) {
   const std::pair<int, int> samples[] = {{0, 8}, {44, 10}, {89, 7}, {1000, 13}, {2047, 9}};
   for (const auto& [n, level] : samples) EXPECT_EQ(core::engine_level(14, 33, uint16_t(n)), level) << n;
   EXPECT_EQ(core::face_level(), 22);  // the one-band offset of §1.3 keeps it below 23
+}
+
+TEST(EngineLevel, SameAsTheRenderersLightTable) {
+  // core keeps its own copy of the closed form (core must not depend on render/);
+  // it has to agree with the renderer's table everywhere.
+  for (int a2 = 0; a2 < 24; ++a2)
+    for (int a1 = 0; a1 < 89; a1 += 4) {
+      const uint8_t* row = render::light_row({a2, a1});
+      for (int n = 0; n < 2048; ++n) ASSERT_EQ(core::engine_level(a2, a1, uint16_t(n)), row[n]) << a2 << " " << a1 << " " << n;
+    }
+  const core::Vec3f l{-0.3f, 0.5f, -0.8f};
+  const auto a = core::light_angles(l);
+  const auto r = render::quantise_light(-l[0], -l[1], -l[2]);  // folded already
+  EXPECT_EQ(a, (std::array<int, 2>{r.a2L, r.a1L}));
 }
 
 TEST(VoxImport, FlatFacesOfACubeHaveOneCodeAndOneLevel) {
