@@ -7,10 +7,14 @@ namespace cvrsplat::core {
 std::string Error::to_string() const {
   std::string s;
   if (!file.empty()) s += file + ": ";
+  // The offset is printed with a chunk path, or when it is not 0: an error
+  // about a whole file (cannot open, not a .cvr) has neither.
   if (!chunk_path.empty()) s += chunk_path + " ";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "@0x%llx: ", static_cast<unsigned long long>(offset));
-  s += buf;
+  if (!chunk_path.empty() || offset != 0) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "@0x%llx: ", static_cast<unsigned long long>(offset));
+    s += buf;
+  }
   s += message;
   return s;
 }

@@ -21,7 +21,8 @@ struct Error {
   uint64_t offset = 0;     // absolute byte offset in the input
   std::string message;     // what was expected and what was found
 
-  // "file: chunk/path @0x1a2b: message" (parts left out when empty).
+  // "file: chunk/path @0x1a2b: message". The file is left out when empty;
+  // the offset is shown with a chunk path or when it is not 0.
   std::string to_string() const;
 };
 
