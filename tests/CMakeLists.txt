@@ -44,6 +44,8 @@ target_link_libraries(cvrsplat_golden_inputs PUBLIC cvrsplat::core)
 add_executable(make_golden_inputs make_golden_inputs.cpp)
 target_link_libraries(make_golden_inputs PRIVATE cvrsplat_golden_inputs)
 cvrsplat_test(test_writer SOURCES test_cvr_write.cpp test_vox_import.cpp LIBS cvrsplat_golden_inputs cvrsplat::render)
+target_compile_definitions(test_writer PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
+add_dependencies(test_writer cvrsplat)  # the convert CLI test runs the built binary
 # Game units (issue 9): game-file parsers, colour tables, the vehicle builder's part lists.
 cvrsplat_test(test_units SOURCES test_game_files.cpp test_units.cpp test_unit_refs.cpp test_unit_cli.cpp
   LIBS cvrsplat::units cvrsplat::imageio nlohmann_json::nlohmann_json)

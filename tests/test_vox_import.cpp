@@ -8,6 +8,8 @@
 #include <iterator>
 #include <map>
 #include <random>
+
+#include <unistd.h>
 #include <set>
 
 #include "core/cvr_read.h"
@@ -464,4 +466,27 @@ TEST(VoxImport, SceneGraphTranslationsAndRotations) {
   // c = (x, -y, z), then shifted: c0 spans -10..11 (extent 22 -> min -11, shift -1), c2 starts at 0.
   EXPECT_EQ(positions(0), (std::set<std::array<int, 3>>{{8, 0, 0}, {9, 0, 0}, {10, 0, 0}}));
   EXPECT_EQ(positions(1), (std::set<std::array<int, 3>>{{-11, 0, 4}, {-11, 0, 5}, {-11, 0, 6}}));
+}
+
+TEST(ConvertCli, VoxToCvrAndErrors) {
+  const std::string vox = test::voxels_dir();
+  if (vox.empty()) GTEST_SKIP() << "no .vox test data (set CVRSPLAT_VOXELS or ../shared/testdata/voxels)";
+  const fs::path out = fs::temp_directory_path() / ("cvrsplat_convert_" + std::to_string(::getpid()) + ".cvr");
+  const std::string exe = CVRSPLAT_EXE;
+  auto run = test::run_command(exe + " convert " + vox + "/mmmm/chr_cop2.vox '" + out.string() +
+                               "' --lods 2 --material --name cop --rotate 2 --bridge 12");
+  ASSERT_EQ(run.code, 0) << run.out;
+  EXPECT_NE(run.out.find("object 0 lod 1"), std::string::npos) << run.out;
+  auto m = core::load_cvr(out.string());
+  ASSERT_TRUE(m.ok()) << m.error().to_string();
+  EXPECT_EQ(m->db_name, "cop");
+  EXPECT_TRUE(m->material.has_value());
+  ASSERT_EQ(m->objects.size(), 1u);
+  EXPECT_EQ(m->objects[0].lods.size(), 2u);
+  EXPECT_FALSE(fs::exists(out.string() + ".tmp"));
+  fs::remove(out);
+  EXPECT_EQ(test::run_command(exe + " convert /nonexistent.vox '" + out.string() + "'").code, 1);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(test::run_command(exe + " convert only_one_argument.vox").code, 2);
+  EXPECT_EQ(test::run_command(exe + " convert a.vox b.cvr --lods 0").code, 2);
 }

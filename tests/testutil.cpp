@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+
+#include <sys/wait.h>
 
 namespace fs = std::filesystem;
 
@@ -46,6 +49,18 @@ std::vector<std::string> smac_cvr_files() {
     if (lower(e.path().extension().string()) == ".cvr") out.push_back(e.path().string());
   std::sort(out.begin(), out.end());
   return out;
+}
+
+CommandRun run_command(const std::string& command) {
+  CommandRun r;
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int st = ::pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
 }
 
 Bytes& Bytes::u8(uint8_t v) { b.push_back(v); return *this; }

@@ -25,6 +25,14 @@ std::string find_ci(const std::string& dir, const std::string& name);
 // The .cvr files of smac_dir() (any case of the extension), sorted; empty without it.
 std::vector<std::string> smac_cvr_files();
 
+// Runs a shell command (stderr folded into stdout) and returns its exit code
+// (-1 if it did not exit normally) and output.
+struct CommandRun {
+  int code = -1;
+  std::string out;
+};
+CommandRun run_command(const std::string& command);
+
 // Little-endian byte builder for hand-made fixtures.
 struct Bytes {
   std::vector<uint8_t> b;
