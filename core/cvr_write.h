@@ -17,6 +17,10 @@
 // the model's own chains and direction codes are written as they are, which
 // re-creates a decoded real file byte for byte.
 //
+// OBJECT_COUNTER is the number of objects written. Chunks the decoder skipped
+// (Model::unknown_chunks) and the 0x04040202 allocation hint are not written:
+// their bytes are not kept. save_cvr writes PATH.tmp and renames it.
+//
 // Errors (never exceptions): coordinates or chain starts outside int16,
 // normal codes > 2047, animation tracks shorter than the frame count, kept
 // chains that do not walk onto their voxels.
