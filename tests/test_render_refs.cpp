@@ -69,6 +69,7 @@ TEST(EngineRefs, EveryImageMatchesTheGame) {
     ++images;
     if (index_sha(frame.index) == e["sha256_indices"]) {
       ++exact;
+      if (kTies.count(name)) std::printf("engine-ref %s: 0 differing pixels (listed tie)\n", name.c_str());
       continue;
     }
     auto ref = render::read_indexed_png(refs + "/" + name);
