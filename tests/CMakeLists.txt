@@ -51,6 +51,7 @@ cvrsplat_test(test_units SOURCES test_game_files.cpp test_units.cpp test_unit_re
   LIBS cvrsplat::units cvrsplat::imageio nlohmann_json::nlohmann_json)
 target_compile_definitions(test_units PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_units cvrsplat)  # the CLI test runs the built binary
+cvrsplat_test(test_unit_batch SOURCES test_unit_batch.cpp LIBS cvrsplat::units LABELS batch)
 # Sheets and batch (issue 4); the batch tests also run under ThreadSanitizer (label batch).
 cvrsplat_test(test_sheet SOURCES test_sheet.cpp LIBS cvrsplat::sheet nlohmann_json::nlohmann_json)
 cvrsplat_test(test_batch SOURCES test_batch.cpp LIBS cvrsplat::sheet nlohmann_json::nlohmann_json

@@ -196,6 +196,29 @@ TEST(RealGameFiles, AlphaTxtListsMatchEngineUnits1) {
             (std::array<int, 3>{7, 12, 9}));
 }
 
+// Untrusted text and bytes: every truncation of the real files and random
+// garbage parse to a value or an Error, never a crash (ASan checks the reads).
+TEST(RealGameFiles, TruncatedAndGarbledInputsGiveErrors) {
+  const std::string smac = test::smac_dir();
+  if (smac.empty()) GTEST_SKIP() << "no ../shared/testdata/smac";
+  const std::string alpha = slurp(test::find_ci(smac, "alpha.txt"));
+  const std::string sys = slurp(test::find_ci(smac, "system.txt"));
+  int errors = 0;
+  for (size_t n = 0; n < alpha.size(); n += 211) errors += !core::parse_alpha_txt(alpha.substr(0, n), "a");
+  for (size_t n = 0; n < sys.size(); n += 37) errors += !core::parse_system_txt(sys.substr(0, n), "s");
+  EXPECT_GT(errors, 0);
+  uint32_t seed = 12345;
+  const auto next = [&seed] { return seed = seed * 1103515245u + 12345u; };
+  for (int round = 0; round < 200; ++round) {
+    std::string text = round % 2 ? alpha : sys;
+    for (int k = 0; k < 40; ++k) text[next() % text.size()] = static_cast<char>(next() >> 8);
+    (void)core::parse_alpha_txt(text, "a");
+    (void)core::parse_system_txt(text, "s");
+    std::vector<uint8_t> bytes(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(next() % text.size()));
+    (void)core::read_pcx_palette(bytes, "p");
+  }
+}
+
 TEST(RealGameFiles, PaletteHeader) {
   const std::string smac = test::smac_dir();
   if (smac.empty()) GTEST_SKIP() << "no ../shared/testdata/smac";
