@@ -76,12 +76,17 @@ void SheetBuilder::render(int view) {
   out->box = view_extent(pv);
   prepare_view(scene_, s, tight_canvas(out->box), pv);
   draw_prepared(pv, scene_.rgb(), out->unit, kOutIndex | kOutRgba);
+  // Kept until finish(): only what the layers use.
+  out->unit.depth = ImageU16{};
+  out->unit.rgb555 = ImageU16{};
 
   if (spec_.shadow) {
     prepare_shadow(scene_, s, cell, pv);
     out->shadow_box = view_extent(pv);
     prepare_shadow(scene_, s, tight_canvas(out->shadow_box), pv);
     draw_shadow(pv, out->shadow);
+    out->shadow.index = ImageU8{};
+    out->shadow.depth = ImageU16{};
   }
   out_[size_t(view)] = std::move(out);
 }
