@@ -51,8 +51,8 @@ list(FILTER _oiio_inc EXCLUDE REGEX "opencv")
 set_target_properties(OpenImageIO::OpenImageIO PROPERTIES
   INTERFACE_INCLUDE_DIRECTORIES "${_oiio_inc}" INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "")
 
-# cvrsplat::units — the game's units: palette, faction/armour tables, the
-# vehicle builder's part lists (issue 9). Data only; drawing them is render's.
+# cvrsplat::units — the game's units (issue 9): palette, faction/armour tables,
+# the vehicle builder's part lists, their scenes and sheet jobs (docs/units.md).
 add_library(cvrsplat_units
   units/game_palette.cpp
   units/colour_tables.cpp
