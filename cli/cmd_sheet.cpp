@@ -144,7 +144,7 @@ int run_sheet(SheetArgs& a) {
       bad.label = r;
       inputs.push_back(bad);
       refusals.resize(inputs.size());
-      refusals.back() = render::error_text(in.error());
+      refusals.back() = in.error().to_string();
       continue;
     }
     inputs.push_back(std::move(*in));
@@ -154,7 +154,7 @@ int run_sheet(SheetArgs& a) {
     for (const std::string& p : a.parts) {
       auto part = render::parse_part(p);
       if (!part) {
-        std::fprintf(stderr, "sheet: %s\n", render::error_text(part.error()).c_str());
+        std::fprintf(stderr, "sheet: %s\n", part.error().to_string().c_str());
         return 2;
       }
       assembly.parts.push_back(std::move(*part));

@@ -13,11 +13,6 @@
 
 namespace cvrsplat::render {
 
-std::string error_text(const core::Error& e) {
-  if (!e.chunk_path.empty() || e.offset != 0) return e.to_string();
-  return e.file.empty() ? e.message : e.file + ": " + e.message;
-}
-
 int batch_threads(int jobs) {
   if (jobs > 0) return jobs;
   return std::max(1u, std::thread::hardware_concurrency());
@@ -114,12 +109,12 @@ class Runner {
       try {
         if (t.kind == Task::open) {
           opened = jobs_[t.job]->open();
-          if (!opened) error = error_text(opened.error());
+          if (!opened) error = opened.error().to_string();
         } else if (t.kind == Task::run) {
-          if (auto st = jobs_[t.job]->step(t.index); !st) error = error_text(st.error());
+          if (auto st = jobs_[t.job]->step(t.index); !st) error = st.error().to_string();
         } else {
           closed = jobs_[t.job]->close();
-          if (!closed) error = error_text(closed.error());
+          if (!closed) error = closed.error().to_string();
         }
       } catch (const std::exception& e) {
         error = std::string("internal error: ") + e.what();

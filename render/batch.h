@@ -73,8 +73,4 @@ BatchReport run_batch(std::vector<std::unique_ptr<BatchJob>>& jobs, const BatchO
 // The worker count `jobs` = 0 means (at least 1).
 int batch_threads(int jobs);
 
-// An Error as the runner prints it: with chunk path and offset when it is
-// about bytes, else "file: message" (no "@0x0").
-std::string error_text(const core::Error& e);
-
 }  // namespace cvrsplat::render
