@@ -41,7 +41,7 @@ Command add_convert(CLI::App& root) {
   app->add_flag("--material", args->material, "also write the 16-bit MATERIAL table");
   app->add_option("--name", args->name, "DB/palette/scene name (default: the input's file name)");
   app->add_option("--rotate", args->rotate,
-                  "quarter turns about the vertical axis, (c0,c1) -> (-c1,c0) each (default 0)");
+                  "quarter turns about the vertical axis, (c0,c1) -> (-c1,c0) each, as facing 2K turns (default 0)");
   app->add_option("--bridge", args->bridge,
                   "join walks through up to N-1 voxels plotted again, as the game's exporter did "
                   "(fewer jump groups; 0 = every voxel once, the default; 12 is a good value)")

@@ -15,7 +15,8 @@
 // side MagicaVoxel's front view shows — faces +c1, the game's forward, which
 // points at the camera at facing 0, so the sprite looks like that front view
 // without mirroring. rotate turns the result by quarter turns about c2,
-// (c0, c1) → (−c1, c0) each. The whole scene is then shifted so that its
+// (c0, c1) → (−c1, c0) each: the same turn as the game's facing rotation
+// Rz(k·45°) for k = 2·rotate (cvr-format §4.4). The whole scene is then shifted so that its
 // bounding box is centred in c0/c1 (min = −floor(extent/2), as the real files)
 // and sits on c2 = 0. Voxel positions carry the placement; every object gets
 // one animation frame with location 0, identity matrix and flag 0.
