@@ -159,6 +159,26 @@ TEST(CvrWrite, Version10HasNoStopEntries) {
   EXPECT_EQ(voxels_of(b), voxels_of(m.objects[0].lods[0]));
 }
 
+TEST(CvrWrite, EmptyBlockAndObjectWithoutGeometry) {
+  core::Model m = with_voxels({});
+  core::Object bare;
+  bare.name = "no geometry";
+  bare.has_animation = true;
+  m.frames = 2;
+  bare.anim.flags = {0, 0x80};
+  bare.anim.location = {core::Vec3f{1, 2, 3}, core::Vec3f{4, 5, 6}};
+  bare.anim.matrix.assign(2, core::Mat3f{1, 0, 0, 0, 1, 0, 0, 0, 1});
+  m.objects.push_back(bare);
+  const core::Model d = decode(encode(m));
+  ASSERT_EQ(d.objects.size(), 2u);
+  ASSERT_EQ(d.objects[0].lods.size(), 1u);
+  EXPECT_EQ(d.objects[0].lods[0].voxels.size(), 0u);
+  EXPECT_EQ(d.objects[0].lods[0].declared_count, 1u);  // the STOP alone
+  EXPECT_TRUE(d.objects[1].lods.empty());
+  EXPECT_EQ(d.objects[1].anim.flags, bare.anim.flags);
+  EXPECT_EQ(d.objects[1].anim.location, bare.anim.location);
+}
+
 TEST(CvrWrite, PlannedWalksAreConnectedAndCoverEveryVoxelOnce) {
   std::vector<int16_t> x, y, z;
   for (int i = 0; i < 3000; ++i) {  // a scattered cloud with repeats
