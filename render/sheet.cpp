@@ -75,7 +75,7 @@ void SheetBuilder::render(int view) {
   prepare_view(scene_, s, cell, pv);
   out->box = view_extent(pv);
   prepare_view(scene_, s, tight_canvas(out->box), pv);
-  draw_prepared(pv, scene_.rgb(), out->unit, kOutIndex | kOutRgba);
+  draw_prepared(pv, scene_.rgb(), out->unit, kOutIndex | kOutRgba, spec_.kernel);
   // Kept until finish(): only what the layers use.
   out->unit.depth = ImageU16{};
   out->unit.rgb555 = ImageU16{};

@@ -43,6 +43,7 @@ struct SheetSpec {
   bool composite = false;     // the unit over its shadow (implies the shadow pass)
   bool indexed = false;       // keep palette indices and coverage
   uint8_t shadow_alpha = 60;  // shadow pixels: black at this alpha (INFERRED "darken by 60")
+  Kernel kernel = Kernel::best;  // scalar: the unit drawn by the reference kernel (golden tests)
 };
 
 // One frame of the sheet.
