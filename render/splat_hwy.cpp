@@ -9,6 +9,17 @@
 // level = row[n], index = table[level·256 + colour] as byte gathers), then
 // plotted in stream order by the same plot code as the reference, because
 // depth ties make the order part of the output.
+//
+// Footprints inside the canvas take the run path (DrawRuns): at small zooms
+// a voxel is a fraction of a pixel, so several voxels in a row land on the
+// same pixel. Under the strict depth test (engine-render §2) a sequence of
+// plots of one pixel leaves the same result as one plot of its first voxel
+// of minimum depth, and plots of different pixels commute. So each vector
+// reduces its runs of equal pixel offset to that voxel (a segmented
+// "first minimum" scan over key = depth·256 + voxel), and only the run
+// winners are depth-tested, in stream order; colours are looked up only for
+// pixels that are written. A 2×2 block with the same top-left pixel covers
+// the same four pixels with the same depth, so the same reduction holds.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "render/splat_hwy.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -34,7 +45,171 @@ struct Block {
   alignas(64) int32_t index[kBlock];
   alignas(64) int32_t rgb[kBlock];
   alignas(64) int32_t off[kBlock];  // pixel offset when the footprint is inside, else −1
+  // Run winners of the current block, in stream order (DrawRuns), with room
+  // for one whole vector stored past the last one.
+  alignas(64) int32_t win_off[kBlock + 64];
+  alignas(64) uint32_t win_key[kBlock + 64];  // depth << 8 | voxel index in the block
+  alignas(64) int16_t tail[3][64];            // the last voxels of a LOD, padded for loads
 };
+
+// Plotting through precomputed offsets is possible for this target.
+inline bool offsets_usable(const detail::Plotter& p) {
+  return p.shared_offsets() && int64_t(p.ds) * (p.height + 1) < int64_t(INT32_MAX);
+}
+
+// Plots the block's run winners in order; the colour is looked up only for
+// a pixel that is written (a 2×2 block needs it for any of its four).
+template <detail::Foot F>
+void PlotWinners(const PreparedObject& o, const core::Voxels& vox, uint32_t base,
+                 const detail::Plotter& p, const Block& b, size_t count) {
+  const auto colour_key = [&](uint32_t key) {
+    const uint32_t k = base + (key & 0xFFu);
+    return unsigned(o.level_of_normal[vox.normal[k]]) * 256u + vox.colour[k];
+  };
+  for (size_t w = 0; w < count; ++w) {
+    const ptrdiff_t off = b.win_off[w];
+    const uint32_t key = b.win_key[w];
+    const uint16_t z = uint16_t(key >> 8);
+    if constexpr (F == detail::Foot::small) {
+      uint16_t& dst = p.depth[off];
+      if (z >= dst) continue;
+      dst = z;
+      const unsigned ck = colour_key(key);
+      p.index[off] = o.colour_table[ck];
+      if (p.rgb555) p.rgb555[off] = o.rgb555_table[ck];
+    } else {
+      if (z >= p.depth[off] && z >= p.depth[off + 1] && z >= p.depth[off + p.ds] &&
+          z >= p.depth[off + p.ds + 1])
+        continue;
+      const unsigned ck = colour_key(key);
+      const uint8_t ix = o.colour_table[ck];
+      const uint16_t rgb = o.rgb555_table ? o.rgb555_table[ck] : uint16_t(0);
+      p.at(off, z, ix, rgb);  // row order, as the reference
+      p.at(off + 1, z, ix, rgb);
+      p.at(off + p.ds, z, ix, rgb);
+      p.at(off + p.ds + 1, z, ix, rgb);
+    }
+  }
+}
+
+// The run path for 1×1 and 2×2 footprints (see the top of the file); needs
+// offsets_usable. Positions come from the block's reference voxel by 16-bit
+// wrapping differences, exact for any walk of fewer than 32768 steps.
+template <detail::Foot F>
+void DrawRuns(const PreparedView& v, const PreparedObject& o, detail::Plotter& p, Block& b) {
+  const hn::ScalableTag<int32_t> d;
+  const hn::RebindToUnsigned<decltype(d)> du;
+  const hn::Rebind<int16_t, decltype(d)> d16;
+  const size_t N = hn::Lanes(d);
+  const core::Voxels& vox = o.lod->voxels;
+  const size_t nvox = vox.size();
+  const uint32_t* mr = reinterpret_cast<const uint32_t*>(o.mr);
+  const auto m0 = hn::Set(d, o.mr[0]), m1 = hn::Set(d, o.mr[1]), m2 = hn::Set(d, o.mr[2]);
+  const auto m3 = hn::Set(d, o.mr[3]), m4 = hn::Set(d, o.mr[4]), m5 = hn::Set(d, o.mr[5]);
+  const auto m6 = hn::Set(d, o.mr[6]), m7 = hn::Set(d, o.mr[7]), m8 = hn::Set(d, o.mr[8]);
+  const uint32_t ox = uint32_t(v.origin_x) * 256u, oy = uint32_t(v.origin_y) * 256u;
+  const auto wlim = hn::Set(du, uint32_t(p.width - 1)), hlim = hn::Set(du, uint32_t(p.height - 1));
+  const auto vstride = hn::Set(d, int32_t(p.ds)), none = hn::Set(d, -1);
+  const auto lane = hn::Iota(d, 0);
+  // Lane permutations: the lane s further on (the last lane past the end,
+  // which is a later voxel too) for the scan, and the previous lane.
+  alignas(64) int32_t idx[64];
+  const auto table = [&](int s) {
+    for (size_t l = 0; l < N; ++l) idx[l] = int32_t(std::clamp<ptrdiff_t>(ptrdiff_t(l) + s, 0, ptrdiff_t(N) - 1));
+    return hn::SetTableIndices(d, idx);
+  };
+  const auto next1 = table(1), next2 = table(2), next4 = table(4), next8 = table(8), prev = table(-1);
+  const auto first_lane = hn::FirstN(d, 1);
+  const auto last_lane = hn::Eq(lane, hn::Set(d, int32_t(N) - 1));
+  // Segmented suffix minimum within runs of adjacent lanes (joining equal
+  // offsets that are not adjacent could pick a later tie ahead of an
+  // earlier one). END is all ones once lanes i..i+s reach the run's end;
+  // then the unsigned minimum with it keeps the key.
+  const auto scan = [&](auto& key, auto& end, const auto& next) {
+    const auto later = hn::Or(hn::TableLookupLanes(key, next), end);
+    key = hn::BitCast(d, hn::Min(hn::BitCast(du, key), hn::BitCast(du, later)));
+    end = hn::Or(end, hn::TableLookupLanes(end, next));
+  };
+
+  for (uint32_t c = 0; c < o.chain_count; ++c) {
+    const ChainStart& cs = v.chains[o.first_chain + c];
+    uint32_t X = uint32_t(cs.x) + ox, Y = uint32_t(cs.y) + oy, Z = cs.z;
+    int16_t rx = cs.pos[0], ry = cs.pos[1], rz = cs.pos[2];
+    for (uint32_t i = cs.first, end = cs.first + cs.count; i < end;) {
+      const uint32_t n = std::min(kBlock, end - i);
+      const auto vX = hn::Set(d, int32_t(X)), vY = hn::Set(d, int32_t(Y)), vZ = hn::Set(d, int32_t(Z));
+      const auto vrx = hn::Set(d16, rx), vry = hn::Set(d16, ry), vrz = hn::Set(d16, rz);
+      size_t winners = 0;
+      for (uint32_t j = 0; j < n; j += uint32_t(N)) {
+        const uint32_t k = i + j;
+        const int16_t *sx = vox.x.data() + k, *sy = vox.y.data() + k, *sz = vox.z.data() + k;
+        if (k + N > nvox) {  // a vector past the LOD's end reads a padded copy
+          for (size_t l = 0; l < N; ++l) {
+            b.tail[0][l] = k + l < nvox ? sx[l] : 0;
+            b.tail[1][l] = k + l < nvox ? sy[l] : 0;
+            b.tail[2][l] = k + l < nvox ? sz[l] : 0;
+          }
+          sx = b.tail[0], sy = b.tail[1], sz = b.tail[2];
+        }
+        const auto dx = hn::PromoteTo(d, hn::Sub(hn::LoadU(d16, sx), vrx));
+        const auto dy = hn::PromoteTo(d, hn::Sub(hn::LoadU(d16, sy), vry));
+        const auto dz = hn::PromoteTo(d, hn::Sub(hn::LoadU(d16, sz), vrz));
+        const auto px = hn::Add(vX, hn::Add(hn::Add(hn::Mul(m0, dx), hn::Mul(m1, dy)), hn::Mul(m2, dz)));
+        const auto py = hn::Add(vY, hn::Add(hn::Add(hn::Mul(m3, dx), hn::Mul(m4, dy)), hn::Mul(m5, dz)));
+        const auto pz = hn::Add(
+            vZ, hn::ShiftLeft<8>(hn::Add(hn::Add(hn::Mul(m6, dx), hn::Mul(m7, dy)), hn::Mul(m8, dz))));
+        const auto cx = hn::ShiftRight<8>(px), cy = hn::ShiftRight<8>(py);
+        const auto active = hn::FirstN(d, n - j);
+        const auto in = hn::And(active, hn::RebindMask(d, hn::And(hn::Lt(hn::BitCast(du, cx), wlim),
+                                                                  hn::Lt(hn::BitCast(du, cy), hlim))));
+        const auto out = hn::AndNot(in, active);
+        if constexpr (F == detail::Foot::block) {
+          if (!hn::AllFalse(d, out)) {
+            // An edge footprint moves inward (splat_plot.h): plot this
+            // vector voxel by voxel, after the winners before it.
+            PlotWinners<F>(o, vox, i, p, b, winners);
+            winners = 0;
+            hn::Store(px, d, b.x);
+            hn::Store(py, d, b.y);
+            hn::Store(pz, d, reinterpret_cast<int32_t*>(b.z));
+            for (size_t l = 0; l < N && j + l < n; ++l) {
+              const uint32_t kk = k + uint32_t(l);
+              const unsigned ck = unsigned(o.level_of_normal[vox.normal[kk]]) * 256u + vox.colour[kk];
+              p.plot<F>(b.x[l], b.y[l], uint16_t(b.z[l] >> 16), o.colour_table[ck],
+                        o.rgb555_table ? o.rgb555_table[ck] : uint16_t(0));
+            }
+            continue;
+          }
+        } else {
+          p.clipped += hn::CountTrue(d, out);
+        }
+        const auto off = hn::IfThenElse(in, hn::Add(hn::Mul(cy, vstride), cx), none);
+        auto key = hn::Or(hn::BitCast(d, hn::ShiftLeft<8>(hn::ShiftRight<16>(hn::BitCast(du, pz)))),
+                          hn::Add(lane, hn::Set(d, int32_t(j))));
+        auto end = hn::VecFromMask(d, hn::Or(last_lane, hn::Ne(hn::TableLookupLanes(off, next1), off)));
+        if (N > 1) scan(key, end, next1);
+        if (N > 2) scan(key, end, next2);
+        if (N > 4) scan(key, end, next4);
+        if (N > 8) scan(key, end, next8);
+        for (size_t s = 16; s < N; s *= 2) scan(key, end, table(int(s)));
+        const auto start = hn::And(in, hn::Or(first_lane, hn::Ne(hn::TableLookupLanes(off, prev), off)));
+        hn::StoreU(hn::Compress(off, start), d, b.win_off + winners);
+        hn::StoreU(hn::BitCast(du, hn::Compress(key, start)), du, b.win_key + winners);
+        winners += hn::CountTrue(d, start);
+      }
+      PlotWinners<F>(o, vox, i, p, b, winners);
+      const uint32_t last = i + n - 1;  // the reference for the next block
+      const uint32_t dx = uint32_t(int32_t(int16_t(vox.x[last] - rx)));
+      const uint32_t dy = uint32_t(int32_t(int16_t(vox.y[last] - ry)));
+      const uint32_t dz = uint32_t(int32_t(int16_t(vox.z[last] - rz)));
+      X += mr[0] * dx + mr[1] * dy + mr[2] * dz;
+      Y += mr[3] * dx + mr[4] * dy + mr[5] * dz;
+      Z += (mr[6] * dx + mr[7] * dy + mr[8] * dz) << 8;
+      rx = vox.x[last], ry = vox.y[last], rz = vox.z[last];
+      i += n;
+    }
+  }
+}
 
 template <detail::Foot F>
 void DrawObject(const PreparedView& v, const PreparedObject& o, detail::Plotter& p, Block& b) {
@@ -56,8 +231,7 @@ void DrawObject(const PreparedView& v, const PreparedObject& o, detail::Plotter&
   // Footprints wholly inside the canvas (the same test for 1×1 and 2×2,
   // splat_plot.h) are plotted through a precomputed offset; the rest, and
   // every cover splat, through the full plot with the edge rule.
-  const bool offsets = F != detail::Foot::cover && p.shared_offsets() &&
-                       int64_t(p.ds) * (p.height + 1) < int64_t(INT32_MAX);
+  const bool offsets = F != detail::Foot::cover && offsets_usable(p);
   const hn::RebindToUnsigned<decltype(d)> du;
   const auto wlim = hn::Set(du, uint32_t(p.width - 1)), hlim = hn::Set(du, uint32_t(p.height - 1));
   const auto vstride = hn::Set(d, int32_t(p.ds)), none = hn::Set(d, -1);
@@ -140,14 +314,22 @@ void DrawObject(const PreparedView& v, const PreparedObject& o, detail::Plotter&
   }
 }
 
+template <detail::Foot F>
+void DrawFootprint(const PreparedView& v, const PreparedObject& o, detail::Plotter& p, Block& b) {
+  if (offsets_usable(p))
+    DrawRuns<F>(v, o, p, b);
+  else
+    DrawObject<F>(v, o, p, b);
+}
+
 void SplatViewSimd(const PreparedView& view, const SplatTarget& target, ClipCounts& counts) {
   detail::Plotter p(target);
   Block block;
   for (const PreparedObject& o : view.objects) {
     counts.voxels += detail::voxels_of(view, o);
     switch (detail::foot_of(view, o)) {
-      case detail::Foot::small: DrawObject<detail::Foot::small>(view, o, p, block); break;
-      case detail::Foot::block: DrawObject<detail::Foot::block>(view, o, p, block); break;
+      case detail::Foot::small: DrawFootprint<detail::Foot::small>(view, o, p, block); break;
+      case detail::Foot::block: DrawFootprint<detail::Foot::block>(view, o, p, block); break;
       case detail::Foot::cover:
         p.cover_hx = detail::cover_half_fixed(o.cover_half_x);
         p.cover_hy = detail::cover_half_fixed(o.cover_half_y);
