@@ -187,6 +187,23 @@ TEST(Batch, UnwritableFolderNamesThePath) {
       << r.report.failures[0].message;
 }
 
+// The command: an output folder it cannot create is exit 1 naming it; usage errors are 2.
+TEST(Batch, CommandExitCodes) {
+  const fs::path dir = temp_dir("cli");
+  std::ofstream(dir / "file") << "x";
+  const std::string exe = std::string(CVRSPLAT_EXE) + " sheet " + golden_files()[0];
+  const auto bad_dir = test::run_command(exe + " -o " + (dir / "file" / "sub").string());
+  EXPECT_EQ(bad_dir.code, 1);
+  EXPECT_NE(bad_dir.out.find((dir / "file" / "sub").string()), std::string::npos) << bad_dir.out;
+  EXPECT_EQ(test::run_command(exe + " -o " + dir.string() + " --frames 3-1").code, 2);
+  EXPECT_EQ(test::run_command(exe + " -o " + dir.string() + " --facings 0,9").code, 2);
+  const auto ok = test::run_command(exe + " -o " + (dir / "out").string() + " --meta array --progress");
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  EXPECT_NE(ok.out.find("\"ok\":true"), std::string::npos) << ok.out;
+  std::ifstream in(dir / "out" / "cube.json");
+  EXPECT_TRUE(nlohmann::json::parse(in)["frames"].is_array());
+}
+
 TEST(Batch, FailedWriteKeepsThePreviousFile) {
   const fs::path dir = temp_dir("failed_write");
   render::SheetJobOptions opt = options(dir);
