@@ -52,6 +52,41 @@ struct Block {
   alignas(64) int16_t tail[3][64];            // the last voxels of a LOD, padded for loads
 };
 
+#if HWY_TARGET > HWY_AVX3
+// Lane indices of the set bits of an 8-bit mask, in order (the rest 0).
+// Highway 1.0.3's Compress for 256-bit and narrower vectors copies its own
+// 1 KiB table onto the stack on every call, which cost more than the scan.
+struct CompressTable {
+  alignas(32) int32_t lanes[256][8];
+  CompressTable() {
+    for (int m = 0; m < 256; ++m) {
+      int n = 0;
+      for (int l = 0; l < 8; ++l) lanes[m][l] = 0;
+      for (int l = 0; l < 8; ++l)
+        if (m & (1 << l)) lanes[m][n++] = l;
+    }
+  }
+};
+#endif
+
+// The lanes of A and of B where M is set, moved to the front in order.
+template <class D, class V, class M>
+HWY_INLINE void CompressBoth(D d, M m, V& a, V& b) {
+#if HWY_TARGET <= HWY_AVX3
+  (void)d;
+  a = hn::Compress(a, m);
+  b = hn::Compress(b, m);
+#else
+  static const CompressTable table;
+  static_assert(HWY_MAX_BYTES / 4 <= 8, "the table holds 8 lanes");
+  uint8_t bits[8] = {};
+  hn::StoreMaskBits(d, m, bits);
+  const auto pick = hn::SetTableIndices(d, table.lanes[bits[0]]);
+  a = hn::TableLookupLanes(a, pick);
+  b = hn::TableLookupLanes(b, pick);
+#endif
+}
+
 // Plotting through precomputed offsets is possible for this target.
 inline bool offsets_usable(const detail::Plotter& p) {
   return p.shared_offsets() && int64_t(p.ds) * (p.height + 1) < int64_t(INT32_MAX);
@@ -193,8 +228,10 @@ void DrawRuns(const PreparedView& v, const PreparedObject& o, detail::Plotter& p
         if (N > 8) scan(key, end, next8);
         for (size_t s = 16; s < N; s *= 2) scan(key, end, table(int(s)));
         const auto start = hn::And(in, hn::Or(first_lane, hn::Ne(hn::TableLookupLanes(off, prev), off)));
-        hn::StoreU(hn::Compress(off, start), d, b.win_off + winners);
-        hn::StoreU(hn::BitCast(du, hn::Compress(key, start)), du, b.win_key + winners);
+        auto won = off;
+        CompressBoth(d, start, won, key);
+        hn::StoreU(won, d, b.win_off + winners);
+        hn::StoreU(hn::BitCast(du, key), du, b.win_key + winners);
         winners += hn::CountTrue(d, start);
       }
       PlotWinners<F>(o, vox, i, p, b, winners);
