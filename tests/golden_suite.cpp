@@ -146,8 +146,16 @@ std::string rgba_text(const Rgba8& p) {
 std::string index_text(const Rgba8& p) { return p.a ? "index " + std::to_string(p.r) : "background"; }
 
 // One image's verdict; empty when exact. DIFF is written beside the actual files.
+// Which frame of SHEET holds sheet pixel (x, y), for the message.
+std::string cell_at(const render::Sheet& sheet, int x, int y) {
+  for (const render::SheetCell& c : sheet.cells)
+    if (x >= c.x && y >= c.y && x < c.x + c.w && y < c.y + c.h)
+      return " (facing " + std::to_string(c.facing) + ", frame " + std::to_string(c.frame) + ")";
+  return " (padding)";
+}
+
 std::string image_difference(const std::string& what, const ImageRgba8& want, const ImageRgba8& got,
-                             bool indices, const fs::path& diff) {
+                             bool indices, const render::Sheet& sheet, const fs::path& diff) {
   const render::DiffStats s = render::compare_images(want, got);
   if (s.same_size() && s.differing == 0) return {};
   std::ostringstream m;
@@ -159,9 +167,9 @@ std::string image_difference(const std::string& what, const ImageRgba8& want, co
   }
   auto value = indices ? index_text : rgba_text;
   m << s.differing << " of " << s.pixels << " pixels differ (" << s.percent(s.differing) << "%); first at ("
-    << s.first.x << ", " << s.first.y << "): expected " << value(s.first.a) << ", actual "
-    << value(s.first.b) << "; largest channel difference " << s.max_error << " at (" << s.max_at.x
-    << ", " << s.max_at.y << ")";
+    << s.first.x << ", " << s.first.y << ")" << cell_at(sheet, s.first.x, s.first.y) << ": expected "
+    << value(s.first.a) << ", actual " << value(s.first.b) << "; largest channel difference "
+    << s.max_error << " at (" << s.max_at.x << ", " << s.max_at.y << ")";
   if (render::write_rgba_png(diff.string(), render::make_diff_image(want, got), 1))
     m << "; diff image " << diff.string();
   return m.str();
@@ -174,10 +182,10 @@ std::vector<std::string> differences(const GoldenCase& c, const Golden& g, const
   if (!g.error.empty()) return {label + ": " + g.error};
   fs::create_directories(out);
   const std::string base = label + " " + c.name;
-  if (auto d = image_difference(base + ".png", g.rgba, r.sheet.rgba, false, out / (c.name + ".diff.png"));
+  if (auto d = image_difference(base + ".png", g.rgba, r.sheet.rgba, false, r.sheet, out / (c.name + ".diff.png"));
       !d.empty())
     found.push_back(d);
-  if (auto d = image_difference(base + "_indexed.png", g.index, r.index, true,
+  if (auto d = image_difference(base + "_indexed.png", g.index, r.index, true, r.sheet,
                                 out / (c.name + "_indexed.diff.png"));
       !d.empty())
     found.push_back(d);

@@ -120,7 +120,7 @@ TEST(Golden, OnePixelChangedIsReported) {
   failures = test::check_golden(c, scalar, changes, tmp.string());
   ASSERT_EQ(failures.size(), 1u);
   EXPECT_NE(failures[0].find("_indexed.png: 1 of "), std::string::npos) << failures[0];
-  EXPECT_NE(failures[0].find(at + ": expected index " + std::to_string(old_index + 1) + ", actual index " +
+  EXPECT_NE(failures[0].find(at + " (facing 0, frame 0): expected index " + std::to_string(old_index + 1) + ", actual index " +
                              std::to_string(old_index)),
             std::string::npos)
       << failures[0];
