@@ -1,28 +1,12 @@
 // Every real game file decodes, with the counts of issue 2 (cvr-format §6).
 #include <gtest/gtest.h>
 
-#include <filesystem>
-
 #include "core/cvr_read.h"
 #include "tests/testutil.h"
 
-namespace fs = std::filesystem;
 using namespace cvrsplat;
 
 namespace {
-
-std::vector<std::string> real_files() {
-  std::vector<std::string> out;
-  const std::string dir = test::smac_dir();
-  if (dir.empty()) return out;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    std::string ext = e.path().extension().string();
-    for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext == ".cvr") out.push_back(e.path().string());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
 
 core::Model load(const std::string& name) {
   auto m = core::load_cvr(test::find_ci(test::smac_dir(), name));
@@ -38,7 +22,7 @@ core::Model load(const std::string& name) {
 TEST(RealDecode, AllFilesWithTheDocumentedTotals) {
   REQUIRE_SMAC();
   size_t files = 0, objects = 0, with_geometry = 0, lods = 0, voxels = 0, material = 0;
-  for (const auto& path : real_files()) {
+  for (const auto& path : test::smac_cvr_files()) {
     auto m = core::load_cvr(path);
     ASSERT_TRUE(m.ok()) << m.error().to_string();
     ++files;

@@ -91,11 +91,7 @@ TEST(Robust, EveryPrefixOfFiveRealFiles) {
 TEST(Robust, RandomCorruptionsOfAllRealFiles) {
   REQUIRE_SMAC();
   std::vector<std::vector<uint8_t>> files;
-  for (const auto& e : fs::directory_iterator(test::smac_dir())) {
-    std::string ext = e.path().extension().string();
-    for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext == ".cvr") files.push_back(*core::read_file_bytes(e.path().string()));
-  }
+  for (const auto& path : test::smac_cvr_files()) files.push_back(*core::read_file_bytes(path));
   ASSERT_EQ(files.size(), 100u);
   std::mt19937_64 rng(12345);
   size_t ok = 0, failed = 0;
