@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <hwy/targets.h>
-#include <regex>
 #include <set>
 #include <sstream>
 
@@ -48,8 +47,13 @@ std::string read_text(const fs::path& p) {
 // The JSON without the tool's version, which changes with every release and
 // is not part of what a sheet looks like.
 std::string comparable_json(const std::string& text) {
-  static const std::regex version("\"tool_version\":\\s*\"[^\"]*\"");
-  return std::regex_replace(text, version, "\"tool_version\": \"*\"");
+  const std::string key = "\"tool_version\": \"";
+  const size_t at = text.find(key);
+  const size_t to = at == std::string::npos ? at : text.find('"', at + key.size());
+  if (to == std::string::npos) return text;
+  std::string out;
+  out.append(text, 0, at + key.size()).append(1, '*').append(text, to, std::string::npos);
+  return out;
 }
 
 // Line number (1-based) and both lines of the first difference; 0 when equal.
