@@ -149,7 +149,6 @@ std::string rgba_text(const Rgba8& p) {
 
 std::string index_text(const Rgba8& p) { return p.a ? "index " + std::to_string(p.r) : "background"; }
 
-// One image's verdict; empty when exact. DIFF is written beside the actual files.
 // Which frame of SHEET holds sheet pixel (x, y), for the message.
 std::string cell_at(const render::Sheet& sheet, int x, int y) {
   for (const render::SheetCell& c : sheet.cells)
@@ -158,50 +157,54 @@ std::string cell_at(const render::Sheet& sheet, int x, int y) {
   return " (padding)";
 }
 
-std::string image_difference(const std::string& what, const ImageRgba8& want, const ImageRgba8& got,
-                             bool indices, const render::Sheet& sheet, const fs::path& diff) {
+// One image's verdict; empty when exact. FILE is the golden's name: the
+// actual image is written as OUT/FILE (by differences()), the diff beside it.
+std::string image_difference(const std::string& label, const std::string& file, const ImageRgba8& want,
+                             const ImageRgba8& got, bool indices, const render::Sheet& sheet,
+                             const fs::path& out) {
   const render::DiffStats s = render::compare_images(want, got);
   if (s.same_size() && s.differing == 0) return {};
   std::ostringstream m;
-  m << what << ": ";
+  m << label << " " << file << ": ";
   if (!s.same_size()) {
     m << "size differs: expected " << s.width_a << "x" << s.height_a << ", actual " << s.width_b << "x"
-      << s.height_b;
+      << s.height_b << "\n  actual " << (out / file).string();
     return m.str();
   }
   auto value = indices ? index_text : rgba_text;
   m << s.differing << " of " << s.pixels << " pixels differ (" << s.percent(s.differing) << "%); first at ("
     << s.first.x << ", " << s.first.y << ")" << cell_at(sheet, s.first.x, s.first.y) << ": expected "
     << value(s.first.a) << ", actual " << value(s.first.b) << "; largest channel difference "
-    << s.max_error << " at (" << s.max_at.x << ", " << s.max_at.y << ")";
+    << s.max_error << " at (" << s.max_at.x << ", " << s.max_at.y << ")\n  actual " << (out / file).string();
+  const fs::path diff = out / (fs::path(file).stem().string() + ".diff.png");
   if (render::write_rgba_png(diff.string(), render::make_diff_image(want, got), 1))
-    m << "; diff image " << diff.string();
+    m << "\n  diff   " << diff.string();
   return m.str();
 }
 
-// Every way RENDERED differs from GOLDEN, the actual files written to OUT when any.
+// Every way RENDERED differs from GOLDEN; the actual files are written to OUT when any.
 std::vector<std::string> differences(const GoldenCase& c, const Golden& g, const Rendered& r,
                                      const std::string& label, const fs::path& out) {
   std::vector<std::string> found;
   if (!g.error.empty()) return {label + ": " + g.error};
   fs::create_directories(out);
-  const std::string base = label + " " + c.name;
-  if (auto d = image_difference(base + ".png", g.rgba, r.sheet.rgba, false, r.sheet, out / (c.name + ".diff.png"));
+  if (auto d = image_difference(label, c.name + ".png", g.rgba, r.sheet.rgba, false, r.sheet, out);
       !d.empty())
     found.push_back(d);
-  if (auto d = image_difference(base + "_indexed.png", g.index, r.index, true, r.sheet,
-                                out / (c.name + "_indexed.diff.png"));
+  if (auto d = image_difference(label, c.name + "_indexed.png", g.index, r.index, true, r.sheet, out);
       !d.empty())
     found.push_back(d);
   for (int k = 0; k < 256; ++k)
     if (g.palette[size_t(k)] != r.sheet.palette[size_t(k)]) {
-      found.push_back(base + "_indexed.png: palette entry " + std::to_string(k) + " differs");
+      found.push_back(label + " " + c.name + "_indexed.png: palette entry " + std::to_string(k) + " differs");
       break;
     }
-  if (auto d = first_line_difference(g.json, r.json); !d.empty()) found.push_back(base + ".json: " + d);
+  if (auto d = first_line_difference(g.json, r.json); !d.empty())
+    found.push_back(label + " " + c.name + ".json: " + d + "\n  actual " +
+                    (out / (c.name + ".json")).string());
   if (found.empty()) return found;
-  auto written = render::write_sheet_files(r.sheet, r.spec, r.meta, out.string(), 1);
-  found.back() += written.ok() ? "\n  actual files in " + out.string() : "\n  " + written.error().to_string();
+  if (auto written = render::write_sheet_files(r.sheet, r.spec, r.meta, out.string(), 1); !written.ok())
+    found.push_back(written.error().to_string());
   return found;
 }
 

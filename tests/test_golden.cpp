@@ -101,6 +101,8 @@ TEST(Golden, OnePixelChangedIsReported) {
   EXPECT_NE(failures[0].find(got), std::string::npos) << failures[0];
   const fs::path out = fs::path(test::binary_dir()) / "golden_out" / "scalar" / c.expected;
   EXPECT_NE(failures[0].find((out / (c.name + ".diff.png")).string()), std::string::npos) << failures[0];
+  EXPECT_NE(failures[0].find("actual " + (out / (c.name + ".png")).string()), std::string::npos)
+      << failures[0];
   EXPECT_TRUE(fs::exists(out / (c.name + ".diff.png")));
   EXPECT_TRUE(fs::exists(out / (c.name + ".png")));
   std::printf("reported: %s\n", failures[0].c_str());
@@ -120,8 +122,8 @@ TEST(Golden, OnePixelChangedIsReported) {
   failures = test::check_golden(c, scalar, changes, tmp.string());
   ASSERT_EQ(failures.size(), 1u);
   EXPECT_NE(failures[0].find("_indexed.png: 1 of "), std::string::npos) << failures[0];
-  EXPECT_NE(failures[0].find(at + " (facing 0, frame 0): expected index " + std::to_string(old_index + 1) + ", actual index " +
-                             std::to_string(old_index)),
+  EXPECT_NE(failures[0].find(at + " (facing 0, frame 0): expected index " + std::to_string(old_index + 1) +
+                             ", actual index " + std::to_string(old_index)),
             std::string::npos)
       << failures[0];
   EXPECT_TRUE(changes.empty()) << "a check against another folder never updates";
@@ -199,7 +201,8 @@ Manifest read_manifest(const fs::path& p) {
 }
 
 TEST(Golden, RealFilesMatchManifest) {
-  if (test::smac_dir().empty()) GTEST_SKIP() << "real data absent (../shared/testdata/smac): manifest not checked";
+  if (test::smac_dir().empty())
+    GTEST_SKIP() << "real data absent (../shared/testdata/smac): manifest not checked";
   const fs::path path = fs::path(test::source_dir()) / "golden" / "real_manifest.tsv";
   std::vector<std::string> failures, changes;
   const Manifest got = real_manifest(test::kernel_variants(), failures);
