@@ -111,12 +111,16 @@ float view_scale(const ViewSpec& spec) {
   return s;
 }
 
+void retarget_view(PreparedView& view, const Canvas& canvas) {
+  view.canvas = canvas;
+  view.origin_x = canvas.ax - 128;
+  view.origin_y = canvas.ay - 128;
+}
+
 void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas,
                   PreparedView& out) {
-  out.canvas = canvas;
+  retarget_view(out, canvas);
   out.scale = view_scale(spec);
-  out.origin_x = canvas.ax - 128;
-  out.origin_y = canvas.ay - 128;
   out.splat = spec.splat;
   out.want_rgb555 = spec.colour == ColourPath::material;
   out.objects.clear();

@@ -70,4 +70,9 @@ struct PreparedView {
 void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas,
                   PreparedView& out);
 
+// Moves a prepared view (object or shadow pass) to another canvas. Only the
+// destination origin depends on the canvas (every position is prepared in
+// the scratch window), so this equals preparing again for CANVAS.
+void retarget_view(PreparedView& view, const Canvas& canvas);
+
 }  // namespace cvrsplat::render

@@ -3,7 +3,6 @@
 #include <algorithm>
 
 #include "render/splat_plot.h"
-#include "render/walk.h"
 
 namespace cvrsplat::render {
 
@@ -22,27 +21,24 @@ void PixelBox::add(const PixelBox& b) {
 PixelBox view_extent(const PreparedView& view) {
   PixelBox box;
   const int ax = view.canvas.ax, ay = view.canvas.ay;
+  // Clamped to kMaxExtent px around the anchor, in 64 bits, so that absurd
+  // scales from untrusted files cannot overflow or ask for a canvas that
+  // cannot be allocated. The clamp and the footprint offsets are monotonic
+  // in X and Y, so the box of the footprints is that of the objects'
+  // position extremes (splat.h, object_bounds): one pass without lookups.
+  auto pix = [](int64_t v, int anchor) {
+    return int(std::clamp<int64_t>((v >> 8) - anchor, -kMaxExtent, kMaxExtent));
+  };
   for (const PreparedObject& o : view.objects) {
+    const PositionBounds pb = object_bounds(view, o);
+    if (pb.voxels == 0) continue;
     const detail::Foot foot = detail::foot_of(view, o);
-    const int hx = detail::cover_half_fixed(o.cover_half_x);
-    const int hy = detail::cover_half_fixed(o.cover_half_y);
+    const int64_t hx = foot == detail::Foot::cover ? detail::cover_half_fixed(o.cover_half_x) : 0;
+    const int64_t hy = foot == detail::Foot::cover ? detail::cover_half_fixed(o.cover_half_y) : 0;
     PixelBox ob;
-    // Clamped to kMaxExtent px around the anchor, in 64 bits, so that
-    // absurd scales from untrusted files cannot overflow or ask for a
-    // canvas that cannot be allocated.
-    auto pix = [&](int64_t v, int anchor) {
-      return int(std::clamp<int64_t>((v >> 8) - anchor, -kMaxExtent, kMaxExtent));
-    };
-    auto sink = [&](int32_t X, int32_t Y, uint16_t, unsigned) {
-      if (foot == detail::Foot::cover) {
-        ob.add(pix(int64_t(X) - hx, ax), pix(int64_t(Y) - hy, ay));
-        ob.add(pix(int64_t(X) + hx, ax), pix(int64_t(Y) + hy, ay));
-      } else {
-        ob.add(pix(X, ax), pix(Y, ay));
-      }
-    };
-    detail::walk_object(view, o, sink);
-    if (foot == detail::Foot::block && !ob.empty()) { ++ob.x1; ++ob.y1; }
+    ob.add(pix(pb.x0 - hx, ax), pix(pb.y0 - hy, ay));
+    ob.add(pix(pb.x1 + hx, ax), pix(pb.y1 + hy, ay));
+    if (foot == detail::Foot::block) { ++ob.x1; ++ob.y1; }
     box.add(ob);
   }
   return box;

@@ -74,7 +74,7 @@ void SheetBuilder::render(int view) {
 
   prepare_view(scene_, s, cell, pv);
   out->box = view_extent(pv);
-  prepare_view(scene_, s, tight_canvas(out->box), pv);
+  retarget_view(pv, tight_canvas(out->box));  // equals preparing again (prepare.h)
   draw_prepared(pv, scene_.rgb(), out->unit, kOutIndex | kOutRgba, spec_.kernel);
   // Kept until finish(): only what the layers use.
   out->unit.depth = ImageU16{};
@@ -83,7 +83,7 @@ void SheetBuilder::render(int view) {
   if (spec_.shadow) {
     prepare_shadow(scene_, s, cell, pv);
     out->shadow_box = view_extent(pv);
-    prepare_shadow(scene_, s, tight_canvas(out->shadow_box), pv);
+    retarget_view(pv, tight_canvas(out->shadow_box));
     draw_shadow(pv, out->shadow);
     out->shadow.index = ImageU8{};
     out->shadow.depth = ImageU16{};

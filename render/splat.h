@@ -31,6 +31,22 @@ struct ClipCounts {
   uint64_t clipped = 0;  // of which part or all of the footprint fell off the canvas
 };
 
+// The extremes of the 24.8 destination positions (X, Y as the walk gives
+// them, before any footprint) of one object's plotted voxels; when voxels
+// is 0 the extremes are meaningless. The extent pass (render.h,
+// view_extent) needs only these. Scalar reference and Highway twin, chosen by
+// object_bounds like splat_view.
+struct PositionBounds {
+  int32_t x0 = INT32_MAX, y0 = INT32_MAX, x1 = INT32_MIN, y1 = INT32_MIN;
+  uint64_t voxels = 0;
+  bool operator==(const PositionBounds&) const = default;
+};
+PositionBounds object_bounds_scalar(const PreparedView& view, const PreparedObject& object);
+PositionBounds object_bounds(const PreparedView& view, const PreparedObject& object);
+#if !CVRSPLAT_FORCE_SCALAR
+PositionBounds object_bounds_simd(const PreparedView& view, const PreparedObject& object);
+#endif
+
 void splat_view_scalar(const PreparedView& view, const SplatTarget& target, ClipCounts& counts);
 void splat_view(const PreparedView& view, const SplatTarget& target, ClipCounts& counts);
 #if !CVRSPLAT_FORCE_SCALAR

@@ -38,6 +38,8 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 constexpr uint32_t kBlock = 256;  // voxels computed before they are plotted
 
+using Tail = int16_t[3][64];  // the last voxels of a LOD, padded for whole-vector loads
+
 struct Block {
   alignas(64) int32_t x[kBlock];
   alignas(64) int32_t y[kBlock];
@@ -49,7 +51,7 @@ struct Block {
   // for one whole vector stored past the last one.
   alignas(64) int32_t win_off[kBlock + 64];
   alignas(64) uint32_t win_key[kBlock + 64];  // depth << 8 | voxel index in the block
-  alignas(64) int16_t tail[3][64];            // the last voxels of a LOD, padded for loads
+  Tail tail;
 };
 
 #if HWY_TARGET > HWY_AVX3
@@ -127,14 +129,17 @@ void PlotWinners(const PreparedObject& o, const core::Voxels& vox, uint32_t base
   }
 }
 
-// The run path for 1×1 and 2×2 footprints (see the top of the file); needs
-// offsets_usable. Positions come from the block's reference voxel by 16-bit
-// wrapping differences, exact for any walk of fewer than 32768 steps.
-template <detail::Foot F>
-void DrawRuns(const PreparedView& v, const PreparedObject& o, detail::Plotter& p, Block& b) {
-  const hn::ScalableTag<int32_t> d;
-  const hn::RebindToUnsigned<decltype(d)> du;
-  const hn::Rebind<int16_t, decltype(d)> d16;
+// Calls VEC(k, j, n, active, px, py, pz) for every vector of voxels of the
+// object's drawn chains in stream order (k the first voxel's index, j its
+// index in the block of n, px/py/pz its 24.8 positions and 16.16 depth
+// accumulators; lanes past the block are inactive), then BLOCK_END(i, n) after
+// the vectors of each block starting at voxel i. Positions come from the
+// block's reference voxel by 16-bit wrapping differences, exact for any walk
+// of fewer than 32768 steps (engine-details §2: steps are sums of Mr).
+template <class D, class VecFn, class EndFn>
+HWY_INLINE void WalkVectors(D d, const PreparedView& v, const PreparedObject& o, Tail& tail,
+                            VecFn&& vec, EndFn&& block_end) {
+  const hn::Rebind<int16_t, D> d16;
   const size_t N = hn::Lanes(d);
   const core::Voxels& vox = o.lod->voxels;
   const size_t nvox = vox.size();
@@ -143,6 +148,56 @@ void DrawRuns(const PreparedView& v, const PreparedObject& o, detail::Plotter& p
   const auto m3 = hn::Set(d, o.mr[3]), m4 = hn::Set(d, o.mr[4]), m5 = hn::Set(d, o.mr[5]);
   const auto m6 = hn::Set(d, o.mr[6]), m7 = hn::Set(d, o.mr[7]), m8 = hn::Set(d, o.mr[8]);
   const uint32_t ox = uint32_t(v.origin_x) * 256u, oy = uint32_t(v.origin_y) * 256u;
+  for (uint32_t c = 0; c < o.chain_count; ++c) {
+    const ChainStart& cs = v.chains[o.first_chain + c];
+    uint32_t X = uint32_t(cs.x) + ox, Y = uint32_t(cs.y) + oy, Z = cs.z;
+    int16_t rx = cs.pos[0], ry = cs.pos[1], rz = cs.pos[2];
+    for (uint32_t i = cs.first, end = cs.first + cs.count; i < end;) {
+      const uint32_t n = std::min(kBlock, end - i);
+      const auto vX = hn::Set(d, int32_t(X)), vY = hn::Set(d, int32_t(Y)), vZ = hn::Set(d, int32_t(Z));
+      const auto vrx = hn::Set(d16, rx), vry = hn::Set(d16, ry), vrz = hn::Set(d16, rz);
+      for (uint32_t j = 0; j < n; j += uint32_t(N)) {
+        const uint32_t k = i + j;
+        const int16_t *sx = vox.x.data() + k, *sy = vox.y.data() + k, *sz = vox.z.data() + k;
+        if (k + N > nvox) {  // a vector past the LOD's end reads a padded copy
+          for (size_t l = 0; l < N; ++l) {
+            tail[0][l] = k + l < nvox ? sx[l] : 0;
+            tail[1][l] = k + l < nvox ? sy[l] : 0;
+            tail[2][l] = k + l < nvox ? sz[l] : 0;
+          }
+          sx = tail[0], sy = tail[1], sz = tail[2];
+        }
+        const auto dx = hn::PromoteTo(d, hn::Sub(hn::LoadU(d16, sx), vrx));
+        const auto dy = hn::PromoteTo(d, hn::Sub(hn::LoadU(d16, sy), vry));
+        const auto dz = hn::PromoteTo(d, hn::Sub(hn::LoadU(d16, sz), vrz));
+        const auto px = hn::Add(vX, hn::Add(hn::Add(hn::Mul(m0, dx), hn::Mul(m1, dy)), hn::Mul(m2, dz)));
+        const auto py = hn::Add(vY, hn::Add(hn::Add(hn::Mul(m3, dx), hn::Mul(m4, dy)), hn::Mul(m5, dz)));
+        const auto pz = hn::Add(
+            vZ, hn::ShiftLeft<8>(hn::Add(hn::Add(hn::Mul(m6, dx), hn::Mul(m7, dy)), hn::Mul(m8, dz))));
+        vec(k, j, n, hn::FirstN(d, n - j), px, py, pz);
+      }
+      block_end(i, n);
+      const uint32_t last = i + n - 1;  // the reference for the next block
+      const uint32_t dx = uint32_t(int32_t(int16_t(vox.x[last] - rx)));
+      const uint32_t dy = uint32_t(int32_t(int16_t(vox.y[last] - ry)));
+      const uint32_t dz = uint32_t(int32_t(int16_t(vox.z[last] - rz)));
+      X += mr[0] * dx + mr[1] * dy + mr[2] * dz;
+      Y += mr[3] * dx + mr[4] * dy + mr[5] * dz;
+      Z += (mr[6] * dx + mr[7] * dy + mr[8] * dz) << 8;
+      rx = vox.x[last], ry = vox.y[last], rz = vox.z[last];
+      i += n;
+    }
+  }
+}
+
+// The run path for 1×1 and 2×2 footprints (see the top of the file); needs
+// offsets_usable.
+template <detail::Foot F>
+void DrawRuns(const PreparedView& v, const PreparedObject& o, detail::Plotter& p, Block& b) {
+  const hn::ScalableTag<int32_t> d;
+  const hn::RebindToUnsigned<decltype(d)> du;
+  const size_t N = hn::Lanes(d);
+  const core::Voxels& vox = o.lod->voxels;
   const auto wlim = hn::Set(du, uint32_t(p.width - 1)), hlim = hn::Set(du, uint32_t(p.height - 1));
   const auto vstride = hn::Set(d, int32_t(p.ds)), none = hn::Set(d, -1);
   const auto lane = hn::Iota(d, 0);
@@ -166,86 +221,74 @@ void DrawRuns(const PreparedView& v, const PreparedObject& o, detail::Plotter& p
     end = hn::Or(end, hn::TableLookupLanes(end, next));
   };
 
-  for (uint32_t c = 0; c < o.chain_count; ++c) {
-    const ChainStart& cs = v.chains[o.first_chain + c];
-    uint32_t X = uint32_t(cs.x) + ox, Y = uint32_t(cs.y) + oy, Z = cs.z;
-    int16_t rx = cs.pos[0], ry = cs.pos[1], rz = cs.pos[2];
-    for (uint32_t i = cs.first, end = cs.first + cs.count; i < end;) {
-      const uint32_t n = std::min(kBlock, end - i);
-      const auto vX = hn::Set(d, int32_t(X)), vY = hn::Set(d, int32_t(Y)), vZ = hn::Set(d, int32_t(Z));
-      const auto vrx = hn::Set(d16, rx), vry = hn::Set(d16, ry), vrz = hn::Set(d16, rz);
-      size_t winners = 0;
-      for (uint32_t j = 0; j < n; j += uint32_t(N)) {
-        const uint32_t k = i + j;
-        const int16_t *sx = vox.x.data() + k, *sy = vox.y.data() + k, *sz = vox.z.data() + k;
-        if (k + N > nvox) {  // a vector past the LOD's end reads a padded copy
-          for (size_t l = 0; l < N; ++l) {
-            b.tail[0][l] = k + l < nvox ? sx[l] : 0;
-            b.tail[1][l] = k + l < nvox ? sy[l] : 0;
-            b.tail[2][l] = k + l < nvox ? sz[l] : 0;
-          }
-          sx = b.tail[0], sy = b.tail[1], sz = b.tail[2];
+  size_t winners = 0;
+  const auto vec = [&](uint32_t k, uint32_t j, uint32_t n, auto active, auto px, auto py, auto pz) {
+    const auto cx = hn::ShiftRight<8>(px), cy = hn::ShiftRight<8>(py);
+    const auto in = hn::And(active, hn::RebindMask(d, hn::And(hn::Lt(hn::BitCast(du, cx), wlim),
+                                                              hn::Lt(hn::BitCast(du, cy), hlim))));
+    const auto out = hn::AndNot(in, active);
+    if constexpr (F == detail::Foot::block) {
+      if (!hn::AllFalse(d, out)) {
+        // An edge footprint moves inward (splat_plot.h): plot this vector
+        // voxel by voxel, after the winners before it.
+        PlotWinners<F>(o, vox, k - j, p, b, winners);
+        winners = 0;
+        hn::Store(px, d, b.x);
+        hn::Store(py, d, b.y);
+        hn::Store(pz, d, reinterpret_cast<int32_t*>(b.z));
+        for (size_t l = 0; l < N && j + l < n; ++l) {
+          const uint32_t kk = k + uint32_t(l);
+          const unsigned ck = unsigned(o.level_of_normal[vox.normal[kk]]) * 256u + vox.colour[kk];
+          p.plot<F>(b.x[l], b.y[l], uint16_t(b.z[l] >> 16), o.colour_table[ck],
+                    o.rgb555_table ? o.rgb555_table[ck] : uint16_t(0));
         }
-        const auto dx = hn::PromoteTo(d, hn::Sub(hn::LoadU(d16, sx), vrx));
-        const auto dy = hn::PromoteTo(d, hn::Sub(hn::LoadU(d16, sy), vry));
-        const auto dz = hn::PromoteTo(d, hn::Sub(hn::LoadU(d16, sz), vrz));
-        const auto px = hn::Add(vX, hn::Add(hn::Add(hn::Mul(m0, dx), hn::Mul(m1, dy)), hn::Mul(m2, dz)));
-        const auto py = hn::Add(vY, hn::Add(hn::Add(hn::Mul(m3, dx), hn::Mul(m4, dy)), hn::Mul(m5, dz)));
-        const auto pz = hn::Add(
-            vZ, hn::ShiftLeft<8>(hn::Add(hn::Add(hn::Mul(m6, dx), hn::Mul(m7, dy)), hn::Mul(m8, dz))));
-        const auto cx = hn::ShiftRight<8>(px), cy = hn::ShiftRight<8>(py);
-        const auto active = hn::FirstN(d, n - j);
-        const auto in = hn::And(active, hn::RebindMask(d, hn::And(hn::Lt(hn::BitCast(du, cx), wlim),
-                                                                  hn::Lt(hn::BitCast(du, cy), hlim))));
-        const auto out = hn::AndNot(in, active);
-        if constexpr (F == detail::Foot::block) {
-          if (!hn::AllFalse(d, out)) {
-            // An edge footprint moves inward (splat_plot.h): plot this
-            // vector voxel by voxel, after the winners before it.
-            PlotWinners<F>(o, vox, i, p, b, winners);
-            winners = 0;
-            hn::Store(px, d, b.x);
-            hn::Store(py, d, b.y);
-            hn::Store(pz, d, reinterpret_cast<int32_t*>(b.z));
-            for (size_t l = 0; l < N && j + l < n; ++l) {
-              const uint32_t kk = k + uint32_t(l);
-              const unsigned ck = unsigned(o.level_of_normal[vox.normal[kk]]) * 256u + vox.colour[kk];
-              p.plot<F>(b.x[l], b.y[l], uint16_t(b.z[l] >> 16), o.colour_table[ck],
-                        o.rgb555_table ? o.rgb555_table[ck] : uint16_t(0));
-            }
-            continue;
-          }
-        } else {
-          p.clipped += hn::CountTrue(d, out);
-        }
-        const auto off = hn::IfThenElse(in, hn::Add(hn::Mul(cy, vstride), cx), none);
-        auto key = hn::Or(hn::BitCast(d, hn::ShiftLeft<8>(hn::ShiftRight<16>(hn::BitCast(du, pz)))),
-                          hn::Add(lane, hn::Set(d, int32_t(j))));
-        auto end = hn::VecFromMask(d, hn::Or(last_lane, hn::Ne(hn::TableLookupLanes(off, next1), off)));
-        if (N > 1) scan(key, end, next1);
-        if (N > 2) scan(key, end, next2);
-        if (N > 4) scan(key, end, next4);
-        if (N > 8) scan(key, end, next8);
-        for (size_t s = 16; s < N; s *= 2) scan(key, end, table(int(s)));
-        const auto start = hn::And(in, hn::Or(first_lane, hn::Ne(hn::TableLookupLanes(off, prev), off)));
-        auto won = off;
-        CompressBoth(d, start, won, key);
-        hn::StoreU(won, d, b.win_off + winners);
-        hn::StoreU(hn::BitCast(du, key), du, b.win_key + winners);
-        winners += hn::CountTrue(d, start);
+        return;
       }
-      PlotWinners<F>(o, vox, i, p, b, winners);
-      const uint32_t last = i + n - 1;  // the reference for the next block
-      const uint32_t dx = uint32_t(int32_t(int16_t(vox.x[last] - rx)));
-      const uint32_t dy = uint32_t(int32_t(int16_t(vox.y[last] - ry)));
-      const uint32_t dz = uint32_t(int32_t(int16_t(vox.z[last] - rz)));
-      X += mr[0] * dx + mr[1] * dy + mr[2] * dz;
-      Y += mr[3] * dx + mr[4] * dy + mr[5] * dz;
-      Z += (mr[6] * dx + mr[7] * dy + mr[8] * dz) << 8;
-      rx = vox.x[last], ry = vox.y[last], rz = vox.z[last];
-      i += n;
+    } else {
+      p.clipped += hn::CountTrue(d, out);
     }
-  }
+    const auto off = hn::IfThenElse(in, hn::Add(hn::Mul(cy, vstride), cx), none);
+    auto key = hn::Or(hn::BitCast(d, hn::ShiftLeft<8>(hn::ShiftRight<16>(hn::BitCast(du, pz)))),
+                      hn::Add(lane, hn::Set(d, int32_t(j))));
+    auto end = hn::VecFromMask(d, hn::Or(last_lane, hn::Ne(hn::TableLookupLanes(off, next1), off)));
+    if (N > 1) scan(key, end, next1);
+    if (N > 2) scan(key, end, next2);
+    if (N > 4) scan(key, end, next4);
+    if (N > 8) scan(key, end, next8);
+    for (size_t s = 16; s < N; s *= 2) scan(key, end, table(int(s)));
+    const auto start = hn::And(in, hn::Or(first_lane, hn::Ne(hn::TableLookupLanes(off, prev), off)));
+    auto won = off;
+    CompressBoth(d, start, won, key);
+    hn::StoreU(won, d, b.win_off + winners);
+    hn::StoreU(hn::BitCast(du, key), du, b.win_key + winners);
+    winners += hn::CountTrue(d, start);
+  };
+  const auto block_end = [&](uint32_t i, uint32_t) {
+    PlotWinners<F>(o, vox, i, p, b, winners);
+    winners = 0;
+  };
+  WalkVectors(d, v, o, b.tail, vec, block_end);
+}
+
+PositionBounds ObjectBoundsSimd(const PreparedView& v, const PreparedObject& o) {
+  const hn::ScalableTag<int32_t> d;
+  const auto high = hn::Set(d, INT32_MAX), low = hn::Set(d, INT32_MIN);
+  auto x0 = high, y0 = high, x1 = low, y1 = low;
+  alignas(64) Tail tail;
+  const auto vec = [&](uint32_t, uint32_t, uint32_t, auto active, auto px, auto py, auto) {
+    x0 = hn::Min(x0, hn::IfThenElse(active, px, high));
+    y0 = hn::Min(y0, hn::IfThenElse(active, py, high));
+    x1 = hn::Max(x1, hn::IfThenElse(active, px, low));
+    y1 = hn::Max(y1, hn::IfThenElse(active, py, low));
+  };
+  WalkVectors(d, v, o, tail, vec, [](uint32_t, uint32_t) {});
+  PositionBounds r;
+  r.voxels = detail::voxels_of(v, o);
+  r.x0 = hn::GetLane(hn::MinOfLanes(d, x0));
+  r.y0 = hn::GetLane(hn::MinOfLanes(d, y0));
+  r.x1 = hn::GetLane(hn::MaxOfLanes(d, x1));
+  r.y1 = hn::GetLane(hn::MaxOfLanes(d, y1));
+  return r;
 }
 
 template <detail::Foot F>
@@ -384,6 +427,11 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace cvrsplat::render {
 HWY_EXPORT(SplatViewSimd);
+HWY_EXPORT(ObjectBoundsSimd);
+
+PositionBounds object_bounds_simd(const PreparedView& view, const PreparedObject& object) {
+  return HWY_DYNAMIC_DISPATCH(ObjectBoundsSimd)(view, object);
+}
 
 void splat_view_simd(const PreparedView& view, const SplatTarget& target, ClipCounts& counts) {
   HWY_DYNAMIC_DISPATCH(SplatViewSimd)(view, target, counts);

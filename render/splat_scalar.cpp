@@ -1,5 +1,6 @@
 // The reference kernel: each chain walked exactly as the game's inner loop
 // does it (render/walk.h), each voxel plotted as it is reached.
+#include <algorithm>
 #include <cstdint>
 
 #include "render/splat.h"
@@ -36,12 +37,31 @@ void splat_view_scalar(const PreparedView& view, const SplatTarget& target, Clip
   counts.clipped += p.clipped;
 }
 
+PositionBounds object_bounds_scalar(const PreparedView& view, const PreparedObject& object) {
+  PositionBounds r;
+  auto sink = [&](int32_t X, int32_t Y, uint16_t, unsigned) {
+    r.x0 = std::min(r.x0, X), r.x1 = std::max(r.x1, X);
+    r.y0 = std::min(r.y0, Y), r.y1 = std::max(r.y1, Y);
+  };
+  detail::walk_object(view, object, sink);
+  r.voxels = detail::voxels_of(view, object);
+  return r;
+}
+
 // The one selection point between the kernels.
 void splat_view(const PreparedView& view, const SplatTarget& target, ClipCounts& counts) {
 #if CVRSPLAT_FORCE_SCALAR
   splat_view_scalar(view, target, counts);
 #else
   splat_view_simd(view, target, counts);
+#endif
+}
+
+PositionBounds object_bounds(const PreparedView& view, const PreparedObject& object) {
+#if CVRSPLAT_FORCE_SCALAR
+  return object_bounds_scalar(view, object);
+#else
+  return object_bounds_simd(view, object);
 #endif
 }
 

@@ -1,6 +1,7 @@
-// The Highway kernel against the scalar reference, bit for bit, on every
+// The Highway kernels against the scalar references, bit for bit, on every
 // compiled and supported target: every real file × 8 facings × frames 0 and
-// last × zooms −8, 0, 16 (index, depth, X1R5G5B5 and clip counts), plus the
+// last × zooms −8, 0, 16 (index, depth, X1R5G5B5, clip counts and the
+// objects' position bounds), plus the
 // cover splat and a hand-built model on every target.
 #include <gtest/gtest.h>
 
@@ -25,18 +26,25 @@ TEST(SplatSimd, ForcedScalar) { GTEST_SKIP() << "built with CVRSPLAT_FORCE_SCALA
 #else
 
 // Draws VIEW with the reference and with the dispatched kernel on every
-// target; returns the number of (view, target) pairs that differed.
+// target, and takes every object's position bounds (the extent pass) both
+// ways; counts the (view, target) pairs that differed.
 struct Checker {
   render::Frame ref, fast;
+  std::vector<render::PositionBounds> ref_bounds;
   int views = 0, mismatches = 0;
 
   void check(const render::PreparedView& view, const render::PaletteRgb& pal, const std::string& what) {
     render::draw_prepared(view, pal, ref, render::kOutIndex, render::Kernel::scalar);
+    ref_bounds.clear();
+    for (const auto& o : view.objects) ref_bounds.push_back(render::object_bounds_scalar(view, o));
     ++views;
     for (int64_t target : hwy::SupportedAndGeneratedTargets()) {
       hwy::SetSupportedTargetsForTest(target);
       render::draw_prepared(view, pal, fast, render::kOutIndex, render::Kernel::best);
-      const bool same = ref.index == fast.index && ref.depth == fast.depth &&
+      bool same_bounds = true;
+      for (size_t i = 0; i < view.objects.size(); ++i)
+        same_bounds = same_bounds && render::object_bounds(view, view.objects[i]) == ref_bounds[i];
+      const bool same = same_bounds && ref.index == fast.index && ref.depth == fast.depth &&
                         (!view.want_rgb555 || ref.rgb555 == fast.rgb555) &&
                         ref.clip.voxels == fast.clip.voxels && ref.clip.clipped == fast.clip.clipped;
       if (!same && ++mismatches <= 10)
