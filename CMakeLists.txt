@@ -23,18 +23,20 @@ include(cmake/CompilerFlags.cmake)
 
 find_package(OpenImageIO CONFIG REQUIRED)
 # Debian 12's OpenImageIO config lists /usr/include/opencv4 (an optional
-# dependency) even when OpenCV is not installed; drop include dirs that do not
-# exist rather than pull in OpenCV's headers.
-get_target_property(_oiio_inc OpenImageIO::OpenImageIO INTERFACE_INCLUDE_DIRECTORIES)
-if(_oiio_inc)
-  set(_oiio_keep)
-  foreach(_d IN LISTS _oiio_inc)
-    if(EXISTS "${_d}" OR _d MATCHES "^\\$<")
-      list(APPEND _oiio_keep "${_d}")
-    endif()
-  endforeach()
-  set_target_properties(OpenImageIO::OpenImageIO PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_oiio_keep}")
-endif()
+# dependency) even when OpenCV is not installed, and CMake refuses a missing
+# include path; drop include dirs that do not exist rather than pull in OpenCV.
+foreach(_prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
+  get_target_property(_oiio_inc OpenImageIO::OpenImageIO ${_prop})
+  if(_oiio_inc)
+    set(_oiio_keep)
+    foreach(_d IN LISTS _oiio_inc)
+      if(EXISTS "${_d}" OR _d MATCHES "^\\$<")
+        list(APPEND _oiio_keep "${_d}")
+      endif()
+    endforeach()
+    set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${_prop} "${_oiio_keep}")
+  endif()
+endforeach()
 find_package(glm CONFIG REQUIRED)
 find_package(hwy CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)

@@ -10,7 +10,4 @@ add_executable(cvrsplat
   cmd_convert.cpp
 )
 target_link_libraries(cvrsplat PRIVATE cvrsplat::core cvrsplat::render CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_link_libraries(cvrsplat PRIVATE cvrsplat::imageio)  # cmd_diff
-target_link_libraries(cvrsplat PRIVATE cvrsplat::sheet)  # cmd_sheet
-target_link_libraries(cvrsplat PRIVATE cvrsplat::units)  # cmd_unit
 set_target_properties(cvrsplat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

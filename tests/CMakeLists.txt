@@ -34,7 +34,7 @@ cvrsplat_test(test_robust SOURCES test_robust.cpp)
 # the test's replacement operator delete.
 target_compile_options(test_robust PRIVATE -Wno-free-nonheap-object)
 cvrsplat_test(test_image SOURCES test_image.cpp test_image_diff.cpp test_image_refs.cpp
-  LIBS cvrsplat::imageio PNG::PNG nlohmann_json::nlohmann_json)
+  LIBS cvrsplat::render PNG::PNG nlohmann_json::nlohmann_json)
 target_compile_definitions(test_image PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_image cvrsplat)  # the CLI smoke tests run the built binary
 cvrsplat_test(test_render SOURCES test_render.cpp test_render_refs.cpp test_render_simd.cpp LIBS cvrsplat::render nlohmann_json::nlohmann_json)
@@ -48,15 +48,15 @@ target_compile_definitions(test_writer PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsp
 add_dependencies(test_writer cvrsplat)  # the convert CLI test runs the built binary
 # Game units (issue 9): game-file parsers, colour tables, the vehicle builder's part lists.
 cvrsplat_test(test_units SOURCES test_game_files.cpp test_units.cpp test_unit_refs.cpp test_unit_cli.cpp
-  LIBS cvrsplat::units cvrsplat::imageio nlohmann_json::nlohmann_json)
+  LIBS cvrsplat::render nlohmann_json::nlohmann_json)
 target_compile_definitions(test_units PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_units cvrsplat)  # the CLI test runs the built binary
-cvrsplat_test(test_unit_batch SOURCES test_unit_batch.cpp LIBS cvrsplat::units LABELS batch)
+cvrsplat_test(test_unit_batch SOURCES test_unit_batch.cpp LIBS cvrsplat::render LABELS batch)
 # Sheets and batch (issue 4); the batch tests also run under ThreadSanitizer (label batch).
-cvrsplat_test(test_sheet SOURCES test_sheet.cpp LIBS cvrsplat::sheet nlohmann_json::nlohmann_json)
-cvrsplat_test(test_batch SOURCES test_batch.cpp LIBS cvrsplat::sheet nlohmann_json::nlohmann_json
+cvrsplat_test(test_sheet SOURCES test_sheet.cpp LIBS cvrsplat::render nlohmann_json::nlohmann_json)
+cvrsplat_test(test_batch SOURCES test_batch.cpp LIBS cvrsplat::render nlohmann_json::nlohmann_json
   LABELS batch)
 target_compile_definitions(test_batch PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_batch cvrsplat)  # the interrupt test runs the built binary
 # Golden images (issue 6, docs/golden.md); CVRSPLAT_UPDATE_GOLDEN=1 rewrites them.
-cvrsplat_test(test_golden SOURCES test_golden.cpp golden_suite.cpp LIBS cvrsplat::sheet)
+cvrsplat_test(test_golden SOURCES test_golden.cpp golden_suite.cpp LIBS cvrsplat::render)
