@@ -37,11 +37,35 @@ def exponent(points):
 def main(src, out_md, out_png):
     ctx, med = load(src)
     lines = ["# Benchmarks", "",
-             "Measured by `bench/run` (Google Benchmark, 5 repetitions, **medians**; CPU time per",
+             "Measured by `bench/run` (Google Benchmark, 3 repetitions of at least 0.1 s, **medians**; CPU time per",
              "iteration, rates per core). Do not edit by hand: rerun `bench/run`.", "",
              f"Machine: {ctx.get('num_cpus')} CPUs at {ctx.get('mhz_per_cpu')} MHz, "
              f"caches {', '.join(str(c['size'] // 1024) + ' KiB L' + str(c['level']) for c in ctx.get('caches', []))}; "
              f"date {ctx.get('date')}; Google Benchmark library build {ctx.get('library_build_type')}.", ""]
+    def best(prefix, key="voxels/s"):
+        vals = [rate(b, key) for n, b in med.items() if n.startswith(prefix) and rate(b, key)]
+        return max(vals) if vals else None
+    def get(name, key):
+        b = med.get(name)
+        return rate(b, key) if b else None
+    targets = []
+    dec = get("BM_Decode/real_all", "voxels/s")
+    targets.append(("decode ≥ 1.5 G voxels/s", f"{fmt_rate(dec)} voxels/s over all real files" if dec else "–", dec and dec >= 1.5e9))
+    sp = best("BM_Splat/simd/")
+    targets.append(("SIMD splat ≥ 1.5 G voxels/s (1-px splats)", f"best case {fmt_rate(sp)} voxels/s" if sp else "–", sp and sp >= 1.5e9))
+    rs = []
+    for n, b in med.items():
+        if n.startswith("BM_Splat/simd/") and "VLIGHTS" not in n:
+            sc = med.get(n.replace("/simd/", "/scalar/"))
+            if sc and rate(sc, "voxels/s"): rs.append(rate(b, "voxels/s") / rate(sc, "voxels/s"))
+    if rs:
+        targets.append(("SIMD ≥ 3× scalar, same run", f"{min(rs):.2f}×–{max(rs):.2f}× (VLIGHTS, 184–565 voxels, excluded)", min(rs) >= 3))
+    sh = med.get("BM_Sheet/VI.cvr/threads:2/real_time")
+    if sh:
+        targets.append(("VI.cvr sheet (136 views) ≤ 3 ms, 2 threads", f"{fmt_time(sh)} (CPU of the calling thread; wall {sh['real_time']:.3g} {sh['time_unit']})", sh["real_time"] <= 3 and sh["time_unit"] == "ms"))
+    lines.extend(["## Targets (issue 7)", "", "| target | measured (median) | met |", "|---|---|---|"])
+    lines.extend(f"| {t} | {m} | {'yes' if ok else 'no'} |" for t, m, ok in targets)
+    lines.extend(["", "Why the unmet ones are not met, with numbers: see *Where the time goes* at the end.", ""])
     def section(title, prefix, cols):
         rows = [(n, b) for n, b in med.items() if n.startswith(prefix)]
         if not rows: return
@@ -64,8 +88,8 @@ def main(src, out_md, out_png):
         lines.extend(["## SIMD over scalar (same run)", "", "| case | simd / scalar |", "|---|---|"])
         lines.extend(f"| `{c}` | {r:.2f}× |" for c, r in ratios)
         lines.append("")
-    for title, prefix, cols in (("Sheets", "BM_Sheet/", ["views/s"]), ("PNG encoding", "BM_PngEncode/", ["bytes/s", "pixels/s"]),
-                                ("Encoding and import", "BM_Encode", ["voxels/s"]), ("Import", "BM_VoxImport", ["voxels/s"])):
+    for title, prefix, cols in (("Sheets", "BM_Sheet/", ["views/s"]), ("PNG encoding (bytes = file size)", "BM_PngEncode/", ["bytes", "pixels/s"]),
+                                ("Encoding", "BM_Encode/", ["voxels/s"]), (".vox import (largest bundled model)", "BM_VoxImport", ["voxels/s"])):
         section(title, prefix, cols)
     # scaling
     series = {}
