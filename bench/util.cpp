@@ -1,20 +1,13 @@
 #include "bench/util.h"
 
-#include <algorithm>
-#include <cctype>
+#include "core/game_dir.h"
+
 #include <cstdlib>
 #include <filesystem>
 
 namespace fs = std::filesystem;
 
 namespace cvrsplat::bench {
-namespace {
-std::string lower(std::string s) {
-  for (auto& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-}  // namespace
-
 std::string smac_dir() {
   const char* e = std::getenv("CVRSPLAT_SMAC");
   std::string p = (e && *e) ? e : CVRSPLAT_DEFAULT_SMAC;
@@ -23,20 +16,17 @@ std::string smac_dir() {
 }
 
 std::vector<std::string> real_files() {
-  std::vector<std::string> out;
   const std::string dir = smac_dir();
-  std::error_code ec;
-  if (dir.empty()) return out;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (lower(e.path().extension().string()) == ".cvr") out.push_back(e.path().string());
-  std::sort(out.begin(), out.end());
-  return out;
+  if (dir.empty()) return {};
+  auto game = core::GameDir::open(dir);
+  return game ? game->with_extension(".cvr") : std::vector<std::string>{};
 }
 
 std::string real_file(const std::string& name) {
-  for (const auto& f : real_files())
-    if (lower(fs::path(f).filename().string()) == lower(name)) return f;
-  return {};
+  const std::string dir = smac_dir();
+  if (dir.empty()) return {};
+  auto game = core::GameDir::open(dir);
+  return game ? game->find(name) : std::string{};
 }
 
 }  // namespace cvrsplat::bench

@@ -37,6 +37,15 @@ std::string GameDir::find(const std::string& name) const {
   return it == by_lower_.end() ? std::string{} : (fs::path(folder_) / it->second).string();
 }
 
+std::vector<std::string> GameDir::with_extension(const std::string& ext) const {
+  const std::string want = lower(ext);
+  std::vector<std::string> out;
+  for (const auto& [low, name] : by_lower_)  // a map: already in lower-case name order
+    if (low.size() >= want.size() && low.compare(low.size() - want.size(), want.size(), want) == 0)
+      out.push_back((fs::path(folder_) / name).string());
+  return out;
+}
+
 Result<std::string> GameDir::require(const std::string& name, const std::string& what) const {
   std::string p = find(name);
   if (p.empty()) return Error{folder_, {}, 0, (what.empty() ? "" : what + ": ") + "file " + name + " not found"};

@@ -27,6 +27,9 @@ class GameDir {
   std::string find(const std::string& name) const;
   // Full path, or an Error "<folder>: <what>: file <name> not found".
   Result<std::string> require(const std::string& name, const std::string& what = {}) const;
+  // Full paths of the entries whose name ends in EXT in any case (".cvr"),
+  // sorted by lower-case name.
+  std::vector<std::string> with_extension(const std::string& ext) const;
   // The whole file, or an Error naming it.
   Result<std::vector<uint8_t>> read(const std::string& name, const std::string& what = {}) const;
 

@@ -1,5 +1,7 @@
 // Image comparison (render/image_diff.h) and the `cvrsplat diff` command.
 #include <gtest/gtest.h>
+
+#include "tests/testutil.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -111,22 +113,9 @@ TEST(ImageDiff, DiffImageMarksFailingAndWithinThreshold) {
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;
-};
-
-CliRun run_cli(const std::string& args) {
-  const std::string cmd = std::string(CVRSPLAT_EXE) + " " + args + " 2>&1";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  CliRun r{-1, {}};
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = ::pclose(p);
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
+// The built CLI, output and exit code (testutil's run_command).
+cvrsplat::test::CommandRun run_cli(const std::string& args) {
+  return cvrsplat::test::run_command(std::string(CVRSPLAT_EXE) + " " + args);
 }
 
 class DiffCli : public ::testing::Test {
@@ -149,12 +138,12 @@ class DiffCli : public ::testing::Test {
 }  // namespace
 
 TEST_F(DiffCli, ExitCodesAndReport) {
-  CliRun same = run_cli("diff " + f("a.png") + " " + f("a2.png") + " -o " + f("d0.png"));
+  auto same = run_cli("diff " + f("a.png") + " " + f("a2.png") + " -o " + f("d0.png"));
   EXPECT_EQ(same.code, 0) << same.out;
   EXPECT_NE(same.out.find("PASS"), std::string::npos);
   EXPECT_FALSE(fs::exists(f("d0.png")));  // nothing differs: no image
 
-  CliRun diff = run_cli("diff " + f("a.png") + " " + f("b.png") + " -o " + f("d.png"));
+  auto diff = run_cli("diff " + f("a.png") + " " + f("b.png") + " -o " + f("d.png"));
   EXPECT_EQ(diff.code, 1) << diff.out;
   EXPECT_NE(diff.out.find("Max error  = 5 @ (4, 3, G)"), std::string::npos) << diff.out;
   EXPECT_NE(diff.out.find("1 pixels (0.5%) over 0"), std::string::npos) << diff.out;
@@ -168,15 +157,15 @@ TEST_F(DiffCli, ExitCodesAndReport) {
   EXPECT_EQ(run_cli("diff --fail-percent 0.5 " + f("a.png") + " " + f("b.png")).code, 0);
   EXPECT_EQ(run_cli("diff --fail-percent 0.4 " + f("a.png") + " " + f("b.png")).code, 1);
 
-  CliRun size = run_cli("diff " + f("a.png") + " " + f("small.png"));
+  auto size = run_cli("diff " + f("a.png") + " " + f("small.png"));
   EXPECT_EQ(size.code, 1);
   EXPECT_NE(size.out.find("20x10 vs 20x9"), std::string::npos) << size.out;
 
-  CliRun missing = run_cli("diff " + f("a.png") + " " + f("nope.png"));
+  auto missing = run_cli("diff " + f("a.png") + " " + f("nope.png"));
   EXPECT_EQ(missing.code, 2);
   EXPECT_NE(missing.out.find(f("nope.png")), std::string::npos) << missing.out;
 
-  CliRun self = run_cli("diff " + f("a.png") + " " + f("b.png") + " -o " + f("b.png"));
+  auto self = run_cli("diff " + f("a.png") + " " + f("b.png") + " -o " + f("b.png"));
   EXPECT_EQ(self.code, 2) << self.out;
   EXPECT_TRUE(read_rgba_png(f("b.png")).ok());  // input untouched
 }

@@ -1,5 +1,7 @@
 #include "tests/testutil.h"
 
+#include "core/game_dir.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -41,14 +43,10 @@ std::string find_ci(const std::string& dir, const std::string& name) {
 }
 
 std::vector<std::string> smac_cvr_files() {
-  std::vector<std::string> out;
   const std::string dir = smac_dir();
-  std::error_code ec;
-  if (dir.empty()) return out;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (lower(e.path().extension().string()) == ".cvr") out.push_back(e.path().string());
-  std::sort(out.begin(), out.end());
-  return out;
+  if (dir.empty()) return {};
+  auto game = core::GameDir::open(dir);
+  return game ? game->with_extension(".cvr") : std::vector<std::string>{};
 }
 
 CommandRun run_command(const std::string& command) {
