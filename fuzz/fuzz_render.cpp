@@ -1,5 +1,6 @@
-// libFuzzer target: decode, then render one view chosen by the input's last
-// bytes (facing, zoom, light model, splat, colour path, fit).
+// libFuzzer target: decode, then render one view whose options (facing,
+// zoom, light model, splat, colour path, fit) come from two bytes of the
+// input itself, so valid .cvr seeds stay valid.
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -10,8 +11,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace cvrsplat;
   if (size < 2) return 0;
-  const uint8_t a = data[size - 1], b = data[size - 2];
-  auto m = core::read_cvr(std::span<const uint8_t>(data, size - 2), "fuzz");
+  const uint8_t a = data[size - 1], b = data[size / 2];
+  auto m = core::read_cvr(std::span<const uint8_t>(data, size), "fuzz");
   if (!m) return 0;
   uint64_t voxels = 0;
   for (const auto& o : m->objects)

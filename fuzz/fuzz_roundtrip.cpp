@@ -23,7 +23,8 @@ std::vector<std::tuple<int16_t, int16_t, int16_t, uint16_t, uint8_t>> distinct(c
   return out;
 }
 
-bool same_floats(const void* a, const void* b, size_t n) { return std::memcmp(a, b, n) == 0; }
+// Bitwise, so NaN payloads must survive too; empty tracks have null data().
+bool same_floats(const void* a, const void* b, size_t n) { return n == 0 || std::memcmp(a, b, n) == 0; }
 
 bool same(const Model& a, const Model& b) {
   if (a.palette != b.palette || a.shade != b.shade || a.frames != b.frames) return false;
