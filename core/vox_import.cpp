@@ -190,7 +190,8 @@ Result<VoxScene> parse_vox(std::span<const uint8_t> bytes, const std::string& la
       const uint32_t count = c.u32();
       if (!c.ok() || count > (n - 4) / 4) return Error{label, id, at, "voxel count exceeds the chunk"};
       cur.voxels.resize(count);
-      std::memcpy(cur.voxels.data(), bytes.data() + content + 4, size_t(count) * 4);
+      if (count > 0)  // an empty model has no data() to copy into
+        std::memcpy(cur.voxels.data(), bytes.data() + content + 4, size_t(count) * 4);
       scene.models.push_back(std::move(cur));
       pending_size = false;
     } else if (id == "RGBA") {

@@ -290,6 +290,19 @@ TEST(VoxImport, BytesWithoutRgbaUseTheDefaultPalette) {
   EXPECT_FALSE(core::parse_vox(bad).ok());
 }
 
+// Found by fuzz_vox: an XYZI chunk with 0 voxels copied 0 bytes into a null
+// pointer (undefined behaviour, reported by UBSan). An empty model parses.
+TEST(VoxImport, EmptyModelParses) {
+  test::Bytes b;
+  b.raw({'V', 'O', 'X', ' '}).u32(150).raw({'M', 'A', 'I', 'N'}).u32(0).u32(24 + 16);
+  b.raw({'S', 'I', 'Z', 'E'}).u32(12).u32(0).u32(2).u32(1).u32(1);
+  b.raw({'X', 'Y', 'Z', 'I'}).u32(4).u32(0).u32(0);
+  auto scene = core::parse_vox(b.b, "empty");
+  ASSERT_TRUE(scene.ok()) << scene.error().to_string();
+  ASSERT_EQ(scene->models.size(), 1u);
+  EXPECT_TRUE(scene->models[0].voxels.empty());
+}
+
 TEST(VoxImport, AxesAndRotation) {
   // An L of three voxels: (0,0,0), (1,0,0) and (0,1,0), plus one on top of the first.
   core::VoxModel l{2, 2, 2, {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}}};
