@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "core/chunks.h"
+#include "core/walk.h"
 
 #define CVR_TRY(expr)            \
   do {                           \
@@ -350,74 +351,53 @@ class ModelDecoder {
 
   // §2: move first, then plot; direction 26 = STOP draws nothing. Writes into
   // the block's pre-sized arrays at index `used_` (no per-voxel allocation).
+  // The kernels of core/walk.h walk up to each entry of code ≥ 26 (a STOP is
+  // skipped here, any other such code is the error) and only as far as no
+  // coordinate can leave int16: a step moves each axis by at most 1, so from
+  // a position p that holds for 32767 − max|p| steps. At the edge itself one
+  // entry at a time is walked here, with the range check.
   Status walk(LodBlock& blk, Chain& c, uint64_t q) {
+    Voxels& v = blk.voxels;
     c.first = uint32_t(used_);
-    // Coordinates can only leave int16 if the start is within `entries` steps
-    // of the limit; only such chains pay for the per-voxel range check.
-    bool safe = true;
-    for (int16_t v : c.start) safe &= std::abs(int32_t(v)) + int64_t(c.entries) <= INT16_MAX;
-    Status s = safe ? walk_entries<false>(blk.voxels, c, q) : walk_entries<true>(blk.voxels, c, q);
-    c.count = uint32_t(used_) - c.first;
-    return s;
-  }
-
-  // The position is kept packed as one integer, X + Y·2^21 + Z·2^42 with each
-  // coordinate biased by 2^20, so a step is one table load and one add; the
-  // value arithmetic is exact and the biased fields never leave [0, 2^21).
-  static constexpr int64_t kBias = int64_t(1) << 20;
-  static constexpr int64_t kMask = (int64_t(1) << 21) - 1;
-  static const std::array<int64_t, 26>& packed_steps() {
-    static const std::array<int64_t, 26> t = [] {
-      std::array<int64_t, 26> out{};
-      const auto& s = direction_steps();
-      for (int d = 0; d < 26; ++d)
-        out[d] = int64_t(s[d].dx) + int64_t(s[d].dy) * (int64_t(1) << 21) + int64_t(s[d].dz) * (int64_t(1) << 42);
-      return out;
-    }();
-    return t;
-  }
-
-  template <bool kCheckRange>
-  Status walk_entries(Voxels& v, const Chain& c, uint64_t q) {
-    const int64_t* steps = packed_steps().data();
-    const uint8_t* src = r_.data() + q;
-    int16_t* vx = v.x.data();
-    int16_t* vy = v.y.data();
-    int16_t* vz = v.z.data();
-    uint16_t* vn = v.normal.data();
-    uint8_t* vc = v.colour.data();
-    uint8_t* vd = v.dir.data();
-    size_t n = used_;
-    int64_t pos = (c.start[0] + kBias) + ((c.start[1] + kBias) << 21) + ((c.start[2] + kBias) << 42);
-    for (uint32_t i = 0; i < c.entries; ++i, src += 3) {
-      const uint8_t b0 = src[0];
+    WalkPos pos{c.start[0], c.start[1], c.start[2]};
+    uint64_t i = 0;
+    while (i < c.entries) {
+      const int64_t reach = std::max({std::abs(pos[0]), std::abs(pos[1]), std::abs(pos[2])});
+      const uint64_t run = std::min<uint64_t>(c.entries - i, uint64_t(std::max<int64_t>(0, INT16_MAX - reach)));
+      if (run > 0) {
+        const uint64_t at = q + 3 * i;
+        const WalkOut out{v.x.data() + used_, v.y.data() + used_, v.z.data() + used_,
+                          v.normal.data() + used_, v.colour.data() + used_, v.dir.data() + used_};
+        const size_t k = walk_run(r_.data() + at, run, r_.file_size() - at, pos, out);
+        used_ += k;
+        i += k;
+        if (k == run) continue;
+      }
+      const uint64_t at = q + 3 * i;
+      const uint8_t b0 = r_.u8(at);
       const uint32_t d = b0 >> 3;
-      if (d >= uint32_t(kDirStop)) [[unlikely]] {
-        if (d == kDirStop) continue;
-        used_ = n;
-        return r_.error(q + 3 * uint64_t(i), "direction code " + std::to_string(d) + " (expected 0..26)");
+      if (d > uint32_t(kDirStop)) return bad_code(at, d);
+      if (d < uint32_t(kDirStop)) {  // at the int16 edge
+        const Step st = direction_steps()[d];
+        pos = {pos[0] + st.dx, pos[1] + st.dy, pos[2] + st.dz};
+        if (std::min({pos[0], pos[1], pos[2]}) < INT16_MIN || std::max({pos[0], pos[1], pos[2]}) > INT16_MAX)
+          return r_.error(at, "voxel coordinate overflows int16");
+        v.x[used_] = int16_t(pos[0]);
+        v.y[used_] = int16_t(pos[1]);
+        v.z[used_] = int16_t(pos[2]);
+        v.normal[used_] = uint16_t(((b0 & 7) << 8) | r_.u8(at + 1));
+        v.colour[used_] = r_.u8(at + 2);
+        v.dir[used_] = uint8_t(d);
+        ++used_;
       }
-      pos += steps[d];
-      const int32_t x = int32_t(pos & kMask) - int32_t(kBias);
-      const int32_t y = int32_t((pos >> 21) & kMask) - int32_t(kBias);
-      const int32_t z = int32_t(pos >> 42) - int32_t(kBias);
-      if constexpr (kCheckRange) {
-        if (x < INT16_MIN || x > INT16_MAX || y < INT16_MIN || y > INT16_MAX || z < INT16_MIN ||
-            z > INT16_MAX) {
-          used_ = n;
-          return r_.error(q + 3 * uint64_t(i), "voxel coordinate overflows int16");
-        }
-      }
-      vx[n] = int16_t(x);
-      vy[n] = int16_t(y);
-      vz[n] = int16_t(z);
-      vn[n] = uint16_t(((b0 & 7) << 8) | src[1]);
-      vc[n] = src[2];
-      vd[n] = uint8_t(d);
-      ++n;
+      ++i;
     }
-    used_ = n;
+    c.count = uint32_t(used_) - c.first;
     return Ok{};
+  }
+
+  Error bad_code(uint64_t at, uint32_t d) const {
+    return r_.error(at, "direction code " + std::to_string(d) + " (expected 0..26)");
   }
 
   Reader r_;

@@ -11,8 +11,12 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <new>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace cvrsplat::core {
@@ -31,13 +35,30 @@ inline constexpr uint32_t kFlagJumpGroups = 2;  // jump groups follow the header
 inline constexpr uint32_t kFlagSubBlocks = 4;   // never seen; unsupported
 inline constexpr uint32_t kFlagStop = 8;        // each group/chain ends with a STOP entry
 
+// std::allocator that default-initialises: resize() of a vector of these
+// leaves new elements unwritten instead of zeroing them, because the decoder
+// sizes each voxel array to an upper bound and then writes every element it
+// keeps (a zero fill cost a quarter of the decode time).
+template <class T>
+struct DefaultInitAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind { using other = DefaultInitAllocator<U>; };
+  using std::allocator<T>::allocator;
+  template <class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) { ::new (static_cast<void*>(p)) U; }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) { ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...); }
+};
+template <class T>
+using PodVector = std::vector<T, DefaultInitAllocator<T>>;
+
 // Voxels of one LOD block in stream order, STOP entries left out.
 // dir is the direction code (0..25) of the step taken *before* plotting.
 struct Voxels {
-  std::vector<int16_t> x, y, z;   // c0, c1, c2
-  std::vector<uint16_t> normal;   // 11-bit code 0..2047 (§3.1)
-  std::vector<uint8_t> colour;    // material index into shade[level][colour]
-  std::vector<uint8_t> dir;       // 0..25
+  PodVector<int16_t> x, y, z;   // c0, c1, c2
+  PodVector<uint16_t> normal;   // 11-bit code 0..2047 (§3.1)
+  PodVector<uint8_t> colour;    // material index into shade[level][colour]
+  PodVector<uint8_t> dir;       // 0..25
 
   size_t size() const { return x.size(); }
   void reserve(size_t n);

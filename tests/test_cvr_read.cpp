@@ -171,12 +171,12 @@ TEST(CvrRead, PlainChainMovesThenPlotsAndSkipsStop) {
   EXPECT_EQ(b.flags, core::kFlagStop);
   EXPECT_FLOAT_EQ(b.units_per_voxel, 2.f);
   ASSERT_EQ(b.voxels.size(), 3u);
-  EXPECT_EQ(b.voxels.x, (std::vector<int16_t>{6, 7, 7}));
-  EXPECT_EQ(b.voxels.y, (std::vector<int16_t>{5, 5, 6}));
-  EXPECT_EQ(b.voxels.z, (std::vector<int16_t>{5, 5, 5}));
-  EXPECT_EQ(b.voxels.normal, (std::vector<uint16_t>{1207, 5, 2047}));
-  EXPECT_EQ(b.voxels.colour, (std::vector<uint8_t>{72, 6, 255}));
-  EXPECT_EQ(b.voxels.dir, (std::vector<uint8_t>{21, 21, 15}));
+  EXPECT_EQ(b.voxels.x, (core::PodVector<int16_t>{6, 7, 7}));
+  EXPECT_EQ(b.voxels.y, (core::PodVector<int16_t>{5, 5, 6}));
+  EXPECT_EQ(b.voxels.z, (core::PodVector<int16_t>{5, 5, 5}));
+  EXPECT_EQ(b.voxels.normal, (core::PodVector<uint16_t>{1207, 5, 2047}));
+  EXPECT_EQ(b.voxels.colour, (core::PodVector<uint8_t>{72, 6, 255}));
+  EXPECT_EQ(b.voxels.dir, (core::PodVector<uint8_t>{21, 21, 15}));
   ASSERT_EQ(b.chains.size(), 1u);
   EXPECT_EQ(b.chains[0].entries, 4u);
   EXPECT_EQ(b.chains[0].count, 3u);
@@ -211,7 +211,7 @@ TEST(CvrRead, JumpGroupsStartAtOriginPlusOffset) {
   const auto m = decode_ok(file({object("j", block(s), 1)}, 1));
   const auto& b = m.objects[0].lods[0];
   ASSERT_EQ(b.chains.size(), 2u);
-  EXPECT_EQ(b.voxels.x, (std::vector<int16_t>{0, 1, 11}));
+  EXPECT_EQ(b.voxels.x, (core::PodVector<int16_t>{0, 1, 11}));
   EXPECT_EQ(b.chains[1].start, (core::Vec3s{10, 0, 0}));
   EXPECT_EQ(b.chains[1].first, 2u);
   EXPECT_EQ(b.chains[1].count, 1u);
