@@ -1,6 +1,7 @@
 #include "core/cvr_write.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -48,24 +49,93 @@ int dir_code(int dx, int dy, int dz) {
 }
 bool in_i16(int v) { return v >= -32768 && v <= 32767; }
 
-// Positions → nodes at that position (repeats chained through next).
+// Positions → nodes at that position (repeats chained through next, lowest
+// index first), and each position's occupied 26-neighbour positions in
+// direction-code order, found once: the planner visits neighbours several
+// times per voxel, and a walk over this list costs no look-up. Positions are
+// found through a dense grid over the bounding box when that box is at most
+// kGridPerNode cells per voxel (plus a constant), else through a hash map.
+// A neighbour outside int16 is no neighbour (the key would wrap around).
 struct PosIndex {
-  std::unordered_map<uint64_t, uint32_t> head;
-  std::vector<uint32_t> next;
   static constexpr uint32_t kNone = ~0u;
+  static constexpr uint64_t kGridPerNode = 32, kGridBase = 1 << 16;
+  std::vector<uint32_t> first;                 // position → its lowest node
+  std::vector<uint32_t> next;                  // node → next node at its position
+  std::vector<uint32_t> pos_of;                // node → position
+  std::vector<uint32_t> adj_begin;             // position → its range in adj_pos/adj_dir
+  std::vector<uint32_t> adj_pos;
+  std::vector<uint8_t> adj_dir;
   PosIndex(std::span<const int16_t> x, std::span<const int16_t> y, std::span<const int16_t> z)
-      : next(x.size(), kNone) {
-    head.reserve(x.size() * 2);
-    for (uint32_t i = uint32_t(x.size()); i-- > 0;) {
-      auto [it, fresh] = head.try_emplace(key(x[i], y[i], z[i]), i);
-      if (!fresh) { next[i] = it->second; it->second = i; }
+      : next(x.size(), kNone), pos_of(x.size()) {
+    const uint32_t n = uint32_t(x.size());
+    if (n > 0) {
+      const auto [x0, x1] = std::minmax_element(x.begin(), x.end());
+      const auto [y0, y1] = std::minmax_element(y.begin(), y.end());
+      const auto [z0, z1] = std::minmax_element(z.begin(), z.end());
+      lo_ = {*x0, *y0, *z0};
+      size_ = {*x1 - *x0 + 1, *y1 - *y0 + 1, *z1 - *z0 + 1};
+      const uint64_t cells = uint64_t(size_[0]) * uint64_t(size_[1]) * uint64_t(size_[2]);
+      if (cells <= kGridPerNode * n + kGridBase) grid_.assign(cells, kNone);
     }
+    if (grid_.empty()) pos_.reserve(n * 2);
+    std::vector<uint32_t> last;
+    for (uint32_t i = 0; i < n; ++i) {
+      uint32_t& slot = grid_.empty() ? pos_.try_emplace(key(x[i], y[i], z[i]), kNone).first->second
+                                     : grid_[cell(x[i], y[i], z[i])];
+      if (slot == kNone) {
+        slot = uint32_t(first.size());
+        first.push_back(i);
+        last.push_back(i);
+      } else {
+        next[last[slot]] = i;
+        last[slot] = i;
+      }
+      pos_of[i] = slot;
+    }
+    const auto& steps = direction_steps();
+    adj_begin.reserve(first.size() + 1);
+    for (uint32_t p = 0; p < first.size(); ++p) {
+      adj_begin.push_back(uint32_t(adj_pos.size()));
+      const uint32_t i = first[p];
+      for (int d = 0; d < 26; ++d) {
+        const uint32_t q = find(x[i] + steps[d].dx, y[i] + steps[d].dy, z[i] + steps[d].dz);
+        if (q == kNone) continue;
+        adj_pos.push_back(q);
+        adj_dir.push_back(uint8_t(d));
+      }
+    }
+    adj_begin.push_back(uint32_t(adj_pos.size()));
+  }
+  uint32_t find(int px, int py, int pz) const {
+    if (!grid_.empty()) {
+      if (unsigned(px - lo_[0]) >= unsigned(size_[0]) || unsigned(py - lo_[1]) >= unsigned(size_[1]) ||
+          unsigned(pz - lo_[2]) >= unsigned(size_[2]))
+        return kNone;
+      return grid_[cell(px, py, pz)];
+    }
+    if (!in_i16(px) || !in_i16(py) || !in_i16(pz)) return kNone;
+    auto it = pos_.find(key(px, py, pz));
+    return it == pos_.end() ? kNone : it->second;
   }
   template <class F> void at(int x, int y, int z, F&& f) const {
-    auto it = head.find(key(x, y, z));
-    if (it == head.end()) return;
-    for (uint32_t i = it->second; i != kNone; i = next[i]) f(i);
+    const uint32_t p = find(x, y, z);
+    if (p == kNone) return;
+    for (uint32_t i = first[p]; i != kNone; i = next[i]) f(i);
   }
+  // f(j, d) for every node j one step d from node i, in the order of d.
+  template <class F> void neighbours(uint32_t i, F&& f) const {
+    const uint32_t p = pos_of[i];
+    for (uint32_t k = adj_begin[p]; k < adj_begin[p + 1]; ++k)
+      for (uint32_t j = first[adj_pos[k]]; j != kNone; j = next[j]) f(j, int(adj_dir[k]));
+  }
+
+ private:
+  size_t cell(int px, int py, int pz) const {
+    return (size_t(px - lo_[0]) * size_t(size_[1]) + size_t(py - lo_[1])) * size_t(size_[2]) + size_t(pz - lo_[2]);
+  }
+  std::array<int, 3> lo_{}, size_{};
+  std::vector<uint32_t> grid_;                  // cell → position, or empty
+  std::unordered_map<uint64_t, uint32_t> pos_;  // key → position, without a grid
 };
 
 // Joins walks through voxels already in a walk, as the game's own exporter
@@ -154,17 +224,17 @@ ChainPlan plan_chains(std::span<const int16_t> x, std::span<const int16_t> y,
   const uint32_t n = uint32_t(x.size());
   const PosIndex index(x, y, z);
   const auto& steps = direction_steps();
-  auto for_neighbours = [&](uint32_t i, auto&& f) {
-    for (int d = 0; d < 26; ++d)
-      index.at(x[i] + steps[d].dx, y[i] + steps[d].dy, z[i] + steps[d].dz,
-               [&](uint32_t j) { f(j, d); });
-  };
+  auto for_neighbours = [&](uint32_t i, auto&& f) { index.neighbours(i, f); };
   std::vector<uint8_t> visited(n, 0);
-  std::vector<uint32_t> degree(n, 0);  // unvisited 26-neighbours
-  for (uint32_t i = 0; i < n; ++i) for_neighbours(i, [&](uint32_t, int) { ++degree[i]; });
+  // Unvisited 26-neighbours; the same for every node at a position, so kept per position.
+  std::vector<uint32_t> pos_degree(index.first.size(), 0);
+  for (uint32_t p = 0; p < index.first.size(); ++p)
+    for_neighbours(index.first[p], [&](uint32_t, int) { ++pos_degree[p]; });
+  auto degree = [&](uint32_t i) { return pos_degree[index.pos_of[i]]; };
   auto visit = [&](uint32_t i) {
     visited[i] = 1;
-    for_neighbours(i, [&](uint32_t j, int) { --degree[j]; });
+    const uint32_t p = index.pos_of[i];
+    for (uint32_t k = index.adj_begin[p]; k < index.adj_begin[p + 1]; ++k) --pos_degree[index.adj_pos[k]];
   };
   // Warnsdorff: the unvisited neighbour with the fewest onward options, face
   // steps before edge and corner steps, then the lower index.
@@ -174,17 +244,19 @@ ChainPlan plan_chains(std::span<const int16_t> x, std::span<const int16_t> y,
     for_neighbours(i, [&](uint32_t j, int d) {
       if (visited[j]) return;
       const Step s = steps[d];
-      const uint64_t rank = (uint64_t(degree[j]) << 40) |
+      const uint64_t rank = (uint64_t(degree(j)) << 40) |
                             (uint64_t(std::abs(s.dx) + std::abs(s.dy) + std::abs(s.dz)) << 32) | j;
       if (rank < best_rank) { best_rank = rank; best = j; }
     });
     return best;
   };
   // Start walks at the least connected voxels first: they are the natural ends.
+  // (A stable sort by degree, as one sort of (degree, index) keys.)
+  std::vector<uint64_t> by_degree(n);
+  for (uint32_t i = 0; i < n; ++i) by_degree[i] = uint64_t(degree(i)) << 32 | i;
+  std::sort(by_degree.begin(), by_degree.end());
   std::vector<uint32_t> starts(n);
-  for (uint32_t i = 0; i < n; ++i) starts[i] = i;
-  std::stable_sort(starts.begin(), starts.end(),
-                   [&](uint32_t a, uint32_t b) { return degree[a] < degree[b]; });
+  for (uint32_t i = 0; i < n; ++i) starts[i] = uint32_t(by_degree[i]);
   // Each walk grows at its tail; when the tail is stuck, a Pósa rotation
   // (tail adjacent to w[i]: reverse w[i+1..]) makes w[i+1] the tail if it
   // still has unvisited neighbours. Then the same from the other end.
@@ -202,7 +274,7 @@ ChainPlan plan_chains(std::span<const int16_t> x, std::span<const int16_t> y,
       uint32_t pivot = PosIndex::kNone;
       for_neighbours(w.back(), [&](uint32_t u, int) {
         const uint32_t i = where[u];
-        if (pivot == PosIndex::kNone && i != PosIndex::kNone && i + 2 < w.size() && degree[w[i + 1]] > 0)
+        if (pivot == PosIndex::kNone && i != PosIndex::kNone && i + 2 < w.size() && degree(w[i + 1]) > 0)
           pivot = i;
       });
       if (pivot == PosIndex::kNone) return;

@@ -62,13 +62,45 @@ double level_gain(int level, int at_input) {
   return lit(level) / lit(at_input);
 }
 
-size_t nearest(const std::vector<Lab>& centres, const Lab& c) {
-  size_t best = 0;
-  double bd = 1e30;
-  for (size_t i = 0; i < centres.size(); ++i)
-    if (double d = dist2(centres[i], c); d < bd) { bd = d; best = i; }
-  return best;
-}
+// The nearest centre, the lowest index among equally near ones (the answer
+// of a plain scan), searched outward from c's L in the centres sorted by L: a
+// centre whose L difference alone is beyond the best distance cannot win, and
+// no centre farther along that side can either, so most are never measured.
+class Nearest {
+ public:
+  explicit Nearest(const std::vector<Lab>& centres) : centres_(centres), order_(centres.size()) {
+    for (uint32_t i = 0; i < order_.size(); ++i) order_[i] = i;
+    std::sort(order_.begin(), order_.end(), [&](uint32_t a, uint32_t b) {
+      return centres[a][0] < centres[b][0] || (centres[a][0] == centres[b][0] && a < b);
+    });
+    for (uint32_t i : order_) keys_.push_back(centres[i][0]);
+  }
+  size_t operator()(const Lab& c) const {
+    size_t best = 0;
+    double bd = 1e30;
+    auto gap = [&](size_t k) { const double d = keys_[k] - c[0]; return d * d; };  // dist2's first term
+    auto consider = [&](size_t k) {
+      const uint32_t i = order_[k];
+      const double d = dist2(centres_[i], c);
+      if (d < bd || (d == bd && i < best)) { bd = d; best = i; }
+    };
+    size_t up = size_t(std::lower_bound(keys_.begin(), keys_.end(), c[0]) - keys_.begin());
+    size_t down = up;  // next below is down - 1
+    while (true) {
+      const bool can_up = up < keys_.size() && gap(up) <= bd;
+      const bool can_down = down > 0 && gap(down - 1) <= bd;
+      if (!can_up && !can_down) break;
+      if (can_up && (!can_down || gap(up) <= gap(down - 1))) consider(up++);
+      else consider(--down);
+    }
+    return best;
+  }
+
+ private:
+  const std::vector<Lab>& centres_;
+  std::vector<uint32_t> order_;
+  std::vector<double> keys_;
+};
 
 }  // namespace
 
@@ -160,10 +192,18 @@ std::array<uint8_t, 256> build_shading(const std::array<Rgb8, 256>& colours,
       update(uniq[far].first);
     }
     std::vector<std::array<double, 4>> sum(centres.size());  // weighted Lab sum, weight
+    std::vector<uint32_t> assigned(uniq.size()), before;
     for (int iter = 0; iter < 12; ++iter) {
+      const Nearest nearest(centres);
+      for (size_t u = 0; u < uniq.size(); ++u) assigned[u] = uint32_t(nearest(uniq[u].first));
+      // The same assignment as the last pass gives the same centres again, and
+      // so every later pass: the result of all 12 passes is already there.
+      if (assigned == before) break;
+      before = assigned;
       std::fill(sum.begin(), sum.end(), std::array<double, 4>{0, 0, 0, 0});
-      for (const auto& [lab, w] : uniq) {
-        const size_t c = nearest(centres, lab);
+      for (size_t u = 0; u < uniq.size(); ++u) {
+        const auto& [lab, w] = uniq[u];
+        const size_t c = assigned[u];
         for (int a = 0; a < 3; ++a) sum[c][a] += w * lab[a];
         sum[c][3] += w;
       }
@@ -189,19 +229,31 @@ std::array<uint8_t, 256> build_shading(const std::array<Rgb8, 256>& colours,
     mat[kept[k]] = uint8_t(kFirst + k);
     kept_lab.push_back(oklab(linear(colours[kept[k]])));
   }
+  const Nearest nearest_kept(kept_lab);
   for (int i : used)
     if (!std::binary_search(kept.begin(), kept.end(), i))
-      mat[i] = uint8_t(kFirst + nearest(kept_lab, oklab(linear(colours[i]))));
+      mat[i] = uint8_t(kFirst + nearest_kept(oklab(linear(colours[i]))));
   // Shade table and MATERIAL; unused columns repeat the first material's shades.
   Material m;
   m.count = kFree;
-  for (int col = 0; col < kColours; ++col) {
-    const size_t k = (col >= kFirst && size_t(col - kFirst) < nk) ? size_t(col - kFirst) : 0;
-    const bool real = col >= kFirst && size_t(col - kFirst) < nk;
+  // Each kept colour's levels, and the unused columns' (those of kept colour
+  // 0), are computed once: target_lab already holds their OKLab.
+  const Nearest nearest_entry(pal_lab);
+  std::vector<uint8_t> entry(nk * kLevels);
+  std::vector<uint16_t> exact(nk * kLevels);
+  std::array<uint16_t, kLevels> mapped{};
+  for (size_t k = 0; k < nk; ++k)
     for (int l = 0; l < kLevels; ++l) {
-      const uint8_t entry = uint8_t(kFirst + nearest(pal_lab, oklab(linear(rgb8(shaded[k][l])))));
-      model.shade[l * kColours + col] = entry;
-      m.table[l * kColours + col] = real ? rgb555(shaded[k][l]) : rgb555(linear(model.palette[entry]));
+      entry[k * kLevels + l] = uint8_t(kFirst + nearest_entry(target_lab[k * kLevels + l]));
+      exact[k * kLevels + l] = rgb555(shaded[k][l]);
+    }
+  for (int l = 0; l < kLevels; ++l) mapped[l] = rgb555(linear(model.palette[entry[l]]));
+  for (int col = 0; col < kColours; ++col) {
+    const bool real = col >= kFirst && size_t(col - kFirst) < nk;
+    const size_t k = real ? size_t(col - kFirst) : 0;
+    for (int l = 0; l < kLevels; ++l) {
+      model.shade[l * kColours + col] = entry[k * kLevels + l];
+      m.table[l * kColours + col] = real ? exact[k * kLevels + l] : mapped[l];
     }
   }
   if (material) model.material = m;
