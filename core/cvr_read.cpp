@@ -5,6 +5,8 @@
 #include "core/cvr_read.h"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -55,7 +57,15 @@ class Reader {
 
   Error error(uint64_t offset, std::string message) const {
     std::string path;
-    for (const auto& p : path_) path += (path.empty() ? "" : "/") + p;
+    for (size_t i = 0; i < std::min(depth_, kMaxDepth); ++i) {
+      if (!path.empty()) path += '/';
+      path += path_[i].name;
+      if (path_[i].index >= 0) {
+        path += '[';
+        path += std::to_string(path_[i].index);
+        path += ']';
+      }
+    }
     return Error{label_, path, offset, std::move(message)};
   }
 
@@ -73,6 +83,18 @@ class Reader {
     return f;
   }
   Vec3s vec3s(uint64_t o) const { return {i16(o), i16(o + 2), i16(o + 4)}; }
+  // n little-endian values of T (u16, f32) from o, already bounds checked.
+  template <class T>
+  void copy_le(uint64_t o, T* out, size_t n) const {
+    if constexpr (std::endian::native == std::endian::little) {
+      if (n) std::memcpy(out, b_.data() + o, n * sizeof(T));
+    } else {
+      for (size_t i = 0; i < n; ++i) {
+        if constexpr (sizeof(T) == 2) out[i] = T(u16(o + 2 * i));
+        else out[i] = f32(o + 4 * i);
+      }
+    }
+  }
   std::string text(Span s) const {
     return std::string(reinterpret_cast<const char*>(b_.data() + s.begin), s.size());
   }
@@ -81,11 +103,16 @@ class Reader {
   std::span<const uint8_t> header_bytes() const { return b_.first(std::min<size_t>(b_.size(), 8)); }
   const std::string& label() const { return label_; }
 
-  // Scoped chunk-path element for error messages.
+  // Scoped chunk-path element for error messages. The names are the static
+  // strings of tag_name, so entering a chunk costs no allocation; the decoder
+  // only descends into known containers, so the depth is small and bounded.
   struct Scope {
     Reader& r;
-    Scope(Reader& reader, std::string name) : r(reader) { r.path_.push_back(std::move(name)); }
-    ~Scope() { r.path_.pop_back(); }
+    Scope(Reader& reader, std::string_view name, int64_t index = -1) : r(reader) {
+      if (r.depth_ < kMaxDepth) r.path_[r.depth_] = {name, index};
+      ++r.depth_;
+    }
+    ~Scope() { --r.depth_; }
   };
 
   // Walks the children of [parent.begin, parent.end): calls fn(tag, header
@@ -118,27 +145,33 @@ class Reader {
   }
 
  private:
+  struct PathPart {
+    std::string_view name;
+    int64_t index;  // OBJECT_CONTAINER[index]; -1 for none
+  };
+  static constexpr size_t kMaxDepth = 8;
   std::span<const uint8_t> b_;
   const std::string& label_;
-  std::vector<std::string> path_;
+  std::array<PathPart, kMaxDepth> path_{};
+  size_t depth_ = 0;
 };
 
 class ModelDecoder {
  public:
-  ModelDecoder(std::span<const uint8_t> b, const std::string& label) : r_(b, label) {}
+  ModelDecoder(std::span<const uint8_t> b, const std::string& label, Model& out) : r_(b, label), m_(out) {}
 
-  Result<Model> run() {
+  Status run() {
     CVR_TRY(check_file_header(r_.header_bytes(), r_.file_size(), r_.label()));
     const uint32_t size = r_.u32(4);
     Reader::Scope scope(r_, "FILE");
     CVR_TRY(r_.children(Span{kChunkHeader, size},
                         [&](uint32_t tag, uint64_t at, Span s) { return file_child(tag, at, s); }));
-    return std::move(m_);
+    return Ok{};
   }
 
  private:
   Status file_child(uint32_t tag, uint64_t at, Span s) {
-    Reader::Scope scope(r_, std::string(tag_name(tag)));
+    Reader::Scope scope(r_, tag_name(tag));
     switch (tag) {
       case kTagVersion:
         CVR_TRY(r_.need(s, 4, "VERSION"));
@@ -160,7 +193,7 @@ class ModelDecoder {
   }
 
   Status palette_child(uint32_t tag, uint64_t at, Span s) {
-    Reader::Scope scope(r_, std::string(tag_name(tag)));
+    Reader::Scope scope(r_, tag_name(tag));
     switch (tag) {
       case kTagPaletteName: m_.palette_name = r_.text(s); return Ok{};
       case kTagPaletteData: {
@@ -168,19 +201,17 @@ class ModelDecoder {
         CVR_TRY(r_.need(s, kPaletteDataSize, "PALETTE_DATA"));
         m_.first_index = r_.u8(s.begin);
         m_.last_index = r_.u8(s.begin + 1);
-        for (int i = 0; i < kColours; ++i)
-          for (int c = 0; c < 3; ++c) m_.palette[i][c] = r_.u8(s.begin + 2 + 3 * i + c);
-        for (int i = 0; i < kLevels * kColours; ++i) m_.shade[i] = r_.u8(s.begin + kShadeOffset + i);
+        std::memcpy(m_.palette.data(), r_.data() + s.begin + 2, sizeof m_.palette);
+        std::memcpy(m_.shade.data(), r_.data() + s.begin + kShadeOffset, sizeof m_.shade);
         return Ok{};
       }
       case kTagMaterial: {
         // §1.1: 4-byte prefix (u16 count, u16 unknown) + u16[24][256].
         CVR_TRY(r_.need(s, kMaterialSize, "MATERIAL"));
-        Material mat;
+        Material& mat = m_.material.emplace();
         mat.count = r_.u16(s.begin);
         mat.unknown = r_.u16(s.begin + 2);
-        for (int i = 0; i < kLevels * kColours; ++i) mat.table[i] = r_.u16(s.begin + 4 + 2 * i);
-        m_.material = mat;
+        r_.copy_le(s.begin + 4, mat.table.data(), mat.table.size());
         return Ok{};
       }
       default: return unknown(tag, at, s);
@@ -189,11 +220,11 @@ class ModelDecoder {
 
   Status scene_child(uint32_t tag, uint64_t at, Span s) {
     if (tag == kTagObjectContainer) {
-      Reader::Scope scope(r_, "OBJECT_CONTAINER[" + std::to_string(m_.objects.size()) + "]");
+      Reader::Scope scope(r_, "OBJECT_CONTAINER", int64_t(m_.objects.size()));
       m_.objects.emplace_back();
       return r_.children(s, [&](uint32_t t, uint64_t a, Span c) { return object_child(t, a, c); });
     }
-    Reader::Scope scope(r_, std::string(tag_name(tag)));
+    Reader::Scope scope(r_, tag_name(tag));
     switch (tag) {
       case kTagSceneName: m_.scene_name = r_.text(s); return Ok{};
       case kTagObjectCounter:
@@ -214,13 +245,13 @@ class ModelDecoder {
   }
 
   Status object_child(uint32_t tag, uint64_t at, Span s) {
-    Reader::Scope scope(r_, std::string(tag_name(tag)));
+    Reader::Scope scope(r_, tag_name(tag));
     Object& obj = m_.objects.back();
     switch (tag) {
       case kTagObjectName: obj.name = r_.text(s); return Ok{};
       case kTagGeometryContainer:
         return r_.children(s, [&](uint32_t t, uint64_t a, Span c) -> Status {
-          Reader::Scope inner(r_, std::string(tag_name(t)));
+          Reader::Scope inner(r_, tag_name(t));
           if (t == kTagVoxelObject) return voxel_object(obj, c);
           if (t == kTagAllocHint) return Ok{};  // §1.1: an allocation hint, ignored
           return unknown(t, a, c);
@@ -236,7 +267,7 @@ class ModelDecoder {
 
   // §1.1: exactly frames, frames·12 and frames·36 bytes (the engine reads that many).
   Status animation_child(Animation& anim, uint32_t tag, uint64_t at, Span s) {
-    Reader::Scope scope(r_, std::string(tag_name(tag)));
+    Reader::Scope scope(r_, tag_name(tag));
     uint64_t stride = 0;
     if (tag == kTagObjectFlag) stride = 1;
     else if (tag == kTagObjectLocation) stride = 12;
@@ -250,16 +281,13 @@ class ModelDecoder {
                                    std::to_string(m_.frames) + " frames need " + std::to_string(need));
     const uint32_t f = m_.frames;
     if (tag == kTagObjectFlag) {
-      anim.flags.resize(f);
-      for (uint32_t i = 0; i < f; ++i) anim.flags[i] = r_.u8(s.begin + i);
+      anim.flags.assign(r_.data() + s.begin, r_.data() + s.begin + f);
     } else if (tag == kTagObjectLocation) {
       anim.location.resize(f);
-      for (uint32_t i = 0; i < f; ++i)
-        for (int c = 0; c < 3; ++c) anim.location[i][c] = r_.f32(s.begin + 12 * i + 4 * c);
+      r_.copy_le(s.begin, anim.location.data()->data(), 3 * size_t(f));
     } else {
       anim.matrix.resize(f);
-      for (uint32_t i = 0; i < f; ++i)
-        for (int c = 0; c < 9; ++c) anim.matrix[i][c] = r_.f32(s.begin + 36 * i + 4 * c);
+      r_.copy_le(s.begin, anim.matrix.data()->data(), 9 * size_t(f));
     }
     return Ok{};
   }
@@ -401,7 +429,7 @@ class ModelDecoder {
   }
 
   Reader r_;
-  Model m_;
+  Model& m_;
   bool have_frames_ = false;
   size_t used_ = 0;  // voxels written into the current block
 };
@@ -425,7 +453,7 @@ class TreeLister {
         n.text = std::to_string(r_.u32(s.begin));
       out_.push_back(std::move(n));
       if (!is_container(tag)) return Ok{};
-      Reader::Scope scope(r_, std::string(tag_name(tag)));
+      Reader::Scope scope(r_, tag_name(tag));
       return list(s, depth + 1);
     });
   }
@@ -437,7 +465,11 @@ class TreeLister {
 }  // namespace
 
 Result<Model> read_cvr(std::span<const uint8_t> bytes, const std::string& label) {
-  return ModelDecoder(bytes, label).run();
+  // Decoded in place and returned by NRVO: a Model holds ~20 KiB of tables,
+  // and moving it twice cost more than decoding a small file's voxels.
+  Result<Model> out{std::in_place};
+  if (Status s = ModelDecoder(bytes, label, *out).run(); !s) out = Result<Model>(std::move(s.error()));
+  return out;
 }
 
 Result<std::vector<ChunkNode>> chunk_tree(std::span<const uint8_t> bytes, const std::string& label) {

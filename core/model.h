@@ -115,6 +115,7 @@ struct Object {
 };
 
 struct Material {
+  Material() {}  // NOLINT(modernize-use-equals-default): no zero fill before the table's own
   uint16_t count = 0;     // prefix u16 #1 (always last-first+1 in real files)
   uint16_t unknown = 0;   // prefix u16 #2, meaning unknown (§5.5)
   std::array<uint16_t, kLevels * kColours> table{};  // X1R5G5B5, [level][colour]
@@ -127,6 +128,10 @@ struct UnknownChunk {
 };
 
 struct Model {
+  // User-provided, so that value-initialisation (Result's in-place
+  // construction, std::optional) does not zero all ~20 KiB before the member
+  // initialisers run: the decoder overwrites the tables anyway.
+  Model() {}  // NOLINT(modernize-use-equals-default)
   float version = 10.1f;
   std::string db_name;
   std::string palette_name;

@@ -29,7 +29,11 @@ struct Error {
 template <class T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : v_(std::move(value)) {}            // NOLINT: implicit by design
+  Result(T&& value) : v_(std::move(value)) {}          // NOLINT: implicit by design
+  Result(const T& value) : v_(value) {}                // NOLINT: implicit by design
+  // Constructs the value in place (a large T is then never moved).
+  template <class... Args>
+  explicit Result(std::in_place_t, Args&&... args) : v_(std::in_place_index<0>, std::forward<Args>(args)...) {}
   Result(Error error) : v_(std::move(error)) {}        // NOLINT: implicit by design
 
   bool ok() const { return v_.index() == 0; }
