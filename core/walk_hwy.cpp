@@ -1,7 +1,7 @@
 // The Highway walk kernel, bit-identical to walk_run_scalar (cvr-format §2).
 //
 // A vector of N entries is decoded at once: the 3-byte entries are gathered
-// into 32-bit lanes with two lane permutes and per-lane shifts, each
+// into 32-bit lanes with two lane permutes, a blend and a masked shift, each
 // direction code becomes a packed step Δx + Δy·2^10 + Δz·2^20 (a table
 // lookup), and an inclusive prefix sum over the lanes (log₂N permute + add
 // steps) gives every voxel's offset from the previous vector's last voxel.
@@ -40,6 +40,17 @@ struct StepTable {
   }
 };
 
+// GCC rematerialises broadcast constants inside the loop (a move and a
+// broadcast on the shuffle port each time) rather than keep them in the 32
+// vector registers; an empty asm that "changes" the value keeps it in one.
+template <class V>
+HWY_INLINE V Pinned(V v) {
+#if HWY_ARCH_X86 && HWY_TARGET != HWY_EMU128 && HWY_TARGET != HWY_SCALAR
+  asm("" : "+v"(v.raw));
+#endif
+  return v;
+}
+
 size_t WalkRunSimd(const uint8_t* src, size_t count, size_t readable, WalkPos& pos,
                    const WalkOut& out) {
 #if HWY_TARGET == HWY_SCALAR
@@ -52,21 +63,20 @@ size_t WalkRunSimd(const uint8_t* src, size_t count, size_t readable, WalkPos& p
   const hn::Rebind<uint16_t, decltype(di)> du16;
   const hn::Rebind<uint8_t, decltype(di)> du8;
   const size_t N = hn::Lanes(di);
-  // Lane i's entry starts at byte 3i: in word 3i/4 at bit 8·(3i mod 4), and
-  // runs into the next word; N ≥ 4 keeps both words inside the vector.
+  // Lane i's entry starts at byte 3i = 4k + s. For s = 0, 1 all three bytes
+  // lie in word k of the vector loaded at src; for s = 2, 3 in word k of the
+  // vector loaded at src + 2. So one permute of each, a blend and a shift
+  // by 8 bits for odd s gather every entry into the low 24 bits of a lane.
   if (N != hn::MaxLanes(di) || N < 4 || N > kMaxLanes) return walk_run_scalar(src, count, readable, pos, out);
-
-  alignas(64) int32_t lo_word[kMaxLanes], hi_word[kMaxLanes], lo_shift[kMaxLanes], hi_shift[kMaxLanes];
+  alignas(64) int32_t word[kMaxLanes], upper[kMaxLanes], odd[kMaxLanes];
   for (size_t i = 0; i < N; ++i) {
-    lo_word[i] = int32_t(3 * i / 4);
-    hi_word[i] = lo_word[i] + 1;
-    lo_shift[i] = int32_t(8 * (3 * i % 4));
-    hi_shift[i] = 31 - lo_shift[i];  // applied after a shift by 1: no shift by 32
+    word[i] = int32_t(3 * i / 4);
+    upper[i] = (3 * i % 4) >= 2 ? -1 : 0;
+    odd[i] = (3 * i % 2) ? -1 : 0;
   }
-  const auto idx_lo = hn::SetTableIndices(du, lo_word);
-  const auto idx_hi = hn::SetTableIndices(du, hi_word);
-  const auto sh_lo = hn::BitCast(du, hn::Load(di, lo_shift));
-  const auto sh_hi = hn::BitCast(du, hn::Load(di, hi_shift));
+  const auto idx_word = hn::SetTableIndices(du, word);
+  const auto from_upper = hn::RebindMask(du, hn::MaskFromVec(hn::Load(di, upper)));
+  const auto shift_odd = hn::RebindMask(du, hn::MaskFromVec(hn::Load(di, odd)));
 
   // Step tables of N codes each; ceil(26 / N) of them.
   using V = hn::Vec<decltype(di)>;
@@ -74,8 +84,12 @@ size_t WalkRunSimd(const uint8_t* src, size_t count, size_t readable, WalkPos& p
   static const StepTable table;
   constexpr size_t kTables = (26 + hn::MaxLanes(di) - 1) / hn::MaxLanes(di);
   V step_table[kTables];
-  for (size_t t = 0; t < kTables; ++t) step_table[t] = hn::Load(di, table.step + t * N);
-  const auto code_mask = hn::Set(di, int32_t(N - 1));
+  V table_start[kTables];  // code t·N − 1: codes above it come from table t or later
+  for (size_t t = 0; t < kTables; ++t) {
+    step_table[t] = Pinned(hn::Load(di, table.step + t * N));
+    table_start[t] = Pinned(hn::Set(di, int32_t(t * N) - 1));
+  }
+  const auto code_mask = Pinned(hn::Set(di, int32_t(N - 1)));
 
   // Prefix-sum permutes: lane i takes lane i − k (k = 1, 2, 4, ...), the
   // first k lanes take 0. MaxLanes is a constant, so the scan unrolls.
@@ -99,12 +113,12 @@ size_t WalkRunSimd(const uint8_t* src, size_t count, size_t readable, WalkPos& p
   auto bx = hn::Set(di, pos[0] - kFieldBias);
   auto by = hn::Set(di, pos[1] - kFieldBias);
   auto bz = hn::Set(di, pos[2] - kFieldBias);
-  const auto field = hn::Set(di, 1023);
-  const auto bias = hn::Set(di, kPackedBias);
-  const auto unbias = hn::Set(di, kFieldBias);
-  const auto stop = hn::Set(di, int32_t(kDirStop) - 1);
-  const auto code_bits = hn::Set(di, 31);
-  const auto normal_bits = hn::Set(di, 0x7FF);
+  const auto field = Pinned(hn::Set(di, 1023));
+  const auto bias = Pinned(hn::Set(di, kPackedBias));
+  const auto unbias = Pinned(hn::Set(di, kFieldBias));
+  const auto stop = Pinned(hn::Set(di, int32_t(kDirStop) - 1));
+  const auto code_bits = Pinned(hn::Set(di, 31));
+  const auto normal_bits = Pinned(hn::Set(di, 0x7FF));
   // Local copies: the stores below could otherwise alias `out`'s members.
   int16_t* const ox = out.x;
   int16_t* const oy = out.y;
@@ -113,14 +127,15 @@ size_t WalkRunSimd(const uint8_t* src, size_t count, size_t readable, WalkPos& p
   uint8_t* const oc = out.colour;
   uint8_t* const od = out.dir;
 
-  // Each vector reads 4N bytes from entry i.
-  const size_t whole = readable < 4 * N ? 0 : std::min(count / N, ((readable - 4 * N) / 3) / N + 1);
+  // Each vector reads 4N + 2 bytes from entry i.
+  const size_t whole = readable < 4 * N + 2 ? 0 : std::min(count / N, ((readable - 4 * N - 2) / 3) / N + 1);
   size_t i = 0;
   for (; i < whole * N; i += N) {
-    const auto words = hn::BitCast(du, hn::LoadU(dbytes, src + 3 * i));
-    const auto lo = hn::TableLookupLanes(words, idx_lo) >> sh_lo;
-    const auto hi = hn::ShiftLeft<1>(hn::TableLookupLanes(words, idx_hi)) << sh_hi;
-    const auto e = hn::BitCast(di, hn::Or(lo, hi));  // b0 | b1 << 8 | b2 << 16 | junk << 24
+    const auto at0 = hn::TableLookupLanes(hn::BitCast(du, hn::LoadU(dbytes, src + 3 * i)), idx_word);
+    const auto at2 = hn::TableLookupLanes(hn::BitCast(du, hn::LoadU(dbytes, src + 3 * i + 2)), idx_word);
+    const auto entry = hn::IfThenElse(from_upper, at2, at0);
+    // b0 | b1 << 8 | b2 << 16 | junk << 24
+    const auto e = hn::BitCast(di, hn::IfThenElse(shift_odd, hn::ShiftRight<8>(entry), entry));
     const auto d = hn::And(hn::ShiftRight<3>(e), code_bits);
     if (!hn::AllFalse(di, hn::Gt(d, stop))) break;
 
@@ -128,7 +143,7 @@ size_t WalkRunSimd(const uint8_t* src, size_t count, size_t readable, WalkPos& p
     auto sum = hn::TableLookupLanes(step_table[0], code);
     for (size_t t = 1; t < kTables; ++t) {
       const auto from_t = hn::TableLookupLanes(step_table[t], code);
-      sum = hn::IfThenElse(hn::Gt(d, hn::Set(di, int32_t(t * N) - 1)), from_t, sum);
+      sum = hn::IfThenElse(hn::Gt(d, table_start[t]), from_t, sum);
     }
     for (size_t s = 0; s < kMaxSteps; ++s) {
       const auto moved = hn::TableLookupLanes(sum, hn::IndicesFromVec(di, back[s]));
