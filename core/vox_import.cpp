@@ -294,6 +294,16 @@ Result<Model> model_from_vox(const VoxScene& scene, const VoxImportOptions& opt)
   const auto mat = build_shading(scene.palette, weight, opt.material, model);
   const float upp = opt.units_per_voxel > 0 ? opt.units_per_voxel : 200.f / float(max_extent);
   model.frames = 1;
+  // encode_normal scans all 2048 codes; a model's normals repeat (flat faces
+  // share one), so each distinct normal (by its bits) is encoded once.
+  std::map<std::array<uint32_t, 3>, uint16_t> codes;
+  auto code_of = [&](const Vec3f& n) {
+    std::array<uint32_t, 3> bits;
+    std::memcpy(bits.data(), n.data(), sizeof bits);
+    auto [it, fresh] = codes.try_emplace(bits, 0);
+    if (fresh) it->second = encode_normal(n);
+    return it->second;
+  };
   for (const Placed& p : placed) {
     Object obj;
     obj.name = p.name;
@@ -304,7 +314,7 @@ Result<Model> model_from_vox(const VoxScene& scene, const VoxImportOptions& opt)
       lod.voxels.x.push_back(int16_t(p.pos[i][0] + shift[0]));
       lod.voxels.y.push_back(int16_t(p.pos[i][1] + shift[1]));
       lod.voxels.z.push_back(int16_t(p.pos[i][2] + shift[2]));
-      lod.voxels.normal.push_back(encode_normal(p.normal[i]));
+      lod.voxels.normal.push_back(code_of(p.normal[i]));
       lod.voxels.colour.push_back(mat[p.colour[i]]);
     }
     if (lod.voxels.size() > 0) obj.lods.push_back(std::move(lod));

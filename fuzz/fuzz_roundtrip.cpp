@@ -1,12 +1,16 @@
 // libFuzzer target: encode(decode(x)) decodes to the same content — the
 // distinct voxels (position, normal, colour) of every object and LOD, the
 // palette, shade table, MATERIAL and animation.
+// Cap, so that one input costs well under a millisecond (the chain planner
+// is ~1.5 us per voxel under ASan+UBSan+coverage): each LOD block is encoded
+// with its first kMaxBlockVoxels voxels only (the decoded model is truncated
+// the same way before the compare); the decoder still reads every voxel.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <span>
-#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "core/cvr_read.h"
@@ -15,9 +19,13 @@
 namespace {
 using namespace cvrsplat::core;
 
-std::vector<std::tuple<int16_t, int16_t, int16_t, uint16_t, uint8_t>> distinct(const Voxels& v) {
-  std::vector<std::tuple<int16_t, int16_t, int16_t, uint16_t, uint8_t>> out(v.size());
-  for (size_t i = 0; i < v.size(); ++i) out[i] = {v.x[i], v.y[i], v.z[i], v.normal[i], v.colour[i]};
+// Each voxel as (x, y, z, normal packed in 64 bits; colour): a cheaper sort key than a tuple.
+std::vector<std::pair<uint64_t, uint8_t>> distinct(const Voxels& v) {
+  std::vector<std::pair<uint64_t, uint8_t>> out(v.size());
+  for (size_t i = 0; i < v.size(); ++i)
+    out[i] = {uint64_t(uint16_t(v.x[i])) << 48 | uint64_t(uint16_t(v.y[i])) << 32 |
+                  uint64_t(uint16_t(v.z[i])) << 16 | v.normal[i],
+              v.colour[i]};
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
@@ -48,9 +56,16 @@ bool same(const Model& a, const Model& b) {
 }
 }  // namespace
 
+constexpr size_t kMaxBlockVoxels = 64;
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   auto m = read_cvr(std::span<const uint8_t>(data, size), "fuzz");
   if (!m) return 0;
+  // The writer rebuilds the chains from the voxels (keep_chains off), so the
+  // decoded chains need not match the truncated voxels.
+  for (auto& o : m->objects)
+    for (auto& b : o.lods)
+      if (b.voxels.size() > kMaxBlockVoxels) b.voxels.resize(kMaxBlockVoxels);
   auto bytes = write_cvr(*m);
   if (!bytes) return 0;  // models the writer refuses (e.g. starts outside int16) are errors, fine
   auto back = read_cvr(*bytes, "fuzz-roundtrip");

@@ -1,6 +1,10 @@
 // libFuzzer target: .vox import (parse, surface, normals, palette) and the
 // write → decode of what it makes. Findings: crashes, leaks, sanitizer
 // reports, or a converted model that does not decode back.
+// Caps, so that one input stays cheap: the declared volume of all models at
+// most kMaxVolume cells (the importer is linear in it), and each LOD block
+// encoded with its first kMaxBlockVoxels voxels only (the chain planner is
+// ~1.5 us per voxel under ASan+UBSan+coverage; fuzz_roundtrip has the same cap).
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -9,18 +13,23 @@
 #include "core/cvr_write.h"
 #include "core/vox_import.h"
 
+constexpr uint64_t kMaxVolume = 1u << 16;  // e.g. 40x40x40
+constexpr size_t kMaxBlockVoxels = 64;
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace cvrsplat::core;
   auto scene = parse_vox(std::span<const uint8_t>(data, size), "fuzz");
   if (!scene) return 0;
-  // Keep each input cheap: the importer is linear in the declared volume.
   uint64_t volume = 0;
   for (const auto& m : scene->models) volume += uint64_t(m.sx) * m.sy * m.sz;
-  if (volume > (1u << 20)) return 0;
+  if (volume > kMaxVolume) return 0;
   VoxImportOptions opt;
   opt.normal_radius = 2;
   auto model = model_from_vox(*scene, opt);
   if (!model) return 0;
+  for (auto& o : model->objects)  // chains are rebuilt from the voxels by the writer
+    for (auto& b : o.lods)
+      if (b.voxels.size() > kMaxBlockVoxels) b.voxels.resize(kMaxBlockVoxels);
   auto bytes = write_cvr(*model);
   if (!bytes) return 0;
   auto back = read_cvr(*bytes, "fuzz-roundtrip");
