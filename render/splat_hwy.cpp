@@ -147,6 +147,27 @@ HWY_INLINE void WalkVectors(D d, const PreparedView& v, const PreparedObject& o,
   const auto m0 = hn::Set(d, o.mr[0]), m1 = hn::Set(d, o.mr[1]), m2 = hn::Set(d, o.mr[2]);
   const auto m3 = hn::Set(d, o.mr[3]), m4 = hn::Set(d, o.mr[4]), m5 = hn::Set(d, o.mr[5]);
   const auto m6 = hn::Set(d, o.mr[6]), m7 = hn::Set(d, o.mr[7]), m8 = hn::Set(d, o.mr[8]);
+  // When every |Mr| entry is below 2^15 (a voxel step under 128 px, i.e.
+  // every real view) a row of Mr·Δv is two 16-bit pair products (vpmaddwd):
+  // the pair sums are exact in int32, so the wrapped totals equal the
+  // reference's 32-bit products. Otherwise three 32-bit multiplies.
+  using V = hn::Vec<D>;
+#if HWY_TARGET != HWY_SCALAR  // one lane has no 16-bit pairs
+  const hn::Repartition<int16_t, D> dw;
+  bool pairs = true;
+  for (int e = 0; e < 9; ++e) pairs &= o.mr[e] >= -32767 && o.mr[e] <= 32767;
+  const auto pair = [&](int a, int b) {
+    return hn::BitCast(dw, hn::Set(d, int32_t((uint32_t(o.mr[a]) & 0xFFFFu) | (uint32_t(b < 0 ? 0 : o.mr[b]) << 16))));
+  };
+  const auto p01 = pair(0, 1), p2 = pair(2, -1), p34 = pair(3, 4), p5 = pair(5, -1);
+  const auto p67 = pair(6, 7), p8 = pair(8, -1);
+  const auto dot = [&](auto xy, auto zs, auto mxy, auto mz, V acc) {
+    V odd = hn::Zero(d);
+    acc = hn::ReorderWidenMulAccumulate(d, xy, mxy, acc, odd);
+    acc = hn::ReorderWidenMulAccumulate(d, zs, mz, acc, odd);
+    return hn::RearrangeToOddPlusEven(acc, odd);
+  };
+#endif
   const uint32_t ox = uint32_t(v.origin_x) * 256u, oy = uint32_t(v.origin_y) * 256u;
   for (uint32_t c = 0; c < o.chain_count; ++c) {
     const ChainStart& cs = v.chains[o.first_chain + c];
@@ -170,10 +191,22 @@ HWY_INLINE void WalkVectors(D d, const PreparedView& v, const PreparedObject& o,
         const auto dx = hn::PromoteTo(d, hn::Sub(hn::LoadU(d16, sx), vrx));
         const auto dy = hn::PromoteTo(d, hn::Sub(hn::LoadU(d16, sy), vry));
         const auto dz = hn::PromoteTo(d, hn::Sub(hn::LoadU(d16, sz), vrz));
-        const auto px = hn::Add(vX, hn::Add(hn::Add(hn::Mul(m0, dx), hn::Mul(m1, dy)), hn::Mul(m2, dz)));
-        const auto py = hn::Add(vY, hn::Add(hn::Add(hn::Mul(m3, dx), hn::Mul(m4, dy)), hn::Mul(m5, dz)));
-        const auto pz = hn::Add(
-            vZ, hn::ShiftLeft<8>(hn::Add(hn::Add(hn::Mul(m6, dx), hn::Mul(m7, dy)), hn::Mul(m8, dz))));
+        V px, py, pz;
+#if HWY_TARGET != HWY_SCALAR
+        if (pairs) {
+          // (dx, dy) and (dz, sign) as 16-bit pairs against (m0, m1), (m2, 0).
+          const auto xy = hn::OddEven(hn::BitCast(dw, hn::ShiftLeft<16>(dy)), hn::BitCast(dw, dx));
+          const auto zs = hn::BitCast(dw, dz);
+          px = dot(xy, zs, p01, p2, vX);
+          py = dot(xy, zs, p34, p5, vY);
+          pz = hn::Add(vZ, hn::ShiftLeft<8>(dot(xy, zs, p67, p8, hn::Zero(d))));
+        } else
+#endif
+        {
+          px = hn::Add(vX, hn::Add(hn::Add(hn::Mul(m0, dx), hn::Mul(m1, dy)), hn::Mul(m2, dz)));
+          py = hn::Add(vY, hn::Add(hn::Add(hn::Mul(m3, dx), hn::Mul(m4, dy)), hn::Mul(m5, dz)));
+          pz = hn::Add(vZ, hn::ShiftLeft<8>(hn::Add(hn::Add(hn::Mul(m6, dx), hn::Mul(m7, dy)), hn::Mul(m8, dz))));
+        }
         vec(k, j, n, hn::FirstN(d, n - j), px, py, pz);
       }
       block_end(i, n);
