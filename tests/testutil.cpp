@@ -2,8 +2,6 @@
 
 #include "core/game_dir.h"
 
-#include <algorithm>
-#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -21,10 +19,6 @@ std::string existing(const char* env, const char* fallback) {
   std::error_code ec;
   return fs::is_directory(p, ec) ? p : std::string{};
 }
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
 }  // namespace
 
 std::string smac_dir() { return existing("CVRSPLAT_SMAC", CVRSPLAT_SMAC_DIR); }
@@ -34,12 +28,8 @@ std::string source_dir() { return CVRSPLAT_SOURCE_DIR; }
 std::string binary_dir() { return CVRSPLAT_BINARY_DIR; }
 
 std::string find_ci(const std::string& dir, const std::string& name) {
-  std::error_code ec;
-  if (dir.empty()) return {};
-  const std::string want = lower(name);
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (lower(e.path().filename().string()) == want) return e.path().string();
-  return {};
+  auto game = core::GameDir::open(dir);
+  return game ? game->find(name) : std::string{};
 }
 
 std::vector<std::string> smac_cvr_files() {
