@@ -34,9 +34,9 @@ struct SheetArgs {
   std::vector<std::string> inputs, parts, recipes;
   std::string out_dir, name, facings = "all", frames = "all";
   ViewArgs view;
+  BatchArgs batch;
   render::SheetJobOptions job;
-  int jobs = 0, shadow_alpha = 60;
-  bool progress = false, no_progress = false;
+  int shadow_alpha = 60;
 };
 
 bool parse_facings(const std::string& s, std::vector<int>& out) {
@@ -179,10 +179,7 @@ int run_sheet(SheetArgs& a) {
   }
   for (const std::string& d : empty_dirs) std::fprintf(stderr, "sheet: no .cvr files in %s\n", d.c_str());
 
-  render::BatchOptions bo;
-  bo.jobs = a.jobs;
-  bo.progress = a.progress ? render::Progress::lines
-                           : a.no_progress ? render::Progress::none : render::Progress::automatic;
+  render::BatchOptions bo = batch_options(a.batch);
   bo.cancel = &g_cancel;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -215,16 +212,13 @@ Command add_sheet(CLI::App& root) {
       ->transform(CLI::CheckedTransformer(layouts, CLI::ignore_case));
   app->add_option("--padding", a->job.spec.padding, "transparent pixels between and around cells")
       ->capture_default_str()->check(CLI::Range(0, 64));
-  app->add_flag("--shadow", a->job.spec.shadow, "also NAME_shadow.png (+ JSON): the game's shadow");
-  app->add_flag("--composite", a->job.spec.composite, "also NAME_composite.png (+ JSON): unit over shadow");
+  add_shadow_options(*app, a->job.spec.shadow, a->job.spec.composite);
   app->add_option("--shadow-alpha", a->shadow_alpha, "alpha of shadow pixels (black)")
       ->capture_default_str()->check(CLI::Range(1, 255));
   app->add_option("--part", a->parts, "FILE[,anim=FILE][,offset=x:y:z][,frame=N]: one part of an assembly");
   app->add_option("--name", a->name, "sheet name of the --part assembly (default: the first part)");
   app->add_option("--recipe", a->recipes, "unit.json listing the parts (docs/sheets.md)");
-  app->add_option("-j,--jobs", a->jobs, "worker threads (default: every core)")->check(CLI::NonNegativeNumber);
-  app->add_flag("--progress", a->progress, "one JSON line per finished file on stdout");
-  app->add_flag("--no-progress", a->no_progress, "no progress bar, even on a terminal");
+  add_batch_options(*app, a->batch, "file");
   app->add_option("--png-level", a->job.png_level, "zlib level 0..9 (default 1: fast; 9 for archival)")
       ->capture_default_str()->check(CLI::Range(0, 9));
   return Command{app, [a] { return run_sheet(*a); }};

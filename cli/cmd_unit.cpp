@@ -40,10 +40,11 @@ struct UnitCommon {
   std::string smac, out;
   int faction = 1, counter = 0;
   std::vector<int> facings{0, 1, 2, 3, 4, 5, 6, 7};
-  bool animate = false, indexed = false, shadow = false, composite = false, progress = false, no_progress = false;
-  int padding = 1, png_level = 1, jobs = 0;
+  bool animate = false, indexed = false, shadow = false, composite = false;
+  int padding = 1, png_level = 1;
   std::string layout = "grid", meta = "hash";
   ViewArgs view;
+  BatchArgs batch;
 };
 
 struct UnitArgs {
@@ -79,16 +80,13 @@ void add_common(CLI::App& app, UnitCommon& c) {
   app.add_flag("--animate", c.animate, "columns = counters 0..N-1 (the animated parts' frames)");
   add_view_options(app, c.view);
   app.add_flag("--indexed", c.indexed, "also NAME_indexed.png: 8-bit, the game palette");
-  app.add_flag("--shadow", c.shadow, "also NAME_shadow.png (+ JSON): the game's shadow");
-  app.add_flag("--composite", c.composite, "also NAME_composite.png (+ JSON): unit over shadow");
+  add_shadow_options(app, c.shadow, c.composite);
   app.add_option("--layout", c.layout, "grid | packed")->check(CLI::IsMember({"grid", "packed"}, CLI::ignore_case));
   app.add_option("--meta", c.meta, "hash | array (TexturePacker JSON Hash / Array)")
       ->check(CLI::IsMember({"hash", "array"}, CLI::ignore_case));
   app.add_option("--padding", c.padding, "transparent pixels between and around cells")->check(CLI::Range(0, 64));
   app.add_option("--png-level", c.png_level, "zlib level 0..9")->check(CLI::Range(0, 9));
-  app.add_option("-j,--jobs", c.jobs, "worker threads (default: every core)")->check(CLI::NonNegativeNumber);
-  app.add_flag("--progress", c.progress, "one JSON line per finished sheet on stdout");
-  app.add_flag("--no-progress", c.no_progress, "no progress bar, even on a terminal");
+  add_batch_options(app, c.batch, "sheet");
 }
 
 render::SheetJobOptions sheet_options(const UnitCommon& c) {
@@ -117,10 +115,8 @@ core::Result<render::UnitData> prepare(const char* cmd, const UnitCommon& c) {
 
 render::BatchReport run_jobs(std::vector<std::unique_ptr<render::BatchJob>>& jobs, const UnitCommon& c,
                              const char* what) {
-  render::BatchOptions bo;
-  bo.jobs = c.jobs;
+  render::BatchOptions bo = batch_options(c.batch);
   bo.what = what;
-  bo.progress = c.progress ? render::Progress::lines : c.no_progress ? render::Progress::none : render::Progress::automatic;
   bo.cancel = &g_unit_cancel;
   std::signal(SIGINT, on_unit_signal);
   std::signal(SIGTERM, on_unit_signal);

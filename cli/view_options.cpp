@@ -47,6 +47,25 @@ void add_view_options(CLI::App& app, ViewArgs& a) {
       ->transform(CLI::CheckedTransformer(colours, CLI::ignore_case));
 }
 
+void add_batch_options(CLI::App& app, BatchArgs& a, const std::string& what) {
+  app.add_option("-j,--jobs", a.jobs, "worker threads (default: every core)")->check(CLI::NonNegativeNumber);
+  app.add_flag("--progress", a.progress, "one JSON line per finished " + what + " on stdout");
+  app.add_flag("--no-progress", a.no_progress, "no progress bar, even on a terminal");
+}
+
+render::BatchOptions batch_options(const BatchArgs& a) {
+  render::BatchOptions bo;
+  bo.jobs = a.jobs;
+  bo.progress = a.progress ? render::Progress::lines
+                           : a.no_progress ? render::Progress::none : render::Progress::automatic;
+  return bo;
+}
+
+void add_shadow_options(CLI::App& app, bool& shadow, bool& composite) {
+  app.add_flag("--shadow", shadow, "also NAME_shadow.png (+ JSON): the game's shadow");
+  app.add_flag("--composite", composite, "also NAME_composite.png (+ JSON): unit over shadow");
+}
+
 bool finish_view_options(ViewArgs& a, const char* cmd) {
   render::ViewSpec& spec = a.spec;
   if (a.scale > 0) spec.scale = a.scale;

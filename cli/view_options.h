@@ -4,12 +4,17 @@
 // splat, colour path), so both commands take them with the same names,
 // checks and defaults (docs/render.md lists them). Facing, frame and canvas
 // stay with each command: a sheet has many facings and frames.
+//
+// The batch options of the commands that write sheets on all cores (sheet,
+// unit, units) are registered here once too: -j/--jobs, --progress,
+// --no-progress, and the --shadow and --composite flags.
 #pragma once
 
 #include <CLI/CLI.hpp>
 #include <string>
 #include <vector>
 
+#include "render/batch.h"
 #include "render/view.h"
 
 namespace cvrsplat::cli {
@@ -27,5 +32,19 @@ void add_view_options(CLI::App& app, ViewArgs& a);
 // Moves the parsed values into a.spec. On a usage error prints
 // "CMD: what is wrong" to stderr and returns false (exit code 2).
 bool finish_view_options(ViewArgs& a, const char* cmd);
+
+struct BatchArgs {
+  int jobs = 0;  // 0 = every core
+  bool progress = false, no_progress = false;
+};
+
+// -j/--jobs, --progress ("one JSON line per finished WHAT on stdout"), --no-progress.
+void add_batch_options(CLI::App& app, BatchArgs& a, const std::string& what);
+
+// jobs and progress of render::BatchOptions; the rest left at their defaults.
+render::BatchOptions batch_options(const BatchArgs& a);
+
+// --shadow and --composite (the extra NAME_shadow / NAME_composite sheets).
+void add_shadow_options(CLI::App& app, bool& shadow, bool& composite);
 
 }  // namespace cvrsplat::cli
