@@ -17,6 +17,7 @@ set(CVRSPLAT_RENDER_SOURCES
   image_diff.cpp
   # sprite sheets and batch (docs/sheets.md)
   shadow.cpp
+  extent_bound.cpp
   sheet.cpp
   sheet_layout.cpp
   sheet_meta.cpp

@@ -2,13 +2,15 @@
 
 #include <algorithm>
 
+#include "render/extent_bound.h"
 #include "render/shadow.h"
 
 namespace cvrsplat::render {
 
-// One rendered view on its own canvas: the canvas is the view's extent plus
-// one column and row, so the game's edge rule (engine-render §3) clips
-// nothing and placing it in the cell equals rendering into the cell.
+// One rendered view on its own canvas: the canvas is the view's extent (or
+// a bound of it) plus one column and row, so the game's edge rule
+// (engine-render §3) clips nothing and placing it in the cell equals
+// rendering into the cell.
 struct SheetBuilder::ViewOut {
   PixelBox box, shadow_box;  // anchor-relative extents
   Frame unit;
@@ -53,7 +55,8 @@ std::vector<int> sheet_frames(const Scene& scene, const SheetSpec& spec) {
 }
 
 SheetBuilder::SheetBuilder(const Scene& scene, const SheetSpec& spec)
-    : scene_(scene), spec_(spec), frames_(sheet_frames(scene, spec)) {
+    : scene_(scene), spec_(spec), frames_(sheet_frames(scene, spec)),
+      boxes_(std::make_unique<const LodBoxes>(scene)) {
   if (spec_.composite) spec_.shadow = true;
   spec_.view.canvas.reset();
   spec_.view.fit = false;
@@ -73,9 +76,18 @@ void SheetBuilder::render(int view) {
   const Canvas cell = game_cell(s.zoom);
 
   prepare_view(scene_, s, cell, pv);
-  out->box = view_extent(pv);
-  retarget_view(pv, tight_canvas(out->box));  // equals preparing again (prepare.h)
-  draw_prepared(pv, scene_.rgb(), out->unit, kOutIndex | kOutRgba, spec_.kernel);
+  if (const auto bound = extent_bound(pv, *boxes_)) {
+    // One pass over the voxels: on a canvas that provably clips nothing the
+    // drawn pixels' box is the extent (extent_bound.h), and the cell places
+    // frames by their anchors, so a larger canvas changes no pixel.
+    retarget_view(pv, tight_canvas(*bound));  // equals preparing again (prepare.h)
+    draw_prepared(pv, scene_.rgb(), out->unit, kOutIndex | kOutRgba, spec_.kernel);
+    out->box = coverage_box(out->unit);
+  } else {
+    out->box = view_extent(pv);
+    retarget_view(pv, tight_canvas(out->box));
+    draw_prepared(pv, scene_.rgb(), out->unit, kOutIndex | kOutRgba, spec_.kernel);
+  }
   // Kept until finish(): only what the layers use.
   out->unit.depth = ImageU16{};
   out->unit.rgb555 = ImageU16{};

@@ -69,6 +69,8 @@ struct Sheet {
 // range is outside the scene's frames (the range is clamped to them).
 std::vector<int> sheet_frames(const Scene& scene, const SheetSpec& spec);
 
+class LodBoxes;
+
 class SheetBuilder {
  public:
   SheetBuilder(const Scene& scene, const SheetSpec& spec);
@@ -86,6 +88,7 @@ class SheetBuilder {
   SheetSpec spec_;
   std::vector<int> frames_;
   std::vector<std::unique_ptr<ViewOut>> out_;
+  std::unique_ptr<const LodBoxes> boxes_;  // for extent_bound (render/extent_bound.h)
 };
 
 // All views on the calling thread.

@@ -1,0 +1,107 @@
+#include "render/extent_bound.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "render/splat_plot.h"
+
+namespace cvrsplat::render {
+
+LodBoxes::LodBoxes(const Scene& scene) {
+  for (const ScenePart& part : scene.parts) {
+    if (!part.model) continue;
+    for (const core::Object& o : part.model->objects)
+      for (const core::LodBlock& lod : o.lods) {
+        const core::Voxels& v = lod.voxels;
+        if (v.size() == 0 || boxes_.count(&lod)) continue;
+        Box b{{INT32_MAX, INT32_MAX, INT32_MAX}, {INT32_MIN, INT32_MIN, INT32_MIN}};
+        const int16_t* axes[3] = {v.x.data(), v.y.data(), v.z.data()};
+        for (int a = 0; a < 3; ++a)
+          for (size_t i = 0; i < v.size(); ++i) {
+            b.lo[a] = std::min<int32_t>(b.lo[a], axes[a][i]);
+            b.hi[a] = std::max<int32_t>(b.hi[a], axes[a][i]);
+          }
+        boxes_.emplace(&lod, b);
+      }
+  }
+}
+
+const LodBoxes::Box* LodBoxes::find(const core::LodBlock* lod) const {
+  const auto it = boxes_.find(lod);
+  return it == boxes_.end() ? nullptr : &it->second;
+}
+
+namespace {
+
+struct Range {
+  int64_t lo, hi;
+};
+
+// start + row·(v − s) over v in the box, in 64 bits (exact for any input).
+Range linear_range(int64_t start, const int32_t* row, const int16_t* s, const LodBoxes::Box& b) {
+  Range r{start, start};
+  for (int a = 0; a < 3; ++a) {
+    const int64_t p = int64_t(row[a]) * (int64_t(b.lo[a]) - s[a]);
+    const int64_t q = int64_t(row[a]) * (int64_t(b.hi[a]) - s[a]);
+    r.lo += std::min(p, q);
+    r.hi += std::max(p, q);
+  }
+  return r;
+}
+
+bool within_int32(const Range& r) {
+  return r.lo >= std::numeric_limits<int32_t>::min() && r.hi <= std::numeric_limits<int32_t>::max();
+}
+
+}  // namespace
+
+std::optional<PixelBox> extent_bound(const PreparedView& view, const LodBoxes& boxes) {
+  PixelBox box;
+  const int64_t ox = int64_t(view.origin_x) * 256, oy = int64_t(view.origin_y) * 256;
+  for (const PreparedObject& o : view.objects) {
+    if (detail::voxels_of(view, o) == 0) continue;
+    const LodBoxes::Box* b = boxes.find(o.lod);
+    if (!b) return std::nullopt;
+    const detail::Foot foot = detail::foot_of(view, o);
+    const int64_t hx = foot == detail::Foot::cover ? detail::cover_half_fixed(o.cover_half_x) : 0;
+    const int64_t hy = foot == detail::Foot::cover ? detail::cover_half_fixed(o.cover_half_y) : 0;
+    const int64_t grow = foot == detail::Foot::block ? 1 : 0;
+    for (uint32_t c = 0; c < o.chain_count; ++c) {
+      const ChainStart& cs = view.chains[o.first_chain + c];
+      if (cs.count == 0) continue;
+      const Range x = linear_range(int64_t(cs.x) + ox, o.mr + 0, cs.pos, *b);
+      const Range y = linear_range(int64_t(cs.y) + oy, o.mr + 3, cs.pos, *b);
+      // The depth accumulator is 16.16 with Mr_z·Δ shifted by 8 (prepare.h):
+      // it must stay in [0, 0xFFFF·2^16) so that no depth wraps or equals the
+      // background, which would leave a voxel undrawn.
+      Range z = linear_range(0, o.mr + 6, cs.pos, *b);
+      z = {int64_t(cs.z) + z.lo * 256, int64_t(cs.z) + z.hi * 256};
+      if (!within_int32(x) || !within_int32(y) || z.lo < 0 || z.hi >= (int64_t(0xFFFF) << 16))
+        return std::nullopt;
+      // Pixels as the kernels take them: the 24.8 position shifted (floor).
+      const int64_t x0 = ((x.lo - hx) >> 8) - view.canvas.ax, x1 = ((x.hi + hx) >> 8) - view.canvas.ax + grow;
+      const int64_t y0 = ((y.lo - hy) >> 8) - view.canvas.ay, y1 = ((y.hi + hy) >> 8) - view.canvas.ay + grow;
+      if (std::min(x0, y0) < -kMaxExtent || std::max(x1, y1) > kMaxExtent) return std::nullopt;
+      box.add(int(x0), int(y0));
+      box.add(int(x1), int(y1));
+    }
+  }
+  return box;
+}
+
+PixelBox coverage_box(const Frame& f) {
+  PixelBox box;
+  for (int y = 0; y < f.coverage.height(); ++y) {
+    const uint8_t* row = f.coverage.row(y);
+    int x0 = 0;
+    while (x0 < f.coverage.width() && !row[x0]) ++x0;
+    if (x0 == f.coverage.width()) continue;
+    int x1 = f.coverage.width() - 1;
+    while (!row[x1]) --x1;
+    box.add(x0 - f.canvas.ax, y - f.canvas.ay);
+    box.add(x1 - f.canvas.ax, y - f.canvas.ay);
+  }
+  return box;
+}
+
+}  // namespace cvrsplat::render

@@ -1,0 +1,41 @@
+// cvrsplat::render — a view's extent bounded without walking its voxels.
+//
+// Every position a view plots is its chain's start plus Mr·(v − start)
+// (engine-details §2): linear in the voxel coordinates v, so over the box
+// of a LOD block's coordinates it lies between the values at the box's
+// corners. extent_bound turns that into a pixel box containing
+// view_extent(view) (render.h), and returns it only when it is also safe to
+// read the exact extent off the drawn pixels instead: no 32-bit position
+// wraps, every depth stays below the 0xFFFF background (so every voxel
+// draws its whole footprint on a canvas that clips nothing) and the box is
+// within kMaxExtent of the anchor. Then the coverage of the view drawn on
+// tight_canvas of the bound has view_extent as its bounding box, and sheets
+// draw each view once instead of walking it twice.
+#pragma once
+
+#include <optional>
+#include <unordered_map>
+
+#include "render/render.h"
+
+namespace cvrsplat::render {
+
+// The coordinate box of the voxels of each LOD block of a scene, once per scene.
+class LodBoxes {
+ public:
+  struct Box {
+    int32_t lo[3], hi[3];
+  };
+  explicit LodBoxes(const Scene& scene);
+  const Box* find(const core::LodBlock* lod) const;
+
+ private:
+  std::unordered_map<const core::LodBlock*, Box> boxes_;
+};
+
+std::optional<PixelBox> extent_bound(const PreparedView& view, const LodBoxes& boxes);
+
+// The anchor-relative bounding box of the drawn pixels of F (empty if none).
+PixelBox coverage_box(const Frame& f);
+
+}  // namespace cvrsplat::render
