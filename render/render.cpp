@@ -79,12 +79,39 @@ Canvas fit_canvas(const Canvas& cell, const PixelBox& e) {
   return Canvas{x1 - x0 + 1, y1 - y0 + 1, -x0, -y0};
 }
 
+namespace {
+
+// Frames of the extent pass that can differ. A part's pose at frame f is its
+// tracks' entry f mod F (F its frame count; prepare.cpp), and at or past the
+// end of its tracks it is the untransformed pose. So when no part with
+// tracks wraps before the scene's last frame, every frame from the longest
+// track's end on repeats the one at that end: a FRAME_COUNTER of 67 M with
+// no tracks (a fuzz finding) no longer means 67 M passes.
+int distinct_frames(const Scene& scene) {
+  const int n = scene_frames(scene);
+  size_t longest = 0;
+  for (const ScenePart& p : scene.parts) {
+    if (!p.model || p.frame >= 0) continue;
+    size_t t = 0;
+    for (const core::Model* m : {p.model, p.anim})
+      if (m)
+        for (const core::Object& o : m->objects)
+          t = std::max({t, o.anim.flags.size(), o.anim.location.size(), o.anim.matrix.size()});
+    const core::Model& a = p.anim ? *p.anim : *p.model;
+    if (t > 0 && int64_t(a.frames) < n) return n;  // it wraps: its poses come round again
+    longest = std::max(longest, t);
+  }
+  return int(std::min<int64_t>(n, int64_t(longest) + 1));
+}
+
+}  // namespace
+
 Canvas resolve_canvas(const Scene& scene, const ViewSpec& spec, PreparedView& scratch) {
   if (spec.canvas) return *spec.canvas;
   const Canvas cell = game_cell(spec.zoom);
   if (!spec.fit) return cell;
   const int facings[8] = {0, 1, 2, 3, 4, 5, 6, 7};
-  const int n = scene_frames(scene);
+  const int n = distinct_frames(scene);
   PixelBox box;
   for (int f = 0; f < n; ++f) box.add(scene_extent(scene, spec, facings, std::span(&f, 1), scratch));
   return fit_canvas(cell, box);

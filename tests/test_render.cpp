@@ -286,6 +286,27 @@ TEST(Render, FitGrowsTheCanvasSoNothingIsClipped) {
   EXPECT_GE(first.ax, 50);
 }
 
+TEST(Render, FitPassesOnlyTheFramesThatCanDiffer) {
+  // Fuzz finding (fuzz_render timeout): FRAME_COUNTER 67,174,400 and no
+  // animation tracks made --fit prepare 8 views for each of those frames.
+  core::Model m = one_voxel_model({400, 0, 0, 0, 1}, 2.0f, 3);
+  m.objects[0].anim.location[2] = {0, 0, 300};  // the last tracked frame lifts it
+  ViewSpec spec;
+  spec.fit = true;
+  render::PreparedView scratch;
+  const Canvas tracked = render::resolve_canvas(Scene::of(m), spec, scratch);
+  EXPECT_GT(tracked.height, render::game_cell(0).height);  // frame 2 counted
+  m.frames = 67'174'400;  // frames past the tracks take the untransformed pose of frame 0
+  EXPECT_EQ(render::resolve_canvas(Scene::of(m), spec, scratch), tracked);
+  const core::Model still = one_voxel_model({400, 0, 0, 0, 1});
+  core::Model untracked = still;
+  untracked.frames = 67'174'400;
+  untracked.objects[0].has_animation = false;
+  untracked.objects[0].anim = {};
+  EXPECT_EQ(render::resolve_canvas(Scene::of(untracked), spec, scratch),
+            render::resolve_canvas(Scene::of(still), spec, scratch));
+}
+
 TEST(Render, AbsurdScalesAndMatricesStayDefined) {
   // Untrusted files can carry any float: huge or NaN sizes and matrices must
   // render (to nothing or to clamped boxes) without undefined behaviour.
