@@ -2,7 +2,7 @@
 // distinct voxels (position, normal, colour) of every object and LOD, the
 // palette, shade table, MATERIAL and animation.
 // Cap, so that one input costs well under a millisecond (the chain planner
-// is ~1.5 us per voxel under ASan+UBSan+coverage): each LOD block is encoded
+// costs microseconds per voxel under ASan+UBSan+coverage): each LOD block is encoded
 // with its first kMaxBlockVoxels voxels only (the decoded model is truncated
 // the same way before the compare); the decoder still reads every voxel.
 #include <algorithm>

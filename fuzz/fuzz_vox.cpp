@@ -3,8 +3,8 @@
 // reports, or a converted model that does not decode back.
 // Caps, so that one input stays cheap: the declared volume of all models at
 // most kMaxVolume cells (the importer is linear in it), and each LOD block
-// encoded with its first kMaxBlockVoxels voxels only (the chain planner is
-// ~1.5 us per voxel under ASan+UBSan+coverage; fuzz_roundtrip has the same cap).
+// encoded with its first kMaxBlockVoxels voxels only (the chain planner costs
+// microseconds per voxel under ASan+UBSan+coverage; fuzz_roundtrip has the same cap).
 #include <cstddef>
 #include <cstdint>
 #include <span>
