@@ -27,6 +27,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 
 #include "render/splat.h"
 #include "render/splat_plot.h"
@@ -96,6 +97,12 @@ inline bool offsets_usable(const detail::Plotter& p) {
 
 // Plots the block's run winners in order; the colour is looked up only for
 // a pixel that is written (a 2×2 block needs it for any of its four).
+// A vector of winners first gathers the depths they would replace: a winner
+// not nearer than those can never be written (depths only decrease), so
+// only the others are plotted, in order, each tested again against the
+// depth as it is then (an earlier winner may have written the same pixel).
+// Most winners fail (they are behind the surface already drawn), so this
+// replaces a mispredicted branch per winner with one gather per vector.
 template <detail::Foot F>
 void PlotWinners(const PreparedObject& o, const core::Voxels& vox, uint32_t base,
                  const detail::Plotter& p, const Block& b, size_t count) {
@@ -103,13 +110,13 @@ void PlotWinners(const PreparedObject& o, const core::Voxels& vox, uint32_t base
     const uint32_t k = base + (key & 0xFFu);
     return unsigned(o.level_of_normal[vox.normal[k]]) * 256u + vox.colour[k];
   };
-  for (size_t w = 0; w < count; ++w) {
+  const auto plot = [&](size_t w) {
     const ptrdiff_t off = b.win_off[w];
     const uint32_t key = b.win_key[w];
     const uint16_t z = uint16_t(key >> 8);
     if constexpr (F == detail::Foot::small) {
       uint16_t& dst = p.depth[off];
-      if (z >= dst) continue;
+      if (z >= dst) return;
       dst = z;
       const unsigned ck = colour_key(key);
       p.index[off] = o.colour_table[ck];
@@ -117,7 +124,7 @@ void PlotWinners(const PreparedObject& o, const core::Voxels& vox, uint32_t base
     } else {
       if (z >= p.depth[off] && z >= p.depth[off + 1] && z >= p.depth[off + p.ds] &&
           z >= p.depth[off + p.ds + 1])
-        continue;
+        return;
       const unsigned ck = colour_key(key);
       const uint8_t ix = o.colour_table[ck];
       const uint16_t rgb = o.rgb555_table ? o.rgb555_table[ck] : uint16_t(0);
@@ -126,7 +133,36 @@ void PlotWinners(const PreparedObject& o, const core::Voxels& vox, uint32_t base
       p.at(off + p.ds, z, ix, rgb);
       p.at(off + p.ds + 1, z, ix, rgb);
     }
+  };
+  size_t w = 0;
+#if HWY_TARGET != HWY_SCALAR
+  const hn::ScalableTag<int32_t> d;
+  const hn::RebindToUnsigned<decltype(d)> du;
+  const size_t N = hn::Lanes(d);
+  // Two adjacent 16-bit depths per 32-bit gather (byte offset 2·off); the
+  // winners' footprints are inside the canvas, so off + 1 (and, for 2×2,
+  // off + ds + 1) is too.
+  const int32_t* depth_pairs = reinterpret_cast<const int32_t*>(p.depth);
+  const auto low16 = hn::Set(du, 0xFFFFu);
+  const auto row = hn::Set(d, int32_t(2 * p.ds));
+  for (; w + N <= count; w += N) {
+    const auto z = hn::ShiftRight<8>(hn::LoadU(du, b.win_key + w));
+    const auto at = hn::ShiftLeft<1>(hn::LoadU(d, b.win_off + w));
+    const auto top = hn::BitCast(du, hn::GatherOffset(d, depth_pairs, at));
+    auto nearer = hn::Lt(z, hn::And(top, low16));
+    if constexpr (F != detail::Foot::small) {
+      const auto bottom = hn::BitCast(du, hn::GatherOffset(d, depth_pairs, hn::Add(at, row)));
+      nearer = hn::Or(hn::Or(nearer, hn::Lt(z, hn::ShiftRight<16>(top))),
+                      hn::Or(hn::Lt(z, hn::And(bottom, low16)), hn::Lt(z, hn::ShiftRight<16>(bottom))));
+    }
+    uint8_t bytes[8] = {};
+    hn::StoreMaskBits(du, nearer, bytes);
+    uint64_t bits;
+    std::memcpy(&bits, bytes, 8);
+    for (; bits; bits &= bits - 1) plot(w + size_t(__builtin_ctzll(bits)));
   }
+#endif
+  for (; w < count; ++w) plot(w);
 }
 
 // Calls VEC(k, j, n, active, px, py, pz) for every vector of voxels of the
