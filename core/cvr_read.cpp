@@ -284,10 +284,10 @@ class ModelDecoder {
       anim.flags.assign(r_.data() + s.begin, r_.data() + s.begin + f);
     } else if (tag == kTagObjectLocation) {
       anim.location.resize(f);
-      r_.copy_le(s.begin, anim.location.data()->data(), 3 * size_t(f));
+      if (f) r_.copy_le(s.begin, anim.location.front().data(), 3 * size_t(f));  // empty: no data()
     } else {
       anim.matrix.resize(f);
-      r_.copy_le(s.begin, anim.matrix.data()->data(), 9 * size_t(f));
+      if (f) r_.copy_le(s.begin, anim.matrix.front().data(), 9 * size_t(f));
     }
     return Ok{};
   }

@@ -187,6 +187,18 @@ TEST(CvrRead, PlainChainMovesThenPlotsAndSkipsStop) {
   EXPECT_FLOAT_EQ(o.anim.matrix[1][4], 1.f);
 }
 
+// Fuzz finding: a FRAME_COUNTER of 0 with (empty) LOCATION and MATRIX
+// chunks took data() of the empty tracks to copy 0 values (UBSan).
+TEST(CvrRead, ZeroFramesGiveEmptyTracks) {
+  const auto m = decode_ok(file({object("o", simple_chain(), 0)}, 0));
+  ASSERT_EQ(m.objects.size(), 1u);
+  EXPECT_EQ(m.frames, 0u);
+  EXPECT_TRUE(m.objects[0].has_animation);
+  EXPECT_TRUE(m.objects[0].anim.flags.empty());
+  EXPECT_TRUE(m.objects[0].anim.location.empty());
+  EXPECT_TRUE(m.objects[0].anim.matrix.empty());
+}
+
 TEST(CvrRead, MaterialKeepsItsPrefix) {
   const auto m = decode_ok(file({object("obj", simple_chain(), 1)}, 1, true));
   ASSERT_TRUE(m.material.has_value());
