@@ -1,6 +1,7 @@
 #include "render/sheet.h"
 
 #include <algorithm>
+#include <utility>
 
 #include "render/extent_bound.h"
 #include "render/shadow.h"
@@ -45,10 +46,33 @@ void each_in_cell(const Frame& f, const Canvas& cell, Fn&& fn) {
 
 }  // namespace
 
-std::vector<int> sheet_frames(const Scene& scene, const SheetSpec& spec) {
+namespace {
+// The clamped range first..last (empty when last < first).
+std::pair<int, int> frame_range(const Scene& scene, const SheetSpec& spec) {
   const int n = scene_frames(scene);
   const int first = std::max(spec.first_frame, 0);
   const int last = spec.last_frame < 0 ? n - 1 : std::min(spec.last_frame, n - 1);
+  return {first, last};
+}
+}  // namespace
+
+int sheet_frame_count(const Scene& scene, const SheetSpec& spec) {
+  const auto [first, last] = frame_range(scene, spec);
+  return last < first ? 0 : last - first + 1;
+}
+
+core::Status check_sheet_frames(const Scene& scene, const SheetSpec& spec) {
+  const int n = sheet_frame_count(scene, spec);
+  if (n <= kMaxSheetFrames) return core::Ok{};
+  core::Error e;
+  e.message = "the sheet would have " + std::to_string(n) + " frame columns (the scene declares " +
+              std::to_string(scene_frames(scene)) + " frames); at most " +
+              std::to_string(kMaxSheetFrames) + ": choose a range with --frames A-B";
+  return e;
+}
+
+std::vector<int> sheet_frames(const Scene& scene, const SheetSpec& spec) {
+  const auto [first, last] = frame_range(scene, spec);
   std::vector<int> out;
   for (int f = first; f <= last; ++f) out.push_back(f);
   return out;

@@ -25,6 +25,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/result.h"
 #include "render/image.h"
 #include "render/render.h"
 #include "render/view.h"
@@ -68,6 +69,16 @@ struct Sheet {
 // Frames first..last of the sheet for SCENE, or an empty list when the
 // range is outside the scene's frames (the range is clamped to them).
 std::vector<int> sheet_frames(const Scene& scene, const SheetSpec& spec);
+
+// A file may declare any FRAME_COUNTER (one of 67 million was found by
+// fuzzing), and a sheet has a column per frame: sheets of more columns than
+// this are refused before anything is allocated for them.
+inline constexpr int kMaxSheetFrames = 4096;
+// The number of columns sheet_frames would give, without listing them.
+int sheet_frame_count(const Scene& scene, const SheetSpec& spec);
+// An error naming the frame count and the way out (a frame range) when the
+// sheet would have more than kMaxSheetFrames columns.
+core::Status check_sheet_frames(const Scene& scene, const SheetSpec& spec);
 
 class LodBoxes;
 

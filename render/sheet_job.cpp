@@ -53,6 +53,7 @@ class SheetJob final : public SheetBuilderJob {
       part.frame = p.frame;
       scene_.parts.push_back(part);
     }
+    if (auto st = check_sheet_frames(scene_, opt_.spec); !st) return st.error();
     builder_ = std::make_unique<SheetBuilder>(scene_, opt_.spec);
     if (builder_->views() == 0)
       return error("frames " + std::to_string(opt_.spec.first_frame) + "-" +

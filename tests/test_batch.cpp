@@ -204,6 +204,21 @@ TEST(Batch, CommandExitCodes) {
   EXPECT_TRUE(nlohmann::json::parse(in)["frames"].is_array());
 }
 
+// Fuzz finding: a file declaring 67,174,400 frames asked for a sheet of as
+// many columns (gigabytes before the first view). It is refused by name, at
+// once, and a frame range within the limit works.
+TEST(Batch, SheetOfTooManyFramesIsRefused) {
+  const fs::path dir = temp_dir("frames");
+  const std::string seed = test::source_dir() + "/fuzz/seeds/render_fit_67m_frames.cvr";
+  const std::string exe = std::string(CVRSPLAT_EXE) + " sheet " + seed + " -o " + dir.string();
+  const auto refused = test::run_command(exe);
+  EXPECT_EQ(refused.code, 1) << refused.out;
+  EXPECT_NE(refused.out.find("67174400 frame columns"), std::string::npos) << refused.out;
+  EXPECT_TRUE(fs::is_empty(dir));
+  const auto ok = test::run_command(exe + " --frames 0-2");
+  EXPECT_EQ(ok.code, 0) << ok.out;
+}
+
 TEST(Batch, FailedWriteKeepsThePreviousFile) {
   const fs::path dir = temp_dir("failed_write");
   render::SheetJobOptions opt = options(dir);

@@ -39,6 +39,7 @@ class UnitSheetJob final : public BatchJob {
       if (!hash) return hash.error();
       meta_.sources.push_back(SheetSource{"part " + std::to_string(i), path, hash.value()});
     }
+    if (auto st = check_sheet_frames(scene_->scene, sheet_spec_); !st) return st.error();
     builder_ = std::make_unique<SheetBuilder>(scene_->scene, sheet_spec_);
     return builder_->views();
   }
