@@ -383,41 +383,34 @@ class ModelDecoder {
   // skipped here, any other such code is the error) and only as far as no
   // coordinate can leave int16: a step moves each axis by at most 1, so from
   // a position p that holds for 32767 − max|p| steps. At the edge itself one
-  // entry at a time is walked here, with the range check.
+  // entry at a time is walked, after checking where its step leads.
   Status walk(LodBlock& blk, Chain& c, uint64_t q) {
     Voxels& v = blk.voxels;
     c.first = uint32_t(used_);
     WalkPos pos{c.start[0], c.start[1], c.start[2]};
     uint64_t i = 0;
     while (i < c.entries) {
-      const int64_t reach = std::max({std::abs(pos[0]), std::abs(pos[1]), std::abs(pos[2])});
-      const uint64_t run = std::min<uint64_t>(c.entries - i, uint64_t(std::max<int64_t>(0, INT16_MAX - reach)));
-      if (run > 0) {
-        const uint64_t at = q + 3 * i;
-        const WalkOut out{v.x.data() + used_, v.y.data() + used_, v.z.data() + used_,
-                          v.normal.data() + used_, v.colour.data() + used_, v.dir.data() + used_};
-        const size_t k = walk_run(r_.data() + at, run, r_.file_size() - at, pos, out);
-        used_ += k;
-        i += k;
-        if (k == run) continue;
-      }
       const uint64_t at = q + 3 * i;
-      const uint8_t b0 = r_.u8(at);
-      const uint32_t d = b0 >> 3;
-      if (d > uint32_t(kDirStop)) return bad_code(at, d);
-      if (d < uint32_t(kDirStop)) {  // at the int16 edge
-        const Step st = direction_steps()[d];
-        pos = {pos[0] + st.dx, pos[1] + st.dy, pos[2] + st.dz};
-        if (std::min({pos[0], pos[1], pos[2]}) < INT16_MIN || std::max({pos[0], pos[1], pos[2]}) > INT16_MAX)
-          return r_.error(at, "voxel coordinate overflows int16");
-        v.x[used_] = int16_t(pos[0]);
-        v.y[used_] = int16_t(pos[1]);
-        v.z[used_] = int16_t(pos[2]);
-        v.normal[used_] = uint16_t(((b0 & 7) << 8) | r_.u8(at + 1));
-        v.colour[used_] = r_.u8(at + 2);
-        v.dir[used_] = uint8_t(d);
-        ++used_;
+      const int64_t reach = std::max({std::abs(pos[0]), std::abs(pos[1]), std::abs(pos[2])});
+      uint64_t run = std::min<uint64_t>(c.entries - i, uint64_t(std::max<int64_t>(0, INT16_MAX - reach)));
+      if (run == 0) {  // at the int16 edge: one entry, once its step is known to stay inside
+        const uint32_t d = r_.u8(at) >> 3;
+        if (d < uint32_t(kDirStop)) {
+          const Step st = direction_steps()[d];
+          const int32_t x = pos[0] + st.dx, y = pos[1] + st.dy, z = pos[2] + st.dz;
+          if (std::min({x, y, z}) < INT16_MIN || std::max({x, y, z}) > INT16_MAX)
+            return r_.error(at, "voxel coordinate overflows int16");
+        }
+        run = 1;
       }
+      const WalkOut out{v.x.data() + used_, v.y.data() + used_, v.z.data() + used_,
+                        v.normal.data() + used_, v.colour.data() + used_, v.dir.data() + used_};
+      const size_t k = walk_run(r_.data() + at, run, r_.file_size() - at, pos, out);
+      used_ += k;
+      i += k;
+      if (k == run) continue;
+      const uint32_t d = r_.u8(q + 3 * i) >> 3;  // the kernel stopped before a code >= 26
+      if (d != uint32_t(kDirStop)) return bad_code(q + 3 * i, d);
       ++i;
     }
     c.count = uint32_t(used_) - c.first;

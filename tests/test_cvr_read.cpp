@@ -394,6 +394,25 @@ TEST(CvrReadErrors, CoordinateOverflowIsAnErrorNotWrapped) {
   EXPECT_NE(decode_err(file({object("o", block(s), 1)}, 1)).message.find("overflows int16"), std::string::npos);
 }
 
+// A chain along the int16 edge is walked an entry at a time, each step
+// checked, and decodes like any other.
+TEST(CvrRead, ChainAlongTheInt16EdgeDecodes) {
+  BlockSpec s;
+  s.start = {32767, 0, -32768};
+  s.count = 4;
+  // +c1 (d 15), −c0 (dd 4 → d 4), +c0 (d 21), STOP.
+  s.body = cat({entry(15, 1, 2), entry(4, 3, 4), entry(21, 5, 6), entry(26, 5, 6)});
+  const auto m = decode_ok(file({object("o", block(s), 1)}, 1));
+  ASSERT_EQ(m.objects.size(), 1u);
+  const auto& v = m.objects[0].lods[0].voxels;
+  EXPECT_EQ(v.x, (core::PodVector<int16_t>{32767, 32766, 32767}));
+  EXPECT_EQ(v.y, (core::PodVector<int16_t>{1, 1, 1}));
+  EXPECT_EQ(v.z, (core::PodVector<int16_t>{-32768, -32768, -32768}));
+  EXPECT_EQ(v.normal, (core::PodVector<uint16_t>{1, 3, 5}));
+  EXPECT_EQ(v.colour, (core::PodVector<uint8_t>{2, 4, 6}));
+  EXPECT_EQ(v.dir, (core::PodVector<uint8_t>{15, 4, 21}));
+}
+
 TEST(CvrReadErrors, LodOffsetMustPointForward) {
   BlockSpec s;
   s.flags = core::kFlagNextLod;
