@@ -62,29 +62,27 @@ std::optional<PixelBox> extent_bound(const PreparedView& view, const LodBoxes& b
     if (detail::voxels_of(view, o) == 0) continue;
     const LodBoxes::Box* b = boxes.find(o.lod);
     if (!b) return std::nullopt;
-    const detail::Foot foot = detail::foot_of(view, o);
-    const int64_t hx = foot == detail::Foot::cover ? detail::cover_half_fixed(o.cover_half_x) : 0;
-    const int64_t hy = foot == detail::Foot::cover ? detail::cover_half_fixed(o.cover_half_y) : 0;
-    const int64_t grow = foot == detail::Foot::block ? 1 : 0;
+    Range x{INT64_MAX, INT64_MIN}, y{INT64_MAX, INT64_MIN};
     for (uint32_t c = 0; c < o.chain_count; ++c) {
       const ChainStart& cs = view.chains[o.first_chain + c];
       if (cs.count == 0) continue;
-      const Range x = linear_range(int64_t(cs.x) + ox, o.mr + 0, cs.pos, *b);
-      const Range y = linear_range(int64_t(cs.y) + oy, o.mr + 3, cs.pos, *b);
+      const Range cx = linear_range(int64_t(cs.x) + ox, o.mr + 0, cs.pos, *b);
+      const Range cy = linear_range(int64_t(cs.y) + oy, o.mr + 3, cs.pos, *b);
       // The depth accumulator is 16.16 with Mr_z·Δ shifted by 8 (prepare.h):
       // it must stay in [0, 0xFFFF·2^16) so that no depth wraps or equals the
       // background, which would leave a voxel undrawn.
       Range z = linear_range(0, o.mr + 6, cs.pos, *b);
       z = {int64_t(cs.z) + z.lo * 256, int64_t(cs.z) + z.hi * 256};
-      if (!within_int32(x) || !within_int32(y) || z.lo < 0 || z.hi >= (int64_t(0xFFFF) << 16))
+      if (!within_int32(cx) || !within_int32(cy) || z.lo < 0 || z.hi >= (int64_t(0xFFFF) << 16))
         return std::nullopt;
-      // Pixels as the kernels take them: the 24.8 position shifted (floor).
-      const int64_t x0 = ((x.lo - hx) >> 8) - view.canvas.ax, x1 = ((x.hi + hx) >> 8) - view.canvas.ax + grow;
-      const int64_t y0 = ((y.lo - hy) >> 8) - view.canvas.ay, y1 = ((y.hi + hy) >> 8) - view.canvas.ay + grow;
-      if (std::min(x0, y0) < -kMaxExtent || std::max(x1, y1) > kMaxExtent) return std::nullopt;
-      box.add(int(x0), int(y0));
-      box.add(int(x1), int(y1));
+      x = {std::min(x.lo, cx.lo), std::max(x.hi, cx.hi)};
+      y = {std::min(y.lo, cy.lo), std::max(y.hi, cy.hi)};
     }
+    // The footprints as view_extent takes them; a side at the clamp may have
+    // been cut, so such a bound is not used.
+    const PixelBox fb = footprint_box(view, o, x.lo, y.lo, x.hi, y.hi);
+    if (std::min(fb.x0, fb.y0) <= -kMaxExtent || std::max(fb.x1, fb.y1) >= kMaxExtent) return std::nullopt;
+    box.add(fb);
   }
   return box;
 }

@@ -18,28 +18,34 @@ void PixelBox::add(const PixelBox& b) {
   add(b.x1, b.y1);
 }
 
-PixelBox view_extent(const PreparedView& view) {
-  PixelBox box;
-  const int ax = view.canvas.ax, ay = view.canvas.ay;
+PixelBox footprint_box(const PreparedView& view, const PreparedObject& o, int64_t x0, int64_t y0,
+                       int64_t x1, int64_t y1) {
   // Clamped to kMaxExtent px around the anchor, in 64 bits, so that absurd
   // scales from untrusted files cannot overflow or ask for a canvas that
-  // cannot be allocated. The clamp and the footprint offsets are monotonic
-  // in X and Y, so the box of the footprints is that of the objects'
-  // position extremes (splat.h, object_bounds): one pass without lookups.
+  // cannot be allocated.
   auto pix = [](int64_t v, int anchor) {
     return int(std::clamp<int64_t>((v >> 8) - anchor, -kMaxExtent, kMaxExtent));
   };
+  const int ax = view.canvas.ax, ay = view.canvas.ay;
+  const detail::Foot foot = detail::foot_of(view, o);
+  const int64_t hx = foot == detail::Foot::cover ? detail::cover_half_fixed(o.cover_half_x) : 0;
+  const int64_t hy = foot == detail::Foot::cover ? detail::cover_half_fixed(o.cover_half_y) : 0;
+  PixelBox box;
+  box.add(pix(x0 - hx, ax), pix(y0 - hy, ay));
+  box.add(pix(x1 + hx, ax), pix(y1 + hy, ay));
+  if (foot == detail::Foot::block) { ++box.x1; ++box.y1; }
+  return box;
+}
+
+PixelBox view_extent(const PreparedView& view) {
+  // The clamp and the footprint offsets are monotonic in X and Y, so the box
+  // of the footprints is that of the objects' position extremes (splat.h,
+  // object_bounds): one pass without lookups.
+  PixelBox box;
   for (const PreparedObject& o : view.objects) {
     const PositionBounds pb = object_bounds(view, o);
     if (pb.voxels == 0) continue;
-    const detail::Foot foot = detail::foot_of(view, o);
-    const int64_t hx = foot == detail::Foot::cover ? detail::cover_half_fixed(o.cover_half_x) : 0;
-    const int64_t hy = foot == detail::Foot::cover ? detail::cover_half_fixed(o.cover_half_y) : 0;
-    PixelBox ob;
-    ob.add(pix(pb.x0 - hx, ax), pix(pb.y0 - hy, ay));
-    ob.add(pix(pb.x1 + hx, ax), pix(pb.y1 + hy, ay));
-    if (foot == detail::Foot::block) { ++ob.x1; ++ob.y1; }
-    box.add(ob);
+    box.add(footprint_box(view, o, pb.x0, pb.y0, pb.x1, pb.y1));
   }
   return box;
 }

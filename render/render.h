@@ -45,6 +45,11 @@ struct PixelBox {
 // each side clamped to kMaxExtent pixels from the anchor.
 inline constexpr int kMaxExtent = 4096;
 PixelBox view_extent(const PreparedView& view);
+// The part of view_extent one object adds: the footprints of voxels whose
+// 24.8 positions (as the walk gives them) span [x0, x1] × [y0, y1], clamped
+// as above. extent_bound (extent_bound.h) takes its bound through it too.
+PixelBox footprint_box(const PreparedView& view, const PreparedObject& object, int64_t x0, int64_t y0,
+                       int64_t x1, int64_t y1);
 
 // The union of view_extent over the given facings and frames (spec's other
 // options held), the function sheets use to size their cells.

@@ -100,18 +100,15 @@ void SheetBuilder::render(int view) {
   const Canvas cell = game_cell(s.zoom);
 
   prepare_view(scene_, s, cell, pv);
-  if (const auto bound = extent_bound(pv, *boxes_)) {
-    // One pass over the voxels: on a canvas that provably clips nothing the
-    // drawn pixels' box is the extent (extent_bound.h), and the cell places
-    // frames by their anchors, so a larger canvas changes no pixel.
-    retarget_view(pv, tight_canvas(*bound));  // equals preparing again (prepare.h)
-    draw_prepared(pv, scene_.rgb(), out->unit, kOutIndex | kOutRgba, spec_.kernel);
-    out->box = coverage_box(out->unit);
-  } else {
-    out->box = view_extent(pv);
-    retarget_view(pv, tight_canvas(out->box));
-    draw_prepared(pv, scene_.rgb(), out->unit, kOutIndex | kOutRgba, spec_.kernel);
-  }
+  // One pass over the voxels when the extent can be bounded: on a canvas
+  // that provably clips nothing the drawn pixels' box is the extent
+  // (extent_bound.h), and the cell places frames by their anchors, so a
+  // larger canvas changes no pixel. Otherwise the extent walk sizes it.
+  const auto bound = extent_bound(pv, *boxes_);
+  const PixelBox canvas_box = bound ? *bound : view_extent(pv);
+  retarget_view(pv, tight_canvas(canvas_box));  // equals preparing again (prepare.h)
+  draw_prepared(pv, scene_.rgb(), out->unit, kOutIndex | kOutRgba, spec_.kernel);
+  out->box = bound ? coverage_box(out->unit) : canvas_box;
   // Kept until finish(): only what the layers use.
   out->unit.depth = ImageU16{};
   out->unit.rgb555 = ImageU16{};
