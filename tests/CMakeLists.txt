@@ -46,6 +46,8 @@ target_link_libraries(make_golden_inputs PRIVATE cvrsplat_golden_inputs)
 cvrsplat_test(test_writer SOURCES test_cvr_write.cpp test_vox_import.cpp LIBS cvrsplat_golden_inputs cvrsplat::render)
 target_compile_definitions(test_writer PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_writer cvrsplat)  # the convert CLI test runs the built binary
+# The normal-code search against its brute-force reference (issue 8: the .vox importer's speed).
+cvrsplat_test(test_normal_code SOURCES test_normal_code_fast.cpp)
 # Game units (issue 9): game-file parsers, colour tables, the vehicle builder's part lists.
 cvrsplat_test(test_units SOURCES test_game_files.cpp test_units.cpp test_unit_refs.cpp test_unit_cli.cpp
   LIBS cvrsplat::render nlohmann_json::nlohmann_json)
