@@ -1,5 +1,6 @@
 #include "core/voxel_normals.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace cvrsplat::core {
@@ -40,15 +41,18 @@ std::array<double, 3> principal_axis(const double m[3][3]) {
 }  // namespace
 
 std::vector<SurfaceVoxel> surface_voxels(const VoxelGrid& g, int radius) {
+  radius = std::max(radius, 0);  // the padding below must be at least one cell
   // Padded grid: 0 = empty, 1 = filled, 2 = outside (flood-filled).
   const int p = radius + 1;
   const int px = g.sx + 2 * p, py = g.sy + 2 * p, pz = g.sz + 2 * p;
   auto idx = [&](int x, int y, int z) { return (size_t(z) * py + y) * px + x; };
   std::vector<uint8_t> cell(size_t(px) * py * pz, 0);
   for (int z = 0; z < g.sz; ++z)
-    for (int y = 0; y < g.sy; ++y)
-      for (int x = 0; x < g.sx; ++x)
-        if (g.at(x, y, z)) cell[idx(x + p, y + p, z + p)] = 1;
+    for (int y = 0; y < g.sy; ++y) {
+      const uint8_t* row = g.filled.data() + (size_t(z) * g.sy + y) * g.sx;
+      uint8_t* to = cell.data() + idx(p, y + p, z + p);
+      for (int x = 0; x < g.sx; ++x) to[x] = row[x] != 0;
+    }
   std::vector<size_t> stack{0};
   cell[0] = 2;
   while (!stack.empty()) {
@@ -63,25 +67,33 @@ std::vector<SurfaceVoxel> surface_voxels(const VoxelGrid& g, int radius) {
     }
   }
   const std::vector<Offset> offsets = ball(radius);
+  // Offsets as index steps in the padded grid (p > radius keeps them inside it).
+  std::vector<ptrdiff_t> step(offsets.size());
+  for (size_t k = 0; k < offsets.size(); ++k)
+    step[k] = (ptrdiff_t(offsets[k].dz) * py + offsets[k].dy) * px + offsets[k].dx;
+  const ptrdiff_t sy_step = px, sz_step = ptrdiff_t(px) * py;
   std::vector<SurfaceVoxel> out;
   for (int z = 0; z < g.sz; ++z)
     for (int y = 0; y < g.sy; ++y)
       for (int x = 0; x < g.sx; ++x) {
-        if (!g.at(x, y, z)) continue;
-        if (g.at(x - 1, y, z) && g.at(x + 1, y, z) && g.at(x, y - 1, z) && g.at(x, y + 1, z) &&
-            g.at(x, y, z - 1) && g.at(x, y, z + 1))
-          continue;
+        // In the padded grid a cell is filled iff it is 1, and the grid's outside is never 1:
+        // the same tests as g.at() without its bounds checks.
         const size_t c = idx(x + p, y + p, z + p);
-        double sum[3] = {0, 0, 0}, scatter[3][3] = {};
+        const uint8_t* at = cell.data() + c;
+        if (at[0] != 1) continue;
+        if (at[-1] == 1 && at[1] == 1 && at[-sy_step] == 1 && at[sy_step] == 1 && at[-sz_step] == 1 &&
+            at[sz_step] == 1)
+          continue;
+        double sum[3] = {0, 0, 0};
         int count = 0;
-        for (uint8_t want : {uint8_t(2), uint8_t(0)}) {  // outside first, else cavity cells
-          for (const Offset& o : offsets) {
-            if (cell[c + (ptrdiff_t(o.dz) * py + o.dy) * px + o.dx] != want) continue;
-            const double u[3] = {o.ux, o.uy, o.uz};
-            for (int a = 0; a < 3; ++a) {
-              sum[a] += u[a];
-              for (int b = 0; b < 3; ++b) scatter[a][b] += u[a] * u[b];
-            }
+        uint8_t want = 2;  // outside first, else cavity cells
+        for (uint8_t w : {uint8_t(2), uint8_t(0)}) {
+          want = w;
+          for (size_t k = 0; k < offsets.size(); ++k) {
+            if (at[step[k]] != want) continue;
+            sum[0] += offsets[k].ux;
+            sum[1] += offsets[k].uy;
+            sum[2] += offsets[k].uz;
             ++count;
           }
           if (count > 0) break;
@@ -89,6 +101,14 @@ std::vector<SurfaceVoxel> surface_voxels(const VoxelGrid& g, int radius) {
         double n[3] = {sum[0], sum[1], sum[2]};
         const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
         if (len < 0.2 * count) {
+          // The scatter matrix only here: the same cells in the same order as the sum.
+          double scatter[3][3] = {};
+          for (size_t k = 0; k < offsets.size(); ++k) {
+            if (at[step[k]] != want) continue;
+            const double u[3] = {offsets[k].ux, offsets[k].uy, offsets[k].uz};
+            for (int a = 0; a < 3; ++a)
+              for (int b = 0; b < 3; ++b) scatter[a][b] += u[a] * u[b];
+          }
           const auto axis = principal_axis(scatter);
           for (int a = 0; a < 3; ++a) n[a] = axis[a];
         }

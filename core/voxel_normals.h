@@ -15,7 +15,9 @@
 // directions (their scatter matrix), which is sign-free like the game's codes.
 // A voxel that sees no outside cell (it only borders an enclosed cavity) uses
 // the empty cells instead. Components are snapped to 2^-20 so that symmetric
-// sums give exact axes. Cost O(surface · R³).
+// sums give exact axes. A radius below 0 counts as 0. Cost O(grid) for the
+// flood fill plus O(surface · R³); the scatter matrix is only built for the
+// voxels whose sum nearly cancels.
 #pragma once
 
 #include <cstdint>
