@@ -46,32 +46,44 @@ std::vector<SurfaceVoxel> surface_voxels(const VoxelGrid& g, int radius) {
   const int p = radius + 1;
   const int px = g.sx + 2 * p, py = g.sy + 2 * p, pz = g.sz + 2 * p;
   auto idx = [&](int x, int y, int z) { return (size_t(z) * py + y) * px + x; };
-  std::vector<uint8_t> cell(size_t(px) * py * pz, 0);
+  // The padding (at least one cell thick) is empty and connected, so all of it is
+  // outside: it starts as 2, and the 6-connected fill only runs through the grid
+  // itself, from its empty cells on the faces. That marks the same cells as a fill
+  // from the corner of the padded box, in O(grid) rather than O(padded box).
+  std::vector<uint8_t> cell(size_t(px) * py * pz, 2);
   for (int z = 0; z < g.sz; ++z)
     for (int y = 0; y < g.sy; ++y) {
       const uint8_t* row = g.filled.data() + (size_t(z) * g.sy + y) * g.sx;
       uint8_t* to = cell.data() + idx(p, y + p, z + p);
       for (int x = 0; x < g.sx; ++x) to[x] = row[x] != 0;
     }
-  std::vector<size_t> stack{0};
-  cell[0] = 2;
+  const ptrdiff_t sy_step = px, sz_step = ptrdiff_t(px) * py;
+  std::vector<size_t> stack;
+  auto reach = [&](size_t j) {
+    if (cell[j] == 0) { cell[j] = 2; stack.push_back(j); }
+  };
+  for (int z = 0; z < g.sz; ++z)
+    for (int y = 0; y < g.sy; ++y) {
+      const bool face = z == 0 || y == 0 || z == g.sz - 1 || y == g.sy - 1;
+      for (int x = 0; x < g.sx; ++x)
+        if (face || x == 0 || x == g.sx - 1) reach(idx(x + p, y + p, z + p));
+    }
   while (!stack.empty()) {
     const size_t i = stack.back();
     stack.pop_back();
-    const int x = int(i % px), y = int(i / px % py), z = int(i / (size_t(px) * py));
-    const int nb[6][3] = {{x - 1, y, z}, {x + 1, y, z}, {x, y - 1, z}, {x, y + 1, z}, {x, y, z - 1}, {x, y, z + 1}};
-    for (const auto& n : nb) {
-      if (n[0] < 0 || n[1] < 0 || n[2] < 0 || n[0] >= px || n[1] >= py || n[2] >= pz) continue;
-      const size_t j = idx(n[0], n[1], n[2]);
-      if (cell[j] == 0) { cell[j] = 2; stack.push_back(j); }
-    }
+    // Neighbours of a grid cell are in the padded box; padding cells are already 2.
+    reach(i - 1);
+    reach(i + 1);
+    reach(i - sy_step);
+    reach(i + sy_step);
+    reach(i - sz_step);
+    reach(i + sz_step);
   }
   const std::vector<Offset> offsets = ball(radius);
   // Offsets as index steps in the padded grid (p > radius keeps them inside it).
   std::vector<ptrdiff_t> step(offsets.size());
   for (size_t k = 0; k < offsets.size(); ++k)
     step[k] = (ptrdiff_t(offsets[k].dz) * py + offsets[k].dy) * px + offsets[k].dx;
-  const ptrdiff_t sy_step = px, sz_step = ptrdiff_t(px) * py;
   std::vector<SurfaceVoxel> out;
   for (int z = 0; z < g.sz; ++z)
     for (int y = 0; y < g.sy; ++y)
