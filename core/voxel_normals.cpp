@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace cvrsplat::core {
 namespace {
@@ -28,12 +29,24 @@ std::array<double, 3> principal_axis(const double m[3][3]) {
   int a = 0;
   for (int i = 1; i < 3; ++i) if (m[i][i] > m[a][a]) a = i;
   std::array<double, 3> v{m[0][a], m[1][a], m[2][a]};
+  // Each step is a fixed function of v, so once v repeats an earlier value
+  // (period 1 or 2: converged to the last bit, or alternating between two
+  // roundings) the rest of the 64 steps is known without running them.
+  std::array<double, 3> back1{}, back2{};  // v one and two steps ago
   for (int it = 0; it < 64; ++it) {
     std::array<double, 3> w{};
     for (int i = 0; i < 3; ++i) w[i] = m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2];
     const double len = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
     if (len == 0) break;
+    back2 = back1;
+    back1 = v;
     for (int i = 0; i < 3; ++i) v[i] = w[i] / len;
+    const int left = 63 - it;  // steps still to run after this one
+    auto same = [](const std::array<double, 3>& x, const std::array<double, 3>& y) {
+      return std::memcmp(x.data(), y.data(), sizeof x) == 0;  // by bits: the signs of zeros matter
+    };
+    if (same(v, back1)) break;
+    if (it >= 1 && same(v, back2)) return left % 2 ? back1 : v;
   }
   return v;
 }
