@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <unordered_map>
 #include <vector>
 
 #include "core/normal_code.h"
@@ -37,24 +38,54 @@ std::array<double, 3> linear_from_oklab(const Lab& c) {
           -1.2684380046 * l + 2.6097574011 * m - 0.3413193965 * s,
           -0.0041960863 * l - 0.7034186147 * m + 1.7076147010 * s};
 }
-Rgb8 rgb8(const std::array<double, 3>& lin) {
+// sRGB in 0..1 of a linear colour, clamped; rgb8 and rgb555 of the same colour share it.
+std::array<double, 3> srgb(const std::array<double, 3>& lin) {
+  return {to_srgb(std::clamp(lin[0], 0.0, 1.0)), to_srgb(std::clamp(lin[1], 0.0, 1.0)),
+          to_srgb(std::clamp(lin[2], 0.0, 1.0))};
+}
+Rgb8 rgb8_of_srgb(const std::array<double, 3>& s) {
   Rgb8 out;
-  for (int a = 0; a < 3; ++a)
-    out[a] = uint8_t(std::lround(255 * to_srgb(std::clamp(lin[a], 0.0, 1.0))));
+  for (int a = 0; a < 3; ++a) out[a] = uint8_t(std::lround(255 * s[a]));
   return out;
 }
+Rgb8 rgb8(const std::array<double, 3>& lin) { return rgb8_of_srgb(srgb(lin)); }
+// to_linear(v / 255) for every 8-bit v: the same doubles, without a pow per channel.
+const std::array<double, 256>& linear8() {
+  static const std::array<double, 256> table = [] {
+    std::array<double, 256> t{};
+    for (int v = 0; v < 256; ++v) t[v] = to_linear(v / 255.0);
+    return t;
+  }();
+  return table;
+}
 std::array<double, 3> linear(const Rgb8& c) {
-  return {to_linear(c[0] / 255.0), to_linear(c[1] / 255.0), to_linear(c[2] / 255.0)};
+  const auto& t = linear8();
+  return {t[c[0]], t[c[1]], t[c[2]]};
 }
 double dist2(const Lab& a, const Lab& b) {
   return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]);
 }
-uint16_t rgb555(const std::array<double, 3>& lin) {
+uint16_t rgb555_of_srgb(const std::array<double, 3>& s) {
   uint16_t v = 0;
-  for (int a = 0; a < 3; ++a)
-    v = uint16_t(v << 5 | std::lround(31 * to_srgb(std::clamp(lin[a], 0.0, 1.0))));
+  for (int a = 0; a < 3; ++a) v = uint16_t(v << 5 | std::lround(31 * s[a]));
   return v;
 }
+uint16_t rgb555(const std::array<double, 3>& lin) { return rgb555_of_srgb(srgb(lin)); }
+
+// oklab(linear(c)) memoised per 8-bit colour: the shaded levels of the input
+// colours repeat many 8-bit colours (clamped highlights, dark levels).
+class LabOf8 {
+ public:
+  const Lab& operator()(const Rgb8& c) {
+    const uint32_t key = uint32_t(c[0]) << 16 | uint32_t(c[1]) << 8 | c[2];
+    auto [it, fresh] = cache_.try_emplace(key);
+    if (fresh) it->second = oklab(linear(c));
+    return it->second;
+  }
+
+ private:
+  std::unordered_map<uint32_t, Lab> cache_;
+};
 
 // Lambert factor of a level relative to the input colour's level.
 double level_gain(int level, int at_input) {
@@ -144,18 +175,24 @@ std::array<uint8_t, 256> build_shading(const std::array<Rgb8, 256>& colours,
   std::sort(kept.begin(), kept.end());
   if (kept.empty()) kept.push_back(0);
 
-  // Exact shaded colours (linear) and their OKLab targets.
+  // Each kept colour at each level: the OKLab target of its 8-bit colour, and its exact R5G5B5.
   const size_t nk = kept.size();
-  std::vector<std::array<std::array<double, 3>, kLevels>> shaded(nk);
+  LabOf8 lab_of;
+  std::array<double, kLevels> gain;
+  for (int l = 0; l < kLevels; ++l) gain[l] = level_gain(l, at_input);
+  std::vector<uint16_t> exact(nk * kLevels);  // MATERIAL: R5G5B5 of the exact shaded colour
   std::vector<Lab> target_lab;
   std::vector<double> target_w;
+  target_lab.reserve(nk * kLevels);
+  target_w.reserve(nk * kLevels);
   for (size_t k = 0; k < nk; ++k) {
     const auto lin = linear(colours[kept[k]]);
     for (int l = 0; l < kLevels; ++l) {
-      const double g = level_gain(l, at_input);
-      shaded[k][l] = {std::min(1.0, lin[0] * g), std::min(1.0, lin[1] * g), std::min(1.0, lin[2] * g)};
-      target_lab.push_back(oklab(linear(rgb8(shaded[k][l]))));
+      const double g = gain[l];
+      const auto s = srgb({std::min(1.0, lin[0] * g), std::min(1.0, lin[1] * g), std::min(1.0, lin[2] * g)});
+      target_lab.push_back(lab_of(rgb8_of_srgb(s)));
       target_w.push_back(std::max<uint32_t>(1, weight[kept[k]]));
+      exact[k * kLevels + l] = rgb555_of_srgb(s);
     }
   }
   // Unique targets (by 8-bit colour) with summed weights.
@@ -175,19 +212,28 @@ std::array<uint8_t, 256> build_shading(const std::array<Rgb8, 256>& colours,
     for (const auto& u : uniq) centres.push_back(u.first);
   } else {
     if (nk * 2 <= size_t(kFree))  // the input colours themselves stay exact
-      for (size_t k = 0; k < nk; ++k) centres.push_back(oklab(linear(colours[kept[k]])));
+      for (size_t k = 0; k < nk; ++k) centres.push_back(lab_of(colours[kept[k]]));
     pinned = centres.size();
     // Farthest-point seeding, weighted, then Lloyd iterations on the free centres.
+    // d[i]: squared distance of target i to its nearest centre so far. One pass
+    // per new centre updates d and finds the next one, the target with the
+    // largest weighted d (the lowest index among equal ones). dist2's first term
+    // alone is a lower bound of it (a sum of non-negative terms rounds to no less
+    // than its first), so where it is not below d[i] the minimum stays d[i].
     std::vector<double> d(uniq.size(), 1e30);
+    size_t far = 0;
     auto update = [&](const Lab& c) {
-      for (size_t i = 0; i < uniq.size(); ++i) d[i] = std::min(d[i], dist2(uniq[i].first, c));
+      double far_wd = 0;
+      for (size_t i = 0; i < uniq.size(); ++i) {
+        const Lab& t = uniq[i].first;
+        if ((t[0] - c[0]) * (t[0] - c[0]) < d[i]) d[i] = std::min(d[i], dist2(t, c));
+        const double wd = d[i] * uniq[i].second;
+        if (i == 0 || wd > far_wd) { far_wd = wd; far = i; }
+      }
     };
     for (const Lab& c : centres) update(c);
     if (centres.empty()) { centres.push_back(uniq[0].first); update(uniq[0].first); }
     while (centres.size() < size_t(kFree)) {
-      size_t far = 0;
-      for (size_t i = 1; i < uniq.size(); ++i)
-        if (d[i] * uniq[i].second > d[far] * uniq[far].second) far = i;
       centres.push_back(uniq[far].first);
       update(uniq[far].first);
     }
@@ -219,7 +265,7 @@ std::array<uint8_t, 256> build_shading(const std::array<Rgb8, 256>& colours,
   for (size_t c = 0; c < centres.size(); ++c) {
     const Rgb8 rgb = rgb8(linear_from_oklab(centres[c]));
     model.palette[kFirst + c] = rgb;
-    pal_lab.push_back(oklab(linear(rgb)));
+    pal_lab.push_back(lab_of(rgb));
   }
   // Material indices: kept colours in order; dropped ones to the nearest kept.
   std::array<uint8_t, 256> mat{};
@@ -227,12 +273,12 @@ std::array<uint8_t, 256> build_shading(const std::array<Rgb8, 256>& colours,
   std::vector<Lab> kept_lab;
   for (size_t k = 0; k < nk; ++k) {
     mat[kept[k]] = uint8_t(kFirst + k);
-    kept_lab.push_back(oklab(linear(colours[kept[k]])));
+    kept_lab.push_back(lab_of(colours[kept[k]]));
   }
   const Nearest nearest_kept(kept_lab);
   for (int i : used)
     if (!std::binary_search(kept.begin(), kept.end(), i))
-      mat[i] = uint8_t(kFirst + nearest_kept(oklab(linear(colours[i]))));
+      mat[i] = uint8_t(kFirst + nearest_kept(lab_of(colours[i])));
   // Shade table and MATERIAL; unused columns repeat the first material's shades.
   Material m;
   m.count = kFree;
@@ -240,13 +286,10 @@ std::array<uint8_t, 256> build_shading(const std::array<Rgb8, 256>& colours,
   // 0), are computed once: target_lab already holds their OKLab.
   const Nearest nearest_entry(pal_lab);
   std::vector<uint8_t> entry(nk * kLevels);
-  std::vector<uint16_t> exact(nk * kLevels);
   std::array<uint16_t, kLevels> mapped{};
   for (size_t k = 0; k < nk; ++k)
-    for (int l = 0; l < kLevels; ++l) {
+    for (int l = 0; l < kLevels; ++l)
       entry[k * kLevels + l] = uint8_t(kFirst + nearest_entry(target_lab[k * kLevels + l]));
-      exact[k * kLevels + l] = rgb555(shaded[k][l]);
-    }
   for (int l = 0; l < kLevels; ++l) mapped[l] = rgb555(linear(model.palette[entry[l]]));
   for (int col = 0; col < kColours; ++col) {
     const bool real = col >= kFirst && size_t(col - kFirst) < nk;
