@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <unordered_map>
 
 namespace cvrsplat::core {
 namespace {
@@ -51,6 +52,46 @@ std::array<double, 3> principal_axis(const double m[3][3]) {
   return v;
 }
 
+// The normal from the offsets that HIT (in offset order): their unit directions'
+// sum, or the principal axis of their scatter where the sum nearly cancels;
+// normalised and snapped to 2^-20 (see the header).
+template <class Hit>
+Vec3f normal_of(const std::vector<Offset>& offsets, Hit hit) {
+  double n[3] = {0, 0, 0};
+  int count = 0;
+  for (size_t k = 0; k < offsets.size(); ++k) {
+    if (!hit(k)) continue;
+    n[0] += offsets[k].ux;
+    n[1] += offsets[k].uy;
+    n[2] += offsets[k].uz;
+    ++count;
+  }
+  const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  if (len < 0.2 * count) {
+    // The scatter matrix only here: the same cells in the same order as the sum.
+    double scatter[3][3] = {};
+    for (size_t k = 0; k < offsets.size(); ++k) {
+      if (!hit(k)) continue;
+      const double u[3] = {offsets[k].ux, offsets[k].uy, offsets[k].uz};
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) scatter[a][b] += u[a] * u[b];
+    }
+    const auto axis = principal_axis(scatter);
+    for (int a = 0; a < 3; ++a) n[a] = axis[a];
+  }
+  const double l2 = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  Vec3f nf{0, 0, 1};
+  if (l2 > 0)
+    for (int a = 0; a < 3; ++a) nf[a] = float(std::round(n[a] / l2 * 1048576.0) / 1048576.0);
+  return nf;
+}
+
+// Which offsets of a ball of radius <= 3 (at most 122) hit, one bit each.
+using Mask = std::array<uint64_t, 2>;
+struct MaskHash {
+  size_t operator()(const Mask& m) const { return std::hash<uint64_t>{}(m[0] * 0x9E3779B97F4A7C15ull ^ m[1]); }
+};
+
 }  // namespace
 
 std::vector<SurfaceVoxel> surface_voxels(const VoxelGrid& g, int radius) {
@@ -97,6 +138,7 @@ std::vector<SurfaceVoxel> surface_voxels(const VoxelGrid& g, int radius) {
   std::vector<ptrdiff_t> step(offsets.size());
   for (size_t k = 0; k < offsets.size(); ++k)
     step[k] = (ptrdiff_t(offsets[k].dz) * py + offsets[k].dy) * px + offsets[k].dx;
+  std::unordered_map<Mask, Vec3f, MaskHash> memo;
   std::vector<SurfaceVoxel> out;
   for (int z = 0; z < g.sz; ++z)
     for (int y = 0; y < g.sy; ++y)
@@ -109,38 +151,29 @@ std::vector<SurfaceVoxel> surface_voxels(const VoxelGrid& g, int radius) {
         if (at[-1] == 1 && at[1] == 1 && at[-sy_step] == 1 && at[sy_step] == 1 && at[-sz_step] == 1 &&
             at[sz_step] == 1)
           continue;
-        double sum[3] = {0, 0, 0};
-        int count = 0;
-        uint8_t want = 2;  // outside first, else cavity cells
-        for (uint8_t w : {uint8_t(2), uint8_t(0)}) {
-          want = w;
-          for (size_t k = 0; k < offsets.size(); ++k) {
-            if (at[step[k]] != want) continue;
-            sum[0] += offsets[k].ux;
-            sum[1] += offsets[k].uy;
-            sum[2] += offsets[k].uz;
-            ++count;
-          }
-          if (count > 0) break;
+        // The outside cells within the radius, else the cavity cells.
+        Vec3f nf;
+        if (offsets.size() <= 128) {
+          // The normal is a function of which offsets hit alone: memoised by that mask.
+          auto mask_of = [&](uint8_t want) {
+            Mask m{};
+            for (size_t k = 0; k < offsets.size(); ++k)
+              if (at[step[k]] == want) m[k / 64] |= uint64_t(1) << (k % 64);
+            return m;
+          };
+          Mask mask = mask_of(2);
+          if (mask == Mask{}) mask = mask_of(0);
+          auto [it, fresh] = memo.try_emplace(mask);
+          if (fresh) it->second = normal_of(offsets, [&](size_t k) { return (mask[k / 64] >> (k % 64) & 1) != 0; });
+          nf = it->second;
+        } else {
+          uint8_t want = 2;
+          auto hit = [&](size_t k) { return at[step[k]] == want; };
+          bool any = false;
+          for (size_t k = 0; k < offsets.size() && !any; ++k) any = hit(k);
+          if (!any) want = 0;
+          nf = normal_of(offsets, hit);
         }
-        double n[3] = {sum[0], sum[1], sum[2]};
-        const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-        if (len < 0.2 * count) {
-          // The scatter matrix only here: the same cells in the same order as the sum.
-          double scatter[3][3] = {};
-          for (size_t k = 0; k < offsets.size(); ++k) {
-            if (at[step[k]] != want) continue;
-            const double u[3] = {offsets[k].ux, offsets[k].uy, offsets[k].uz};
-            for (int a = 0; a < 3; ++a)
-              for (int b = 0; b < 3; ++b) scatter[a][b] += u[a] * u[b];
-          }
-          const auto axis = principal_axis(scatter);
-          for (int a = 0; a < 3; ++a) n[a] = axis[a];
-        }
-        const double l2 = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-        Vec3f nf{0, 0, 1};
-        if (l2 > 0)
-          for (int a = 0; a < 3; ++a) nf[a] = float(std::round(n[a] / l2 * 1048576.0) / 1048576.0);
         out.push_back({x, y, z, nf});
       }
   return out;
