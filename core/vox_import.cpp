@@ -294,8 +294,8 @@ Result<Model> model_from_vox(const VoxScene& scene, const VoxImportOptions& opt)
   const auto mat = build_shading(scene.palette, weight, opt.material, model);
   const float upp = opt.units_per_voxel > 0 ? opt.units_per_voxel : 200.f / float(max_extent);
   model.frames = 1;
-  // encode_normal scans all 2048 codes; a model's normals repeat (flat faces
-  // share one), so each distinct normal (by its bits) is encoded once.
+  // A model's normals repeat (flat faces share one), so each distinct normal
+  // (by its bits) is encoded once.
   std::map<std::array<uint32_t, 3>, uint16_t> codes;
   auto code_of = [&](const Vec3f& n) {
     std::array<uint32_t, 3> bits;
