@@ -9,7 +9,7 @@
 // wraps, every depth stays below the 0xFFFF background (so every voxel
 // draws its whole footprint on a canvas that clips nothing) and the box is
 // within kMaxExtent of the anchor. Then the coverage of the view drawn on
-// tight_canvas of the bound has view_extent as its bounding box, and sheets
+// tight_canvas (render.h) of the bound has view_extent as its bounding box, and sheets
 // draw each view once instead of walking it twice.
 #pragma once
 

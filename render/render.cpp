@@ -75,6 +75,11 @@ PixelBox scene_extent(const Scene& scene, const ViewSpec& spec, std::span<const 
   return box;
 }
 
+Canvas tight_canvas(const PixelBox& b) {
+  if (b.empty()) return Canvas{1, 1, 0, 0};
+  return Canvas{b.x1 - b.x0 + 2, b.y1 - b.y0 + 2, -b.x0, -b.y0};
+}
+
 Canvas fit_canvas(const Canvas& cell, const PixelBox& e) {
   if (e.empty()) return cell;
   // The cell in anchor coordinates, grown to the extent; +1 right and bottom

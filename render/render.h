@@ -65,6 +65,9 @@ int scene_frames(const Scene& scene);
 // (plus one column and row so the edge rule clips nothing).
 Canvas resolve_canvas(const Scene& scene, const ViewSpec& spec, PreparedView& scratch);
 Canvas fit_canvas(const Canvas& cell, const PixelBox& extent);
+// The smallest canvas that holds every pixel of BOX (anchor-relative) plus one
+// column and row, so that the edge rule clips nothing; 1×1 for an empty box.
+Canvas tight_canvas(const PixelBox& box);
 
 void render_view(const Scene& scene, const ViewSpec& spec, PreparedView& scratch, Frame& out,
                  unsigned outputs = kOutAll);

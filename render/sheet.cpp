@@ -20,11 +20,6 @@ struct SheetBuilder::ViewOut {
 
 namespace {
 
-Canvas tight_canvas(const PixelBox& b) {
-  if (b.empty()) return Canvas{1, 1, 0, 0};
-  return Canvas{b.x1 - b.x0 + 2, b.y1 - b.y0 + 2, -b.x0, -b.y0};
-}
-
 // The per-thread preparation storage: views of one scene reuse it.
 PreparedView& scratch() {
   thread_local PreparedView view;

@@ -21,10 +21,6 @@ bool contains(const render::PixelBox& outer, const render::PixelBox& inner) {
                            outer.y1 >= inner.y1);
 }
 
-render::Canvas canvas_of(const render::PixelBox& b) {
-  return b.empty() ? render::Canvas{1, 1, 0, 0} : render::Canvas{b.x1 - b.x0 + 2, b.y1 - b.y0 + 2, -b.x0, -b.y0};
-}
-
 TEST(ExtentBound, CoverageOfTheBoundCanvasIsTheExtentOnEveryRealView) {
   const auto files = test::smac_cvr_files();
   if (files.empty()) GTEST_SKIP() << "real data absent (../shared/testdata/smac)";
@@ -52,7 +48,7 @@ TEST(ExtentBound, CoverageOfTheBoundCanvasIsTheExtentOnEveryRealView) {
             ++views;
             if (!bound) continue;
             ++bounded;
-            render::retarget_view(view, canvas_of(*bound));
+            render::retarget_view(view, render::tight_canvas(*bound));
             render::draw_prepared(view, scene.rgb(), frame, render::kOutIndex);
             const render::PixelBox drawn = render::coverage_box(frame);
             const bool same = drawn.x0 == exact.x0 && drawn.y0 == exact.y0 && drawn.x1 == exact.x1 &&
