@@ -223,12 +223,17 @@ std::array<uint8_t, 256> build_shading(const std::array<Rgb8, 256>& colours,
     std::vector<double> d(uniq.size(), 1e30);
     size_t far = 0;
     auto update = [&](const Lab& c) {
-      double far_wd = 0;
-      for (size_t i = 0; i < uniq.size(); ++i) {
-        const Lab& t = uniq[i].first;
-        if ((t[0] - c[0]) * (t[0] - c[0]) < d[i]) d[i] = std::min(d[i], dist2(t, c));
-        const double wd = d[i] * uniq[i].second;
-        if (i == 0 || wd > far_wd) { far_wd = wd; far = i; }
+      // No integer compare in the loop (range-for, no index test): the fuzz build
+      // traces each one with a call, and this loop is the importer's hottest.
+      double far_wd = -1;  // every weighted d is >= 0, so target 0 is taken first
+      size_t i = 0;
+      double* di = d.data();
+      for (const auto& [t, w] : uniq) {
+        if ((t[0] - c[0]) * (t[0] - c[0]) < *di) *di = std::min(*di, dist2(t, c));
+        const double wd = *di * w;
+        if (wd > far_wd) { far_wd = wd; far = i; }
+        ++di;
+        ++i;
       }
     };
     for (const Lab& c : centres) update(c);

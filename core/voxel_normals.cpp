@@ -1,8 +1,8 @@
 #include "core/voxel_normals.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
-#include <cstring>
 #include <unordered_map>
 
 namespace cvrsplat::core {
@@ -43,8 +43,9 @@ std::array<double, 3> principal_axis(const double m[3][3]) {
     back1 = v;
     for (int i = 0; i < 3; ++i) v[i] = w[i] / len;
     const int left = 63 - it;  // steps still to run after this one
-    auto same = [](const std::array<double, 3>& x, const std::array<double, 3>& y) {
-      return std::memcmp(x.data(), y.data(), sizeof x) == 0;  // by bits: the signs of zeros matter
+    auto same = [](const std::array<double, 3>& x, const std::array<double, 3>& y) {  // by bits: zeros' signs count
+      auto b = [](double f) { return std::bit_cast<uint64_t>(f); };
+      return ((b(x[0]) ^ b(y[0])) | (b(x[1]) ^ b(y[1])) | (b(x[2]) ^ b(y[2]))) == 0;
     };
     if (same(v, back1)) break;
     if (it >= 1 && same(v, back2)) return left % 2 ? back1 : v;
@@ -119,8 +120,12 @@ std::vector<SurfaceVoxel> surface_voxels(const VoxelGrid& g, int radius) {
   for (int z = 0; z < g.sz; ++z)
     for (int y = 0; y < g.sy; ++y) {
       const bool face = z == 0 || y == 0 || z == g.sz - 1 || y == g.sy - 1;
-      for (int x = 0; x < g.sx; ++x)
-        if (face || x == 0 || x == g.sx - 1) reach(idx(x + p, y + p, z + p));
+      if (face) {
+        for (int x = 0; x < g.sx; ++x) reach(idx(x + p, y + p, z + p));
+      } else {
+        reach(idx(p, y + p, z + p));
+        reach(idx(g.sx - 1 + p, y + p, z + p));
+      }
     }
   while (!stack.empty()) {
     const size_t i = stack.back();
@@ -155,10 +160,16 @@ std::vector<SurfaceVoxel> surface_voxels(const VoxelGrid& g, int radius) {
         Vec3f nf;
         if (offsets.size() <= 128) {
           // The normal is a function of which offsets hit alone: memoised by that mask.
+          // Cells hold 0, 1 or 2; the bit is looked up, not compared (the fuzz build
+          // traces every integer compare with a call, and this is the inner loop).
           auto mask_of = [&](uint8_t want) {
+            const uint64_t bit[3] = {want == 0, want == 1, want == 2};
             Mask m{};
-            for (size_t k = 0; k < offsets.size(); ++k)
-              if (at[step[k]] == want) m[k / 64] |= uint64_t(1) << (k % 64);
+            size_t k = 0;
+            for (const ptrdiff_t st : step) {
+              m[k / 64] |= bit[at[st]] << (k % 64);
+              ++k;
+            }
             return m;
           };
           Mask mask = mask_of(2);
