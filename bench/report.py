@@ -84,7 +84,8 @@ def main(src, out_md, out_png):
         lines.extend([f"## {title}", "", "| case | time | " + " | ".join(cols) + " |",
                       "|---|---|" + "---|" * len(cols)])
         for n, b in rows:
-            lines.append(f"| `{n[len(prefix):]}` | {fmt_time(b)} | " +
+            shown = n[len(prefix):] or b.get("label") or n  # a lone benchmark: its label names the input
+            lines.append(f"| `{shown}` | {fmt_time(b)} | " +
                          " | ".join(fmt_rate(rate(b, c)) for c in cols) + " |")
         lines.append("")
     section("Decode", "BM_Decode/", ["voxels/s", "bytes/s"])
