@@ -4,14 +4,13 @@
 // view drawn on its canvas has exactly view_extent as the box of its pixels.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <string>
 
-#include "core/cvr_read.h"
 #include "render/extent_bound.h"
 #include "render/prepare.h"
-#include "tests/testutil.h"
+#include "tests/real_views.h"
 
 namespace cvrsplat {
 namespace {
@@ -22,45 +21,35 @@ bool contains(const render::PixelBox& outer, const render::PixelBox& inner) {
 }
 
 TEST(ExtentBound, CoverageOfTheBoundCanvasIsTheExtentOnEveryRealView) {
-  const auto files = test::smac_cvr_files();
-  if (files.empty()) GTEST_SKIP() << "real data absent (../shared/testdata/smac)";
   render::PreparedView view;
   render::Frame frame;
+  std::optional<render::LodBoxes> boxes;
   int views = 0, bounded = 0, wrong = 0;
-  for (const auto& path : files) {
-    auto m = core::load_cvr(path);
-    ASSERT_TRUE(m) << m.error().to_string();
-    const render::Scene scene = render::Scene::of(*m);
-    const render::LodBoxes boxes(scene);
-    const int last = std::max(1, int(m->frames)) - 1;
-    for (auto splat : {render::SplatMode::engine, render::SplatMode::cover})
-      for (int zoom : {-8, 0, 16})
-        for (int f : {0, last})
-          for (int facing = 0; facing < 8; ++facing) {
-            render::ViewSpec spec;
-            spec.zoom = zoom;
-            spec.frame = f;
-            spec.facing = facing;
-            spec.splat = splat;
-            render::prepare_view(scene, spec, render::game_cell(zoom), view);
-            const render::PixelBox exact = render::view_extent(view);
-            const auto bound = render::extent_bound(view, boxes);
-            ++views;
-            if (!bound) continue;
-            ++bounded;
-            render::retarget_view(view, render::tight_canvas(*bound));
-            render::draw_prepared(view, scene.rgb(), frame, render::kOutIndex);
-            const render::PixelBox drawn = render::coverage_box(frame);
-            const bool same = drawn.x0 == exact.x0 && drawn.y0 == exact.y0 && drawn.x1 == exact.x1 &&
-                              drawn.y1 == exact.y1;
-            if ((!same || !contains(*bound, exact) || frame.clip.clipped != 0) && ++wrong <= 5)
-              ADD_FAILURE() << path << " zoom " << zoom << " frame " << f << " facing " << facing
-                            << ": extent (" << exact.x0 << "," << exact.y0 << ")-(" << exact.x1 << ","
-                            << exact.y1 << "), drawn (" << drawn.x0 << "," << drawn.y0 << ")-("
-                            << drawn.x1 << "," << drawn.y1 << "), bound (" << bound->x0 << ","
-                            << bound->y0 << ")-(" << bound->x1 << "," << bound->y1 << ")";
-          }
-  }
+  const int files = test::for_each_real_view(
+      {-8, 0, 16}, [&](const std::string&, const core::Model&, const render::Scene& scene) { boxes.emplace(scene); },
+      [&](const std::string& path, const core::Model&, const render::Scene& scene, render::ViewSpec spec) {
+        for (auto splat : {render::SplatMode::engine, render::SplatMode::cover}) {
+          spec.splat = splat;
+          render::prepare_view(scene, spec, render::game_cell(spec.zoom), view);
+          const render::PixelBox exact = render::view_extent(view);
+          const auto bound = render::extent_bound(view, *boxes);
+          ++views;
+          if (!bound) continue;
+          ++bounded;
+          render::retarget_view(view, render::tight_canvas(*bound));
+          render::draw_prepared(view, scene.rgb(), frame, render::kOutIndex);
+          const render::PixelBox drawn = render::coverage_box(frame);
+          const bool same = drawn.x0 == exact.x0 && drawn.y0 == exact.y0 && drawn.x1 == exact.x1 &&
+                            drawn.y1 == exact.y1;
+          if ((!same || !contains(*bound, exact) || frame.clip.clipped != 0) && ++wrong <= 5)
+            ADD_FAILURE() << path << " zoom " << spec.zoom << " frame " << spec.frame << " facing "
+                          << spec.facing << " splat " << int(splat) << ": extent (" << exact.x0 << ","
+                          << exact.y0 << ")-(" << exact.x1 << "," << exact.y1 << "), drawn (" << drawn.x0
+                          << "," << drawn.y0 << ")-(" << drawn.x1 << "," << drawn.y1 << "), bound ("
+                          << bound->x0 << "," << bound->y0 << ")-(" << bound->x1 << "," << bound->y1 << ")";
+        }
+      });
+  if (files == 0) GTEST_SKIP() << "real data absent (../shared/testdata/smac)";
   std::printf("extent bound: %d of %d views bounded\n", bounded, views);
   EXPECT_EQ(wrong, 0);
   EXPECT_EQ(bounded, views);  // every real view qualifies

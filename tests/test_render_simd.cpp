@@ -6,9 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cstdio>
-#include <filesystem>
 #include <hwy/targets.h>
 #include <string>
 #include <vector>
@@ -16,6 +14,7 @@
 #include "core/cvr_read.h"
 #include "render/render.h"
 #include "tests/render_fixtures.h"
+#include "tests/real_views.h"
 #include "tests/testutil.h"
 
 namespace cvrsplat {
@@ -55,39 +54,20 @@ struct Checker {
 };
 
 TEST(SplatSimd, BitIdenticalToScalarOnEveryRealFile) {
-  const std::string smac = test::smac_dir();
-  if (smac.empty()) GTEST_SKIP() << "real data absent (../shared/testdata/smac)";
-  std::vector<std::string> files;
-  for (const auto& e : std::filesystem::directory_iterator(smac)) {
-    std::string ext = e.path().extension().string();
-    for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    if (ext == ".cvr") files.push_back(e.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  ASSERT_FALSE(files.empty());
   Checker chk;
   render::PreparedView view;
   int drawn_voxels = 0;
-  for (const auto& path : files) {
-    auto m = core::load_cvr(path);
-    ASSERT_TRUE(m.ok()) << m.error().to_string();
-    const render::Scene scene = render::Scene::of(*m);
-    const int last = std::max(1, int(m->frames)) - 1;
-    for (int zoom : {-8, 0, 16})
-      for (int frame : {0, last})
-        for (int facing = 0; facing < 8; ++facing) {
-          render::ViewSpec spec;
-          spec.zoom = zoom;
-          spec.frame = frame;
-          spec.facing = facing;
-          spec.colour = m->material ? render::ColourPath::material : render::ColourPath::palette;
-          render::prepare_view(scene, spec, render::game_cell(zoom), view);
-          chk.check(view, scene.rgb(),
-                    path + " zoom " + std::to_string(zoom) + " frame " + std::to_string(frame) +
-                        " facing " + std::to_string(facing));
-          drawn_voxels += int(chk.ref.clip.voxels);
-        }
-  }
+  const int files = test::for_each_real_view(
+      {-8, 0, 16}, [](const std::string&, const core::Model&, const render::Scene&) {},
+      [&](const std::string& path, const core::Model& m, const render::Scene& scene, render::ViewSpec spec) {
+        spec.colour = m.material ? render::ColourPath::material : render::ColourPath::palette;
+        render::prepare_view(scene, spec, render::game_cell(spec.zoom), view);
+        chk.check(view, scene.rgb(),
+                  path + " zoom " + std::to_string(spec.zoom) + " frame " + std::to_string(spec.frame) +
+                      " facing " + std::to_string(spec.facing));
+        drawn_voxels += int(chk.ref.clip.voxels);
+      });
+  if (files == 0) GTEST_SKIP() << "real data absent (../shared/testdata/smac)";
   EXPECT_EQ(chk.mismatches, 0);
   EXPECT_GT(drawn_voxels, 0);
   std::printf("simd: %d views x %zu targets compared\n", chk.views,
