@@ -39,9 +39,6 @@ void each_in_cell(const Frame& f, const Canvas& cell, Fn&& fn) {
   }
 }
 
-}  // namespace
-
-namespace {
 // The clamped range first..last (empty when last < first).
 std::pair<int, int> frame_range(const Scene& scene, const SheetSpec& spec) {
   const int n = scene_frames(scene);
@@ -49,12 +46,14 @@ std::pair<int, int> frame_range(const Scene& scene, const SheetSpec& spec) {
   const int last = spec.last_frame < 0 ? n - 1 : std::min(spec.last_frame, n - 1);
   return {first, last};
 }
-}  // namespace
 
+// The number of columns sheet_frames would give, without listing them.
 int sheet_frame_count(const Scene& scene, const SheetSpec& spec) {
   const auto [first, last] = frame_range(scene, spec);
   return last < first ? 0 : last - first + 1;
 }
+
+}  // namespace
 
 core::Status check_sheet_frames(const Scene& scene, const SheetSpec& spec) {
   const int n = sheet_frame_count(scene, spec);

@@ -74,8 +74,6 @@ std::vector<int> sheet_frames(const Scene& scene, const SheetSpec& spec);
 // fuzzing), and a sheet has a column per frame: sheets of more columns than
 // this are refused before anything is allocated for them.
 inline constexpr int kMaxSheetFrames = 4096;
-// The number of columns sheet_frames would give, without listing them.
-int sheet_frame_count(const Scene& scene, const SheetSpec& spec);
 // An error naming the frame count and the way out (a frame range) when the
 // sheet would have more than kMaxSheetFrames columns.
 core::Status check_sheet_frames(const Scene& scene, const SheetSpec& spec);
