@@ -11,16 +11,16 @@
 #include "bench/util.h"
 #include "core/cvr_read.h"
 #include "core/cvr_write.h"
-#include "core/vox_import.h"
-#include "render/png_io.h"
-#include "render/sheet.h"
+#include "import/vox_import.h"
+#include "io/png_io.h"
+#include "sheet/sheet.h"
 
 namespace {
 
 using namespace cvrsplat;
 
-render::Sheet render_sheet(const render::Scene& scene, const render::SheetSpec& spec, int threads) {
-  render::SheetBuilder builder(scene, spec);
+sheet::Sheet render_sheet(const render::Scene& scene, const sheet::SheetSpec& spec, int threads) {
+  sheet::SheetBuilder builder(scene, spec);
   std::atomic<int> next{0};
   auto work = [&] {
     for (int v; (v = next.fetch_add(1)) < builder.views();) builder.render(v);
@@ -42,7 +42,7 @@ void register_sheet(const std::string& name) {
     benchmark::RegisterBenchmark(("BM_Sheet/" + name + "/threads:" + std::to_string(threads)).c_str(),
                                  [model, threads](benchmark::State& state) {
                                    const auto scene = render::Scene::of(*model);
-                                   render::SheetSpec spec;
+                                   sheet::SheetSpec spec;
                                    int views = 0;
                                    for (auto _ : state) {
                                      auto sheet = render_sheet(scene, spec, threads);
@@ -60,11 +60,11 @@ void register_sheet(const std::string& name) {
     benchmark::RegisterBenchmark(("BM_PngEncode/" + name + "/level:" + std::to_string(level)).c_str(),
                                  [model, level](benchmark::State& state) {
                                    const auto scene = render::Scene::of(*model);
-                                   const auto sheet = render_sheet(scene, render::SheetSpec{}, 1);
+                                   const auto sheet = render_sheet(scene, sheet::SheetSpec{}, 1);
                                    const auto out = std::filesystem::temp_directory_path() /
                                                     ("cvrsplat_bench_" + std::to_string(level) + ".png");
                                    for (auto _ : state) {
-                                     auto s = render::write_rgba_png(out.string(), sheet.rgba, level);
+                                     auto s = io::write_rgba_png(out.string(), sheet.rgba, level);
                                      if (!s) state.SkipWithError(s.error().to_string().c_str());
                                    }
                                    state.counters["bytes"] = double(std::filesystem::file_size(out));
@@ -98,11 +98,11 @@ void BM_VoxImport(benchmark::State& state) {
   if (!bytes) return state.SkipWithError(bytes.error().to_string().c_str());
   size_t voxels = 0;
   for (auto _ : state) {
-    auto scene = core::parse_vox(*bytes, path);
+    auto scene = import::parse_vox(*bytes, path);
     if (!scene) return state.SkipWithError(scene.error().to_string().c_str());
     voxels = 0;
     for (const auto& m : scene->models) voxels += m.voxels.size();
-    auto model = core::model_from_vox(*scene, core::VoxImportOptions{});
+    auto model = import::model_from_vox(*scene, import::VoxImportOptions{});
     if (!model) return state.SkipWithError(model.error().to_string().c_str());
     benchmark::DoNotOptimize(model);
   }

@@ -1,6 +1,6 @@
 #include "bench/util.h"
 
-#include "core/game_dir.h"
+#include "units/game_dir.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -18,14 +18,14 @@ std::string smac_dir() {
 std::vector<std::string> real_files() {
   const std::string dir = smac_dir();
   if (dir.empty()) return {};
-  auto game = core::GameDir::open(dir);
+  auto game = units::GameDir::open(dir);
   return game ? game->with_extension(".cvr") : std::vector<std::string>{};
 }
 
 std::string real_file(const std::string& name) {
   const std::string dir = smac_dir();
   if (dir.empty()) return {};
-  auto game = core::GameDir::open(dir);
+  auto game = units::GameDir::open(dir);
   return game ? game->find(name) : std::string{};
 }
 

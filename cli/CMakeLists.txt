@@ -9,5 +9,6 @@ add_executable(cvrsplat
   cmd_unit.cpp
   cmd_convert.cpp
 )
-target_link_libraries(cvrsplat PRIVATE cvrsplat::core cvrsplat::render CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(cvrsplat PRIVATE cvrsplat_flags cvrsplat::units cvrsplat::import CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(cvrsplat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_executable(cvrsplat::cvrsplat ALIAS cvrsplat)

@@ -10,7 +10,7 @@
 #include "cli/commands.h"
 #include "core/cvr_read.h"
 #include "core/cvr_write.h"
-#include "core/vox_import.h"
+#include "import/vox_import.h"
 
 namespace cvrsplat::cli {
 namespace {
@@ -54,13 +54,13 @@ Command add_convert(CLI::App& root) {
               model = core::load_cvr(args->in);
               if (model) core::add_lod_chain(*model, args->lods);
             } else {
-              core::VoxImportOptions o;
+              import::VoxImportOptions o;
               o.units_per_voxel = args->upp;
               o.lods = args->lods;
               o.material = args->material;
               o.name = name;
               o.rotate = args->rotate;
-              model = core::load_vox(args->in, o);
+              model = import::load_vox(args->in, o);
             }
             if (!model) {
               std::fprintf(stderr, "cvrsplat convert: %s\n", model.error().to_string().c_str());

@@ -1,5 +1,5 @@
 // `cvrsplat diff A.png B.png [--fail N] [--fail-count N] [--fail-percent P] [-o diff.png]`:
-// compares two PNGs as RGBA (render/image_diff.h) and prints a report shaped
+// compares two PNGs as RGBA (io/image_diff.h) and prints a report shaped
 // like OpenImageIO's idiff. Exit 0 PASS, 1 FAILURE (including different
 // sizes), 2 error (a file missing or unreadable, or -o naming an input).
 #include <cmath>
@@ -8,9 +8,9 @@
 #include <string>
 
 #include "cli/commands.h"
-#include "render/atomic_file.h"
-#include "render/image_diff.h"
-#include "render/png_io.h"
+#include "io/atomic_file.h"
+#include "io/image_diff.h"
+#include "io/png_io.h"
 
 namespace cvrsplat::cli {
 namespace {
@@ -28,7 +28,7 @@ std::string px(const render::Rgba8& p) {
   return buf;
 }
 
-void print_report(const Args& args, const render::DiffStats& s) {
+void print_report(const Args& args, const io::DiffStats& s) {
   static const char* channel = "RGBA";
   std::printf("Comparing \"%s\" and \"%s\"\n", args.a.c_str(), args.b.c_str());
   std::printf("  Size       = %dx%d vs %dx%d\n", s.width_a, s.height_a, s.width_b, s.height_b);
@@ -57,24 +57,24 @@ void print_report(const Args& args, const render::DiffStats& s) {
 int run(const Args& args) {
   if (!args.out.empty()) {
     for (const std::string* in : {&args.a, &args.b}) {
-      auto st = render::check_not_input(args.out, *in);
+      auto st = io::check_not_input(args.out, *in);
       if (!st) {
         std::fprintf(stderr, "cvrsplat diff: %s\n", st.error().to_string().c_str());
         return 2;
       }
     }
   }
-  auto a = render::read_rgba_png(args.a);
-  auto b = a ? render::read_rgba_png(args.b) : core::Result<render::ImageRgba8>(a.error());
+  auto a = io::read_rgba_png(args.a);
+  auto b = a ? io::read_rgba_png(args.b) : core::Result<render::ImageRgba8>(a.error());
   if (!b) {
     std::fprintf(stderr, "cvrsplat diff: %s\n", b.error().to_string().c_str());
     return 2;
   }
-  const render::DiffStats s = render::compare_images(*a, *b, args.threshold);
+  const io::DiffStats s = io::compare_images(*a, *b, args.threshold);
   print_report(args, s);
   if (!args.out.empty()) {
     if (s.same_size() && s.differing) {
-      auto st = render::write_rgba_png(args.out, render::make_diff_image(*a, *b, args.threshold), 6);
+      auto st = io::write_rgba_png(args.out, io::make_diff_image(*a, *b, args.threshold), 6);
       if (!st) {
         std::fprintf(stderr, "cvrsplat diff: %s\n", st.error().to_string().c_str());
         return 2;
@@ -85,7 +85,7 @@ int run(const Args& args) {
                   s.same_size() ? "no pixel differs" : "the sizes differ");
     }
   }
-  const bool ok = render::passes(s, args.fail_count, args.fail_percent);
+  const bool ok = io::passes(s, args.fail_count, args.fail_percent);
   std::printf("%s\n", ok ? "PASS" : "FAILURE");
   return ok ? 0 : 1;
 }

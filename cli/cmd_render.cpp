@@ -2,7 +2,7 @@
 // draws it (docs/render.md lists every option). Every flag maps to one field
 // of render::ViewSpec; RGBA PNGs go through OpenImageIO, --indexed writes an
 // 8-bit PNG with the model's palette (index 0 or the lowest unused index
-// transparent, render/png_io.h).
+// transparent, io/png_io.h).
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -11,8 +11,8 @@
 #include "cli/commands.h"
 #include "cli/view_options.h"
 #include "core/cvr_read.h"
-#include "render/atomic_file.h"
-#include "render/png_io.h"
+#include "io/atomic_file.h"
+#include "io/png_io.h"
 #include "render/render.h"
 
 namespace cvrsplat::cli {
@@ -35,7 +35,7 @@ int run_render(RenderArgs& a) {
     }
     spec.canvas = render::Canvas{int(a.canvas[0]), int(a.canvas[1]), int(a.canvas[2]), int(a.canvas[3])};
   }
-  if (auto st = render::check_not_input(a.output, a.input); !st.ok()) {
+  if (auto st = io::check_not_input(a.output, a.input); !st.ok()) {
     std::fprintf(stderr, "render: %s\n", st.error().to_string().c_str());
     return 1;
   }
@@ -61,8 +61,8 @@ int run_render(RenderArgs& a) {
                  static_cast<unsigned long long>(frame.clip.voxels), frame.canvas.width,
                  frame.canvas.height);
   const core::Status st =
-      a.indexed ? render::write_indexed_png(a.output, frame.index, &frame.coverage, scene.rgb())
-                : render::write_rgba_png(a.output, frame.rgba);
+      a.indexed ? io::write_indexed_png(a.output, frame.index, &frame.coverage, scene.rgb())
+                : io::write_rgba_png(a.output, frame.rgba);
   if (!st.ok()) {
     std::fprintf(stderr, "render: %s\n", st.error().to_string().c_str());
     return 1;

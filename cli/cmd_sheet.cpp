@@ -1,6 +1,6 @@
 // `cvrsplat sheet FILE... -o OUTDIR [options]`: one sprite sheet (PNG +
 // JSON) per input, rows = facings, columns = frames, on all cores
-// (docs/sheets.md). The work is render::SheetJob over render::run_batch; this
+// (docs/sheets.md). The work is render::SheetJob over sheet::run_batch; this
 // file only turns arguments into jobs.
 #include <algorithm>
 #include <atomic>
@@ -16,9 +16,11 @@
 
 #include "cli/commands.h"
 #include "cli/view_options.h"
-#include "render/batch.h"
-#include "render/recipe.h"
-#include "render/sheet_job.h"
+#include "io/atomic_file.h"
+#include "sheet/batch.h"
+#include "sheet/recipe.h"
+#include "sheet/sheet_job.h"
+#include "sheet/sheet_meta.h"
 
 namespace cvrsplat::cli {
 namespace {
@@ -32,10 +34,10 @@ extern "C" void on_signal(int) { g_cancel.store(true); }
 
 struct SheetArgs {
   std::vector<std::string> inputs, parts, recipes;
-  std::string out_dir, name, facings = "all", frames = "all";
+  std::string out_dir, name, facings = "all", frames = "all", depfile;
   ViewArgs view;
   BatchArgs batch;
-  render::SheetJobOptions job;
+  sheet::SheetJobOptions job;
   int shadow_alpha = 60;
 };
 
@@ -102,9 +104,41 @@ std::vector<std::string> expand(const std::vector<std::string>& inputs, std::vec
   return out;
 }
 
+// A Make-style rule "OUTPUTS: INPUTS" (the form CMake's DEPFILE and Ninja
+// read): spaces and '#' escaped with a backslash, '$' doubled.
+std::string make_path(const std::string& p) {
+  std::string out;
+  for (char c : p) {
+    if (c == ' ' || c == '#') out += '\\';
+    if (c == '$') out += '$';
+    out += c;
+  }
+  return out;
+}
+
+// --depfile: every file the inputs read (models, animation files, recipes)
+// as prerequisites of every file the sheets write, so a build system reruns
+// the command when any of them changes (cvrsplat_add_sheets).
+std::string depfile_text(const std::vector<sheet::SheetInput>& inputs, const SheetArgs& a) {
+  std::set<std::string> deps;
+  std::string rule;
+  for (const sheet::SheetInput& in : inputs) {
+    if (!in.recipe.empty()) deps.insert(fs::absolute(in.recipe).lexically_normal().string());
+    for (const sheet::PartInput& p : in.parts)
+      for (const std::string* f : {&p.file, &p.anim})
+        if (!f->empty()) deps.insert(fs::absolute(*f).lexically_normal().string());
+    for (const std::string& out : sheet::sheet_file_names(a.job.spec, in.name))
+      rule += make_path((fs::absolute(a.out_dir) / out).lexically_normal().string()) + " ";
+  }
+  if (rule.empty()) return {};
+  rule.back() = ':';
+  for (const std::string& d : deps) rule += " " + make_path(d);
+  return rule + "\n";
+}
+
 int run_sheet(SheetArgs& a) {
   if (!finish_view_options(a.view, "sheet")) return 2;
-  render::SheetSpec& spec = a.job.spec;
+  sheet::SheetSpec& spec = a.job.spec;
   spec.view = a.view.spec;
   spec.shadow_alpha = uint8_t(a.shadow_alpha);
   if (!parse_facings(a.facings, spec.facings)) {
@@ -132,15 +166,15 @@ int run_sheet(SheetArgs& a) {
     return 1;
   }
 
-  std::vector<render::SheetInput> inputs;
+  std::vector<sheet::SheetInput> inputs;
   std::vector<std::string> refusals;
   std::vector<std::string> empty_dirs;
   for (const std::string& f : expand(a.inputs, empty_dirs))
-    inputs.push_back(render::file_input(f, a.view.anim));
+    inputs.push_back(sheet::file_input(f, a.view.anim));
   for (const std::string& r : a.recipes) {
-    auto in = render::read_recipe(r);
+    auto in = sheet::read_recipe(r);
     if (!in) {
-      render::SheetInput bad;
+      sheet::SheetInput bad;
       bad.label = r;
       inputs.push_back(bad);
       refusals.resize(inputs.size());
@@ -150,9 +184,9 @@ int run_sheet(SheetArgs& a) {
     inputs.push_back(std::move(*in));
   }
   if (!a.parts.empty()) {
-    render::SheetInput assembly;
+    sheet::SheetInput assembly;
     for (const std::string& p : a.parts) {
-      auto part = render::parse_part(p);
+      auto part = sheet::parse_part(p);
       if (!part) {
         std::fprintf(stderr, "sheet: %s\n", part.error().to_string().c_str());
         return 2;
@@ -164,10 +198,11 @@ int run_sheet(SheetArgs& a) {
     inputs.push_back(std::move(assembly));
   }
   refusals.resize(inputs.size());
+  const std::string depfile = a.depfile.empty() ? std::string() : depfile_text(inputs, a);
 
   // Two inputs with the same name would write the same files: the later one is refused.
   std::map<std::string, std::string> names;
-  std::vector<std::unique_ptr<render::BatchJob>> jobs;
+  std::vector<std::unique_ptr<sheet::BatchJob>> jobs;
   for (size_t i = 0; i < inputs.size(); ++i) {
     std::string refuse = refusals[i];
     if (refuse.empty()) {
@@ -175,19 +210,26 @@ int run_sheet(SheetArgs& a) {
       if (!fresh)
         refuse = "its sheet name '" + inputs[i].name + "' is already written by " + it->second;
     }
-    jobs.push_back(render::make_sheet_job(std::move(inputs[i]), a.job, refuse));
+    jobs.push_back(sheet::make_sheet_job(std::move(inputs[i]), a.job, refuse));
   }
   for (const std::string& d : empty_dirs) std::fprintf(stderr, "sheet: no .cvr files in %s\n", d.c_str());
 
-  render::BatchOptions bo = batch_options(a.batch);
+  sheet::BatchOptions bo = batch_options(a.batch);
   bo.cancel = &g_cancel;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  const render::BatchReport report = render::run_batch(jobs, bo);
+  const sheet::BatchReport report = sheet::run_batch(jobs, bo);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (report.ok > 0) std::fprintf(stderr, "sheet: wrote to %s\n", a.out_dir.c_str());
   if (report.exit_code() != 0) return report.exit_code();
+  if (!a.depfile.empty()) {
+    const auto* bytes = reinterpret_cast<const uint8_t*>(depfile.data());
+    if (auto st = io::write_file_atomic(a.depfile, {bytes, depfile.size()}); !st) {
+      std::fprintf(stderr, "sheet: %s\n", st.error().to_string().c_str());
+      return 1;
+    }
+  }
   return empty_dirs.empty() ? 0 : 1;
 }
 
@@ -202,12 +244,12 @@ Command add_sheet(CLI::App& root) {
   app->add_option("--frames", a->frames, "columns: all, N, or A-B")->capture_default_str();
   add_view_options(*app, a->view);
   app->add_flag("--indexed", a->job.spec.indexed, "also NAME_indexed.png: 8-bit, the model's palette");
-  const std::map<std::string, render::MetaFormat> metas = {{"hash", render::MetaFormat::hash},
-                                                           {"array", render::MetaFormat::array}};
+  const std::map<std::string, sheet::MetaFormat> metas = {{"hash", sheet::MetaFormat::hash},
+                                                           {"array", sheet::MetaFormat::array}};
   app->add_option("--meta", a->job.format, "hash (TexturePacker JSON Hash) | array (JSON Array)")
       ->transform(CLI::CheckedTransformer(metas, CLI::ignore_case));
-  const std::map<std::string, render::SheetLayout> layouts = {{"grid", render::SheetLayout::grid},
-                                                              {"packed", render::SheetLayout::packed}};
+  const std::map<std::string, sheet::SheetLayout> layouts = {{"grid", sheet::SheetLayout::grid},
+                                                              {"packed", sheet::SheetLayout::packed}};
   app->add_option("--layout", a->job.spec.layout, "grid (equal cells) | packed (trimmed, stb_rect_pack)")
       ->transform(CLI::CheckedTransformer(layouts, CLI::ignore_case));
   app->add_option("--padding", a->job.spec.padding, "transparent pixels between and around cells")
@@ -219,6 +261,7 @@ Command add_sheet(CLI::App& root) {
   app->add_option("--name", a->name, "sheet name of the --part assembly (default: the first part)");
   app->add_option("--recipe", a->recipes, "unit.json listing the parts (docs/sheets.md)");
   add_batch_options(*app, a->batch, "file");
+  app->add_option("--depfile", a->depfile, "also write a Make-style depfile: the outputs and every file read");
   app->add_option("--png-level", a->job.png_level, "zlib level 0..9 (default 1: fast; 9 for archival)")
       ->capture_default_str()->check(CLI::Range(0, 9));
   return Command{app, [a] { return run_sheet(*a); }};

@@ -1,10 +1,10 @@
 // `cvrsplat unit` and `cvrsplat units`: the game's units, built from their
 // parts as its vehicle builder does (engine-details §5, render/units), as
-// sprite sheets (render/sheet.h) named after the unit, with NAME.unit.json
+// sprite sheets (sheet/sheet.h) named after the unit, with NAME.unit.json
 // listing the parts. `unit` draws one design (or a native); `--views` writes
 // instead one 8-bit PNG per facing at the game's cell (NAME_f<k>.png), the
 // images the game itself draws. `units` draws every design the game allows
-// (render/units/unit_catalogue.h), or the filtered subset, on all cores, a
+// (units/unit_catalogue.h), or the filtered subset, on all cores, a
 // failing unit never stopping the others, plus index.json listing every
 // sheet. Component names are alpha.txt's, case-insensitive, full or short.
 #include <atomic>
@@ -19,13 +19,13 @@
 
 #include "cli/commands.h"
 #include "cli/view_options.h"
-#include "render/atomic_file.h"
-#include "render/png_io.h"
+#include "io/atomic_file.h"
+#include "io/png_io.h"
 #include "render/render.h"
-#include "render/units/unit_catalogue.h"
-#include "render/units/unit_json.h"
-#include "render/units/unit_scene.h"
-#include "render/units/unit_sheet_job.h"
+#include "units/unit_catalogue.h"
+#include "units/unit_json.h"
+#include "units/unit_scene.h"
+#include "units/unit_sheet_job.h"
 
 namespace cvrsplat::cli {
 namespace {
@@ -89,22 +89,22 @@ void add_common(CLI::App& app, UnitCommon& c) {
   add_batch_options(app, c.batch, "sheet");
 }
 
-render::SheetJobOptions sheet_options(const UnitCommon& c) {
-  render::SheetJobOptions o;
+sheet::SheetJobOptions sheet_options(const UnitCommon& c) {
+  sheet::SheetJobOptions o;
   o.spec.view = c.view.spec;
   o.spec.facings = c.facings;
   o.spec.indexed = c.indexed, o.spec.shadow = c.shadow, o.spec.composite = c.composite;
   o.spec.padding = c.padding;
-  o.spec.layout = c.layout == "packed" ? render::SheetLayout::packed : render::SheetLayout::grid;
-  o.format = c.meta == "array" ? render::MetaFormat::array : render::MetaFormat::hash;
+  o.spec.layout = c.layout == "packed" ? sheet::SheetLayout::packed : sheet::SheetLayout::grid;
+  o.format = c.meta == "array" ? sheet::MetaFormat::array : sheet::MetaFormat::hash;
   o.out_dir = c.out;
   o.png_level = c.png_level;
   return o;
 }
 
 // Loads the folder's unit data and makes the output folder.
-core::Result<render::UnitData> prepare(const char* cmd, const UnitCommon& c) {
-  auto data = render::load_unit_data(c.smac);
+core::Result<units::UnitData> prepare(const char* cmd, const UnitCommon& c) {
+  auto data = units::load_unit_data(c.smac);
   if (!data) return data.error();
   for (const auto& w : data->warnings) std::fprintf(stderr, "%s: warning: %s\n", cmd, w.c_str());
   std::error_code ec;
@@ -113,14 +113,14 @@ core::Result<render::UnitData> prepare(const char* cmd, const UnitCommon& c) {
   return data;
 }
 
-render::BatchReport run_jobs(std::vector<std::unique_ptr<render::BatchJob>>& jobs, const UnitCommon& c,
+sheet::BatchReport run_jobs(std::vector<std::unique_ptr<sheet::BatchJob>>& jobs, const UnitCommon& c,
                              const char* what) {
-  render::BatchOptions bo = batch_options(c.batch);
+  sheet::BatchOptions bo = batch_options(c.batch);
   bo.what = what;
   bo.cancel = &g_unit_cancel;
   std::signal(SIGINT, on_unit_signal);
   std::signal(SIGTERM, on_unit_signal);
-  render::BatchReport r = render::run_batch(jobs, bo);
+  sheet::BatchReport r = sheet::run_batch(jobs, bo);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   return r;
@@ -128,14 +128,14 @@ render::BatchReport run_jobs(std::vector<std::unique_ptr<render::BatchJob>>& job
 
 // ---- unit ----
 
-core::Result<render::UnitSpec> parse_spec(const render::Components& comp, const UnitArgs& a) {
-  render::UnitSpec s;
+core::Result<units::UnitSpec> parse_spec(const units::Components& comp, const UnitArgs& a) {
+  units::UnitSpec s;
   s.faction = a.c.faction, s.counter = a.c.counter;
   if (!a.native.empty()) {
-    const std::string n = render::normalise_name(a.native);
-    s.native = n == "worms" || n == "mind worms"                 ? render::kNativeMindWorms
-               : n == "isle" || n == "isle of the deep"          ? render::kNativeIsle
-               : n == "locusts" || n == "locusts of chiron"      ? render::kNativeLocusts
+    const std::string n = units::normalise_name(a.native);
+    s.native = n == "worms" || n == "mind worms"                 ? units::kNativeMindWorms
+               : n == "isle" || n == "isle of the deep"          ? units::kNativeIsle
+               : n == "locusts" || n == "locusts of chiron"      ? units::kNativeLocusts
                                                                  : 0;
     if (!s.native) return core::Error{{}, {}, 0, "--native takes worms, isle or locusts"};
     return s;
@@ -160,9 +160,9 @@ core::Result<render::UnitSpec> parse_spec(const render::Components& comp, const 
 }
 
 // --views: one PNG per facing at the game's cell, as the game draws it.
-int write_views(const render::UnitData& data, const render::Unit& unit, const UnitCommon& c) {
-  render::ModelCache cache;
-  auto scene = render::unit_scene(data, unit, cache);
+int write_views(const units::UnitData& data, const units::Unit& unit, const UnitCommon& c) {
+  units::ModelCache cache;
+  auto scene = units::unit_scene(data, unit, cache);
   if (!scene) return fail("unit", scene.error().to_string());
   std::vector<std::string> images;
   render::PreparedView scratch;
@@ -174,17 +174,17 @@ int write_views(const render::UnitData& data, const render::Unit& unit, const Un
     if (!scene->overlay.parts.empty()) {  // Probability Sheath: the second pass (engine-details §3.4)
       v.canvas = frame.canvas;
       render::render_view(scene->overlay, v, scratch, overlay, render::kOutIndex);
-      render::compose_sheath(frame, overlay, data.colours.sheath);
+      units::compose_sheath(frame, overlay, data.colours.sheath);
     }
     const std::string file = unit.name + "_f" + std::to_string(facing) + ".png";
-    if (auto st = render::write_indexed_png(c.out + "/" + file, frame.index, &frame.coverage, data.palette.rgb); !st)
+    if (auto st = io::write_indexed_png(c.out + "/" + file, frame.index, &frame.coverage, data.palette.rgb); !st)
       return fail("unit", st.error().to_string());
     images.push_back(file);
   }
-  const std::string json = render::unit_json(data.components, unit,
+  const std::string json = units::unit_json(data.components, unit,
                                              data.slot_names[static_cast<size_t>(unit.spec.faction)], images);
   const std::string path = c.out + "/" + unit.name + ".unit.json";
-  if (auto st = render::write_file_atomic(path, {reinterpret_cast<const uint8_t*>(json.data()), json.size()}); !st)
+  if (auto st = io::write_file_atomic(path, {reinterpret_cast<const uint8_t*>(json.data()), json.size()}); !st)
     return fail("unit", st.error().to_string());
   std::printf("%s: %zu parts, %zu views in %s\n", unit.name.c_str(), unit.parts.size(), images.size(),
               c.out.c_str());
@@ -197,17 +197,17 @@ int run_unit(UnitArgs& a) {
   if (!data) return fail("unit", data.error().to_string());
   auto spec = parse_spec(data->components, a);
   if (!spec) return fail("unit", spec.error().message, 2);
-  auto unit = render::build_unit(data->components, spec.value(), data->offsets);
+  auto unit = units::build_unit(data->components, spec.value(), data->offsets);
   if (!unit) return fail("unit", unit.error().to_string());
   if (!unit->spec.native)
-    if (auto ok = render::design_allowed(data->components, unit->spec); !ok)
+    if (auto ok = units::design_allowed(data->components, unit->spec); !ok)
       std::fprintf(stderr, "unit: warning: %s: the game does not allow this design: %s\n", unit->name.c_str(),
                    ok.error().message.c_str());
   if (!unit->overlay.empty() && !a.views)
     std::fprintf(stderr, "unit: warning: the Probability Sheath overlay is drawn only with --views\n");
   if (a.views) return write_views(data.value(), unit.value(), a.c);
-  std::vector<std::unique_ptr<render::BatchJob>> jobs;
-  jobs.push_back(render::make_unit_sheet_job(data.value(), std::make_shared<render::ModelCache>(), spec.value(),
+  std::vector<std::unique_ptr<sheet::BatchJob>> jobs;
+  jobs.push_back(units::make_unit_sheet_job(data.value(), std::make_shared<units::ModelCache>(), spec.value(),
                                              sheet_options(a.c), a.c.animate));
   return run_jobs(jobs, a.c, "unit").exit_code();
 }
@@ -229,8 +229,8 @@ int run_units(UnitsArgs& a) {
   if (!finish_view_options(a.c.view, "units")) return 2;
   auto data = prepare("units", a.c);
   if (!data) return fail("units", data.error().to_string());
-  const render::Components& comp = data->components;
-  render::CatalogueFilter f;
+  const units::Components& comp = data->components;
+  units::CatalogueFilter f;
   f.faction = a.c.faction, f.counter = a.c.counter, f.natives = a.natives;
   auto ch = ids_of(a.chassis, [&](const std::string& n) { return comp.find_chassis(n); });
   auto we = ids_of(a.weapons, [&](const std::string& n) { return comp.find_weapon(n); });
@@ -239,14 +239,14 @@ int run_units(UnitsArgs& a) {
   for (const auto* r : {&ch, &we, &ar, &re})
     if (!*r) return fail("units", r->error().message, 2);
   f.chassis = ch.value(), f.weapons = we.value(), f.armours = ar.value(), f.reactors = re.value();
-  const std::vector<render::UnitSpec> specs = render::unit_catalogue(comp, f);
+  const std::vector<units::UnitSpec> specs = units::unit_catalogue(comp, f);
   if (specs.empty()) return fail("units", "no design the game allows matches the filter", 2);
 
-  auto cache = std::make_shared<render::ModelCache>();
-  const render::SheetJobOptions opt = sheet_options(a.c);
-  std::vector<std::unique_ptr<render::BatchJob>> jobs;
-  for (const auto& s : specs) jobs.push_back(render::make_unit_sheet_job(data.value(), cache, s, opt, a.c.animate));
-  const render::BatchReport report = run_jobs(jobs, a.c, "units");
+  auto cache = std::make_shared<units::ModelCache>();
+  const sheet::SheetJobOptions opt = sheet_options(a.c);
+  std::vector<std::unique_ptr<sheet::BatchJob>> jobs;
+  for (const auto& s : specs) jobs.push_back(units::make_unit_sheet_job(data.value(), cache, s, opt, a.c.animate));
+  const sheet::BatchReport report = run_jobs(jobs, a.c, "units");
 
   // index.json: every unit with its files, or why it failed (job order = catalogue order).
   nlohmann::ordered_json index;
@@ -256,7 +256,7 @@ int run_units(UnitsArgs& a) {
   nlohmann::ordered_json units = nlohmann::ordered_json::array();
   for (size_t i = 0; i < specs.size(); ++i) {
     nlohmann::ordered_json u;
-    u["name"] = render::unit_name(comp, specs[i]);
+    u["name"] = units::unit_name(comp, specs[i]);
     u["ids"] = {specs[i].chassis, specs[i].weapon, specs[i].armour, specs[i].reactor};
     if (specs[i].native) u["native"] = specs[i].native;
     nlohmann::ordered_json files = nlohmann::ordered_json::array();
@@ -271,7 +271,7 @@ int run_units(UnitsArgs& a) {
   index["ok"] = report.ok;
   index["failed"] = report.failed;
   const std::string json = index.dump(1) + "\n";
-  if (auto st = render::write_file_atomic(a.c.out + "/index.json",
+  if (auto st = io::write_file_atomic(a.c.out + "/index.json",
                                           {reinterpret_cast<const uint8_t*>(json.data()), json.size()});
       !st)
     return fail("units", st.error().to_string());

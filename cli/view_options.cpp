@@ -53,11 +53,11 @@ void add_batch_options(CLI::App& app, BatchArgs& a, const std::string& what) {
   app.add_flag("--no-progress", a.no_progress, "no progress bar, even on a terminal");
 }
 
-render::BatchOptions batch_options(const BatchArgs& a) {
-  render::BatchOptions bo;
+sheet::BatchOptions batch_options(const BatchArgs& a) {
+  sheet::BatchOptions bo;
   bo.jobs = a.jobs;
-  bo.progress = a.progress ? render::Progress::lines
-                           : a.no_progress ? render::Progress::none : render::Progress::automatic;
+  bo.progress = a.progress ? sheet::Progress::lines
+                           : a.no_progress ? sheet::Progress::none : sheet::Progress::automatic;
   return bo;
 }
 

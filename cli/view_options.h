@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "render/batch.h"
+#include "sheet/batch.h"
 #include "render/view.h"
 
 namespace cvrsplat::cli {
@@ -41,8 +41,8 @@ struct BatchArgs {
 // -j/--jobs, --progress ("one JSON line per finished WHAT on stdout"), --no-progress.
 void add_batch_options(CLI::App& app, BatchArgs& a, const std::string& what);
 
-// jobs and progress of render::BatchOptions; the rest left at their defaults.
-render::BatchOptions batch_options(const BatchArgs& a);
+// jobs and progress of sheet::BatchOptions; the rest left at their defaults.
+sheet::BatchOptions batch_options(const BatchArgs& a);
 
 // --shadow and --composite (the extra NAME_shadow / NAME_composite sheets).
 void add_shadow_options(CLI::App& app, bool& shadow, bool& composite);

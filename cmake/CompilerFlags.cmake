@@ -1,11 +1,12 @@
-# Warnings and sanitizer switches shared by every target (via cvrsplat_flags).
+# Warnings and sanitizer switches of this project's own targets (cvrsplat_flags,
+# linked PRIVATE and never exported, so a consumer's build keeps its own flags).
 add_library(cvrsplat_flags INTERFACE)
 target_compile_options(cvrsplat_flags INTERFACE -Wall -Wextra -Wpedantic)
+if(CVRSPLAT_WERROR)
+  target_compile_options(cvrsplat_flags INTERFACE -Werror)
+endif()
 target_compile_definitions(cvrsplat_flags INTERFACE
   CVRSPLAT_VERSION="${PROJECT_VERSION}")
-if(CVRSPLAT_FORCE_SCALAR)
-  target_compile_definitions(cvrsplat_flags INTERFACE CVRSPLAT_FORCE_SCALAR=1)
-endif()
 if(CVRSPLAT_SANITIZE)
   target_compile_options(cvrsplat_flags INTERFACE
     -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g1)

@@ -12,5 +12,5 @@ endfunction()
 
 cvrsplat_fuzzer(fuzz_decode fuzz_decode.cpp cvrsplat::core)
 cvrsplat_fuzzer(fuzz_render fuzz_render.cpp cvrsplat::render)
-cvrsplat_fuzzer(fuzz_vox fuzz_vox.cpp cvrsplat::core)
+cvrsplat_fuzzer(fuzz_vox fuzz_vox.cpp cvrsplat::import)
 cvrsplat_fuzzer(fuzz_roundtrip fuzz_roundtrip.cpp cvrsplat::core)

@@ -16,7 +16,7 @@
 
 #include "core/cvr_read.h"
 #include "core/cvr_write.h"
-#include "core/vox_import.h"
+#include "import/vox_import.h"
 
 constexpr uint64_t kMaxVolume = 1u << 16;  // e.g. 40x40x40
 constexpr uint64_t kMaxVoxels = 256;
@@ -24,7 +24,7 @@ constexpr size_t kMaxBlockVoxels = 64;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace cvrsplat::core;
-  auto scene = parse_vox(std::span<const uint8_t>(data, size), "fuzz");
+  auto scene = import::parse_vox(std::span<const uint8_t>(data, size), "fuzz");
   if (!scene) return 0;
   uint64_t volume = 0, voxels = 0;
   for (const auto& m : scene->models) {
@@ -32,9 +32,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     voxels += m.voxels.size();
   }
   if (volume > kMaxVolume || voxels > kMaxVoxels) return 0;
-  VoxImportOptions opt;
+  import::VoxImportOptions opt;
   opt.normal_radius = 2;
-  auto model = model_from_vox(*scene, opt);
+  auto model = import::model_from_vox(*scene, opt);
   if (!model) return 0;
   for (auto& o : model->objects)  // chains are rebuilt from the voxels by the writer
     for (auto& b : o.lods)

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "render/splat_plot.h"
+#include "render/detail/splat_plot.h"
 
 namespace cvrsplat::render {
 

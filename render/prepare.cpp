@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "render/camera.h"
-#include "render/fixed_steps.h"
+#include "render/detail/fixed_steps.h"
 
 namespace cvrsplat::render {
 namespace {

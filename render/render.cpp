@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "render/splat_plot.h"
+#include "render/detail/splat_plot.h"
 
 namespace cvrsplat::render {
 

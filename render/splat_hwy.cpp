@@ -30,7 +30,7 @@
 #include <cstring>
 
 #include "render/splat.h"
-#include "render/splat_plot.h"
+#include "render/detail/splat_plot.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace cvrsplat::render {

@@ -4,8 +4,8 @@
 #include <cstdint>
 
 #include "render/splat.h"
-#include "render/splat_plot.h"
-#include "render/walk.h"
+#include "render/detail/splat_plot.h"
+#include "render/detail/walk.h"
 
 namespace cvrsplat::render {
 namespace {

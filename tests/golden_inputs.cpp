@@ -4,18 +4,18 @@
 #include <functional>
 #include <stdexcept>
 
-#include "core/vox_import.h"
+#include "import/vox_import.h"
 
 namespace cvrsplat::test {
 namespace {
 
-using core::Rgb8;
-using core::VoxModel;
-using core::VoxScene;
+using import::Rgb8;
+using import::VoxModel;
+using import::VoxScene;
 
 // A model of size s filled where colour(x, y, z) is non-zero.
-VoxModel solid(int sx, int sy, int sz, const std::function<int(int, int, int)>& colour) {
-  VoxModel m{sx, sy, sz, {}};
+import::VoxModel solid(int sx, int sy, int sz, const std::function<int(int, int, int)>& colour) {
+  import::VoxModel m{sx, sy, sz, {}};
   for (int z = 0; z < sz; ++z)
     for (int y = 0; y < sy; ++y)
       for (int x = 0; x < sx; ++x)
@@ -23,29 +23,29 @@ VoxModel solid(int sx, int sy, int sz, const std::function<int(int, int, int)>& 
   return m;
 }
 
-VoxScene scene_of(std::vector<VoxModel> models, std::vector<core::VoxInstance> instances = {}) {
-  VoxScene s;
+import::VoxScene scene_of(std::vector<import::VoxModel> models, std::vector<import::VoxInstance> instances = {}) {
+  import::VoxScene s;
   s.version = 150;
   s.models = std::move(models);
-  s.palette = core::vox_default_palette();
+  s.palette = import::vox_default_palette();
   s.has_rgba = true;
-  s.palette[1] = Rgb8{176, 176, 176};  // light grey
-  s.palette[2] = Rgb8{230, 120, 30};   // orange
-  s.palette[3] = Rgb8{40, 90, 200};    // blue
-  s.palette[4] = Rgb8{60, 160, 70};    // green
-  s.palette[5] = Rgb8{200, 40, 40};    // red
+  s.palette[1] = import::Rgb8{176, 176, 176};  // light grey
+  s.palette[2] = import::Rgb8{230, 120, 30};   // orange
+  s.palette[3] = import::Rgb8{40, 90, 200};    // blue
+  s.palette[4] = import::Rgb8{60, 160, 70};    // green
+  s.palette[5] = import::Rgb8{200, 40, 40};    // red
   s.instances = std::move(instances);
   if (s.instances.empty())
     for (size_t i = 0; i < s.models.size(); ++i) s.instances.push_back({int(i), {1, 0, 0, 0, 1, 0, 0, 0, 1}, {}, {}});
   return s;
 }
 
-core::Model build(const VoxScene& scene, const std::string& name, float upp, int lods = 1) {
-  core::VoxImportOptions o;
+core::Model build(const import::VoxScene& scene, const std::string& name, float upp, int lods = 1) {
+  import::VoxImportOptions o;
   o.name = name;
   o.units_per_voxel = upp;
   o.lods = lods;
-  auto m = core::model_from_vox(scene, o);
+  auto m = import::model_from_vox(scene, o);
   if (!m) throw std::runtime_error(m.error().to_string());
   return std::move(m.value());
 }
@@ -90,12 +90,12 @@ std::vector<GoldenInput> golden_inputs() {
   // Three objects placed by translations: a hull, a turret turning 45° per
   // frame and a shell that is hidden (flag 0x80) in frames 0–3, then flies.
   {
-    std::vector<VoxModel> parts = {
+    std::vector<import::VoxModel> parts = {
         solid(20, 28, 6, [](int, int y, int) { return y < 3 ? 3 : 1; }),
         solid(10, 10, 6, [](int x, int y, int z) { return (y < 2 && x >= 4 && x < 6 && z >= 2 && z < 4) ? 5 : 4; }),
         solid(2, 6, 2, [](int, int, int) { return 2; }),
     };
-    std::vector<core::VoxInstance> inst = {
+    std::vector<import::VoxInstance> inst = {
         {0, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, 0, 3}, "hull"},
         {1, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, 0, 9}, "turret"},
         {2, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, -10, 10}, "shell"},

@@ -1,5 +1,5 @@
 // The redistributable test models of golden/inputs/, built in code from
-// synthetic voxel scenes through the .vox import path (core/vox_import.h) and
+// synthetic voxel scenes through the .vox import path (import/vox_import.h) and
 // written by core::write_cvr. tests/make_golden_inputs writes them; the writer
 // tests check that the committed files equal what this code builds now.
 #pragma once

@@ -9,11 +9,11 @@
 #include <sstream>
 
 #include "core/cvr_read.h"
-#include "core/sha256.h"
-#include "render/image_diff.h"
-#include "render/png_io.h"
-#include "render/sheet.h"
-#include "render/sheet_meta.h"
+#include "io/sha256.h"
+#include "io/image_diff.h"
+#include "io/png_io.h"
+#include "sheet/sheet.h"
+#include "sheet/sheet_meta.h"
 #include "tests/testutil.h"
 
 namespace cvrsplat::test {
@@ -73,17 +73,17 @@ std::string first_line_difference(const std::string& want, const std::string& go
 // colour channels, drawn pixels opaque, the background transparent (whatever
 // its index), so an index that changes is a difference even when two
 // palette entries share a colour.
-ImageRgba8 index_image(const render::ImageU8& index, const render::ImageU8& coverage) {
-  ImageRgba8 out(index.width(), index.height());
+render::ImageRgba8 index_image(const render::ImageU8& index, const render::ImageU8& coverage) {
+  render::ImageRgba8 out(index.width(), index.height());
   for (int y = 0; y < index.height(); ++y)
     for (int x = 0; x < index.width(); ++x) {
       const uint8_t i = index.at(x, y);
-      out.at(x, y) = coverage.at(x, y) ? Rgba8{i, i, i, 255} : Rgba8{};
+      out.at(x, y) = coverage.at(x, y) ? render::Rgba8{i, i, i, 255} : render::Rgba8{};
     }
   return out;
 }
 
-ImageRgba8 index_image(const render::IndexedImage& png) {
+render::ImageRgba8 index_image(const io::IndexedImage& png) {
   render::ImageU8 drawn(png.indices.width(), png.indices.height());
   for (int y = 0; y < drawn.height(); ++y)
     for (int x = 0; x < drawn.width(); ++x) drawn.at(x, y) = png.alpha[png.indices.at(x, y)] != 0;
@@ -92,17 +92,17 @@ ImageRgba8 index_image(const render::IndexedImage& png) {
 
 struct Golden {
   std::string error;  // why the files could not be read (missing: not yet generated)
-  ImageRgba8 rgba, index;
-  render::Palette palette{};
+  render::ImageRgba8 rgba, index;
+  io::Palette palette{};
   std::string json;
 };
 
 struct Rendered {
-  render::Sheet sheet;
-  render::SheetSpec spec;
-  render::SheetMeta meta;
+  sheet::Sheet sheet;
+  sheet::SheetSpec spec;
+  sheet::SheetMeta meta;
   std::string json;
-  ImageRgba8 index;
+  render::ImageRgba8 index;
 };
 
 Golden load_golden(const fs::path& dir, const std::string& name) {
@@ -114,8 +114,8 @@ Golden load_golden(const fs::path& dir, const std::string& name) {
       g.error = p.string() + " is missing (run the test with CVRSPLAT_UPDATE_GOLDEN=1)";
       return g;
     }
-  auto rgba = render::read_rgba_png(png.string());
-  auto indexed = render::read_indexed_png(ipng.string());
+  auto rgba = io::read_rgba_png(png.string());
+  auto indexed = io::read_indexed_png(ipng.string());
   if (!rgba.ok() || !indexed.ok()) {
     g.error = !rgba.ok() ? rgba.error().to_string() : indexed.error().to_string();
     return g;
@@ -134,24 +134,24 @@ Rendered render_case(const GoldenCase& c, const core::Model& model, const std::s
   r.spec.view.colour = c.colour;
   r.spec.indexed = true;
   r.meta.name = c.name;
-  r.meta.sources = {render::SheetSource{"model", c.input, sha}};
+  r.meta.sources = {sheet::SheetSource{"model", c.input, sha}};
   r.sheet = make_sheet_with(render::Scene::of(model), r.spec, v);
-  r.json = comparable_json(render::sheet_json(r.sheet, r.spec, r.meta, c.name + ".png"));
+  r.json = comparable_json(sheet::sheet_json(r.sheet, r.spec, r.meta, c.name + ".png"));
   r.index = index_image(r.sheet.index, r.sheet.coverage);
   return r;
 }
 
-std::string rgba_text(const Rgba8& p) {
+std::string rgba_text(const render::Rgba8& p) {
   std::ostringstream s;
   s << "(" << int(p.r) << ", " << int(p.g) << ", " << int(p.b) << ", " << int(p.a) << ")";
   return s.str();
 }
 
-std::string index_text(const Rgba8& p) { return p.a ? "index " + std::to_string(p.r) : "background"; }
+std::string index_text(const render::Rgba8& p) { return p.a ? "index " + std::to_string(p.r) : "background"; }
 
 // Which frame of SHEET holds sheet pixel (x, y), for the message.
-std::string cell_at(const render::Sheet& sheet, int x, int y) {
-  for (const render::SheetCell& c : sheet.cells)
+std::string cell_at(const sheet::Sheet& sheet, int x, int y) {
+  for (const sheet::SheetCell& c : sheet.cells)
     if (x >= c.x && y >= c.y && x < c.x + c.w && y < c.y + c.h)
       return " (facing " + std::to_string(c.facing) + ", frame " + std::to_string(c.frame) + ")";
   return " (padding)";
@@ -159,10 +159,10 @@ std::string cell_at(const render::Sheet& sheet, int x, int y) {
 
 // One image's verdict; empty when exact. FILE is the golden's name: the
 // actual image is written as OUT/FILE (by differences()), the diff beside it.
-std::string image_difference(const std::string& label, const std::string& file, const ImageRgba8& want,
-                             const ImageRgba8& got, bool indices, const render::Sheet& sheet,
+std::string image_difference(const std::string& label, const std::string& file, const render::ImageRgba8& want,
+                             const render::ImageRgba8& got, bool indices, const sheet::Sheet& sheet,
                              const fs::path& out) {
-  const render::DiffStats s = render::compare_images(want, got);
+  const io::DiffStats s = io::compare_images(want, got);
   if (s.same_size() && s.differing == 0) return {};
   std::ostringstream m;
   m << label << " " << file << ": ";
@@ -177,7 +177,7 @@ std::string image_difference(const std::string& label, const std::string& file, 
     << value(s.first.a) << ", actual " << value(s.first.b) << "; largest channel difference "
     << s.max_error << " at (" << s.max_at.x << ", " << s.max_at.y << ")\n  actual " << (out / file).string();
   const fs::path diff = out / (fs::path(file).stem().string() + ".diff.png");
-  if (render::write_rgba_png(diff.string(), render::make_diff_image(want, got), 1))
+  if (io::write_rgba_png(diff.string(), io::make_diff_image(want, got), 1))
     m << "\n  diff   " << diff.string();
   return m.str();
 }
@@ -203,7 +203,7 @@ std::vector<std::string> differences(const GoldenCase& c, const Golden& g, const
     found.push_back(label + " " + c.name + ".json: " + d + "\n  actual " +
                     (out / (c.name + ".json")).string());
   if (found.empty()) return found;
-  if (auto written = render::write_sheet_files(r.sheet, r.spec, r.meta, out.string(), 1); !written.ok())
+  if (auto written = sheet::write_sheet_files(r.sheet, r.spec, r.meta, out.string(), 1); !written.ok())
     found.push_back(written.error().to_string());
   return found;
 }
@@ -242,11 +242,11 @@ std::vector<KernelVariant> kernel_variants() {
   return out;
 }
 
-render::Sheet make_sheet_with(const render::Scene& scene, render::SheetSpec spec,
+sheet::Sheet make_sheet_with(const render::Scene& scene, sheet::SheetSpec spec,
                               const KernelVariant& variant) {
   spec.kernel = variant.kernel;
   if (variant.target) hwy::SetSupportedTargetsForTest(variant.target);
-  render::Sheet s = render::make_sheet(scene, spec);
+  sheet::Sheet s = sheet::make_sheet(scene, spec);
   if (variant.target) hwy::SetSupportedTargetsForTest(0);
   return s;
 }
@@ -261,7 +261,7 @@ std::vector<std::string> check_golden(const GoldenCase& c, const std::vector<Ker
   const fs::path src = fs::path(source_dir()) / c.input;
   auto model = core::load_cvr(src.string());
   if (!model.ok()) return {c.input + ": " + model.error().to_string()};
-  auto sha = core::sha256_file(src.string());
+  auto sha = io::sha256_file(src.string());
   if (!sha.ok()) return {sha.error().to_string()};
   const fs::path dir = expected_dir.empty() ? fs::path(source_dir()) / c.expected : fs::path(expected_dir);
   const fs::path out_root = fs::path(binary_dir()) / "golden_out";
@@ -273,7 +273,7 @@ std::vector<std::string> check_golden(const GoldenCase& c, const std::vector<Ker
     const auto diff = differences(c, golden, ref, "scalar", out_root / "update" / c.expected);
     if (!diff.empty()) {
       fs::create_directories(dir);
-      auto st = render::write_sheet_files(ref.sheet, ref.spec, ref.meta, dir.string(), 9);
+      auto st = sheet::write_sheet_files(ref.sheet, ref.spec, ref.meta, dir.string(), 9);
       if (!st.ok()) return {st.error().to_string()};
       const bool fresh = !golden.error.empty() && golden.error.find("is missing") != std::string::npos;
       changes.push_back((fresh ? "new " : "changed ") + c.expected + "/" + c.name +

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "render/render.h"
-#include "render/sheet.h"
+#include "sheet/sheet.h"
 #include "render/view.h"
 
 namespace cvrsplat::test {
@@ -45,7 +45,7 @@ std::vector<KernelVariant> kernel_variants();
 bool update_mode();  // CVRSPLAT_UPDATE_GOLDEN=1
 
 // make_sheet with SPEC drawn by VARIANT (its kernel, and its target selected for the call).
-render::Sheet make_sheet_with(const render::Scene& scene, render::SheetSpec spec,
+sheet::Sheet make_sheet_with(const render::Scene& scene, sheet::SheetSpec spec,
                               const KernelVariant& variant);
 
 // Renders CASE with each variant and compares it with the golden files in

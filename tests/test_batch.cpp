@@ -1,4 +1,4 @@
-// The batch runner and `cvrsplat sheet` (render/batch.h, render/sheet_job.h,
+// The batch runner and `cvrsplat sheet` (sheet/batch.h, sheet/sheet_job.h,
 // cli/cmd_sheet.cpp): failures never stop the others, bytes do not depend on
 // --jobs, writes are whole or absent, inputs are never overwritten. Labelled
 // "batch": .ci/test runs these under ThreadSanitizer too.
@@ -18,9 +18,9 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "render/batch.h"
-#include "render/png_io.h"
-#include "render/sheet_job.h"
+#include "sheet/batch.h"
+#include "io/png_io.h"
+#include "sheet/sheet_job.h"
 #include "testutil.h"
 
 extern char** environ;
@@ -57,22 +57,22 @@ std::map<std::string, std::string> dir_bytes(const fs::path& d) {
 }
 
 struct BatchRun {
-  render::BatchReport report;
+  sheet::BatchReport report;
   std::string errors, lines;
 };
 
 // Runs sheet jobs for INPUTS into DIR, capturing errors and progress lines.
-BatchRun run_jobs(const std::vector<render::SheetInput>& inputs, const render::SheetJobOptions& opt, int jobs) {
-  std::vector<std::unique_ptr<render::BatchJob>> batch;
-  for (const auto& in : inputs) batch.push_back(render::make_sheet_job(in, opt));
-  render::BatchOptions bo;
+BatchRun run_jobs(const std::vector<sheet::SheetInput>& inputs, const sheet::SheetJobOptions& opt, int jobs) {
+  std::vector<std::unique_ptr<sheet::BatchJob>> batch;
+  for (const auto& in : inputs) batch.push_back(sheet::make_sheet_job(in, opt));
+  sheet::BatchOptions bo;
   bo.jobs = jobs;
-  bo.progress = render::Progress::lines;
+  bo.progress = sheet::Progress::lines;
   std::FILE* err = std::tmpfile();
   std::FILE* lines = std::tmpfile();
   bo.errors_out = err;
   bo.lines_out = lines;
-  BatchRun r{render::run_batch(batch, bo), {}, {}};
+  BatchRun r{sheet::run_batch(batch, bo), {}, {}};
   for (auto [f, s] : {std::pair{err, &r.errors}, std::pair{lines, &r.lines}}) {
     std::rewind(f);
     char buf[4096];
@@ -83,14 +83,14 @@ BatchRun run_jobs(const std::vector<render::SheetInput>& inputs, const render::S
   return r;
 }
 
-std::vector<render::SheetInput> inputs_of(const std::vector<std::string>& files) {
-  std::vector<render::SheetInput> out;
-  for (const auto& f : files) out.push_back(render::file_input(f, ""));
+std::vector<sheet::SheetInput> inputs_of(const std::vector<std::string>& files) {
+  std::vector<sheet::SheetInput> out;
+  for (const auto& f : files) out.push_back(sheet::file_input(f, ""));
   return out;
 }
 
-render::SheetJobOptions options(const fs::path& out) {
-  render::SheetJobOptions o;
+sheet::SheetJobOptions options(const fs::path& out) {
+  sheet::SheetJobOptions o;
   o.out_dir = out.string();
   return o;
 }
@@ -115,7 +115,7 @@ TEST(Batch, RealFilesAndOneCorruptFile) {
   files.insert(files.end(), real.begin(), real.begin() + 3);
   files.push_back(bad.string());
   files.insert(files.end(), real.begin() + 3, real.end());
-  render::SheetJobOptions opt = options(dir / "out");
+  sheet::SheetJobOptions opt = options(dir / "out");
   fs::create_directories(opt.out_dir);
   opt.spec.facings = {0, 3, 6};
   opt.spec.last_frame = 1;
@@ -148,11 +148,11 @@ TEST(Batch, BytesDoNotDependOnJobs) {
   const fs::path dir = temp_dir("jobs");
   std::map<std::string, std::string> first;
   for (int jobs : {1, 2}) {
-    render::SheetJobOptions opt = options(dir / std::to_string(jobs));
+    sheet::SheetJobOptions opt = options(dir / std::to_string(jobs));
     fs::create_directories(opt.out_dir);
     opt.spec.composite = true;
     opt.spec.indexed = true;
-    opt.spec.layout = render::SheetLayout::packed;
+    opt.spec.layout = sheet::SheetLayout::packed;
     opt.spec.facings = {0, 1, 5};
     const BatchRun r = run_jobs(inputs_of(golden_files()), opt, jobs);
     ASSERT_EQ(r.report.failed, 0) << r.errors;
@@ -169,7 +169,7 @@ TEST(Batch, OutputNamingAnInputIsRefused) {
   const fs::path recipe = dir / "cube.json";
   const std::string text = R"({"parts": [{"file": ")" + golden_files()[0] + R"("}]})";
   std::ofstream(recipe) << text;
-  auto in = render::read_recipe(recipe.string());
+  auto in = sheet::read_recipe(recipe.string());
   ASSERT_TRUE(in.ok());
   const BatchRun r = run_jobs({*in}, options(dir), 1);
   EXPECT_EQ(r.report.failed, 1);
@@ -221,7 +221,7 @@ TEST(Batch, SheetOfTooManyFramesIsRefused) {
 
 TEST(Batch, FailedWriteKeepsThePreviousFile) {
   const fs::path dir = temp_dir("failed_write");
-  render::SheetJobOptions opt = options(dir);
+  sheet::SheetJobOptions opt = options(dir);
   opt.spec.shadow = true;
   const std::string cube = golden_files()[0];
   ASSERT_EQ(run_jobs(inputs_of({cube}), opt, 1).report.ok, 1);

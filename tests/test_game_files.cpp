@@ -1,4 +1,4 @@
-// core/pcx, core/game_text, core/game_dir: hand-made fixtures, then the
+// units/pcx, units/game_text, units/game_dir: hand-made fixtures, then the
 // shipped files (skipped when ../shared/testdata/smac is absent).
 #include <gtest/gtest.h>
 
@@ -7,9 +7,9 @@
 #include <string>
 
 #include "core/cvr_read.h"
-#include "core/game_dir.h"
-#include "core/game_text.h"
-#include "core/pcx.h"
+#include "units/game_dir.h"
+#include "units/game_text.h"
+#include "units/pcx.h"
 #include "tests/testutil.h"
 
 namespace cvrsplat {
@@ -21,7 +21,7 @@ std::vector<uint8_t> pcx_fixture(uint16_t xmax, uint16_t ymax) {
   Bytes b;
   b.u8(0x0A).u8(5).u8(1).u8(8).u16(0).u16(0).u16(xmax).u16(ymax).u16(72).u16(72);
   b.zeros(48).u8(0).u8(1).u16(static_cast<uint16_t>(xmax + 1)).u16(1).zeros(58);
-  EXPECT_EQ(b.size(), core::kPcxHeaderSize);
+  EXPECT_EQ(b.size(), units::kPcxHeaderSize);
   b.zeros(10).u8(0x0C);  // 10 bytes of "pixels", then the palette marker
   for (int i = 0; i < 256; ++i) b.u8(static_cast<uint8_t>(i)).u8(static_cast<uint8_t>(255 - i)).u8(7);
   return b.b;
@@ -29,33 +29,33 @@ std::vector<uint8_t> pcx_fixture(uint16_t xmax, uint16_t ymax) {
 
 TEST(Pcx, ReadsThePaletteAfterTheMarker) {
   const auto bytes = pcx_fixture(3, 1);
-  auto p = core::read_pcx_palette(bytes, "fixture.pcx");
+  auto p = units::read_pcx_palette(bytes, "fixture.pcx");
   ASSERT_TRUE(p) << p.error().to_string();
   EXPECT_EQ(p->width, 4u);
   EXPECT_EQ(p->height, 2u);
-  EXPECT_EQ(p->colours[0], (core::Rgb{0, 255, 7}));
-  EXPECT_EQ(p->colours[200], (core::Rgb{200, 55, 7}));
+  EXPECT_EQ(p->colours[0], (units::Rgb{0, 255, 7}));
+  EXPECT_EQ(p->colours[200], (units::Rgb{200, 55, 7}));
 }
 
 TEST(Pcx, RejectsBadHeadersWithOffsets) {
   auto bytes = pcx_fixture(3, 1);
   auto bad = bytes;
   bad[0] = 0x0B;
-  auto r = core::read_pcx_palette(bad, "x.pcx");
+  auto r = units::read_pcx_palette(bad, "x.pcx");
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().offset, 0u);
   EXPECT_EQ(r.error().file, "x.pcx");
   bad = bytes, bad[3] = 4;
-  EXPECT_FALSE(core::read_pcx_palette(bad));
+  EXPECT_FALSE(units::read_pcx_palette(bad));
   bad = bytes, bad[65] = 3;
-  EXPECT_FALSE(core::read_pcx_palette(bad));
+  EXPECT_FALSE(units::read_pcx_palette(bad));
   bad = bytes, bad[bytes.size() - 769] = 0;
-  r = core::read_pcx_palette(bad);
+  r = units::read_pcx_palette(bad);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().offset, bytes.size() - 769);
-  EXPECT_FALSE(core::read_pcx_palette(std::span(bytes).first(500)));
+  EXPECT_FALSE(units::read_pcx_palette(std::span(bytes).first(500)));
   bad = bytes, bad[4] = 5;  // xmin 5 > xmax 3
-  r = core::read_pcx_palette(bad);
+  r = units::read_pcx_palette(bad);
   ASSERT_FALSE(r);
   EXPECT_EQ(r.error().offset, 4u);
 }
@@ -71,7 +71,7 @@ const char* kSystemFixture =
     "#VEH_LIGHT_DIR_MAP\r\n6, 4, 15\r\n";
 
 TEST(GameText, SectionsRowsAndLines) {
-  const auto gt = core::parse_game_text(kSystemFixture, "system.txt");
+  const auto gt = units::parse_game_text(kSystemFixture, "system.txt");
   const auto* s = gt.find("vehiclecoloring");
   ASSERT_NE(s, nullptr);
   EXPECT_EQ(s->line, 2);
@@ -82,11 +82,11 @@ TEST(GameText, SectionsRowsAndLines) {
 }
 
 TEST(GameText, SystemColoursAddTen) {
-  auto sys = core::parse_system_txt(kSystemFixture, "system.txt");
+  auto sys = units::parse_system_txt(kSystemFixture, "system.txt");
   ASSERT_TRUE(sys) << sys.error().to_string();
   EXPECT_EQ(sys->vehicle[2], 250);
   EXPECT_EQ(sys->slot_names[2], "LABYRINTH BLUE");
-  EXPECT_EQ(core::SystemColours::game_index(sys->vehicle[2]), 4);  // 260 & 0xff
+  EXPECT_EQ(units::SystemColours::game_index(sys->vehicle[2]), 4);  // 260 & 0xff
   EXPECT_EQ(sys->armour[1], 233);
   EXPECT_EQ(sys->trans_colour, 62);
   EXPECT_EQ(sys->trans_end, 60);
@@ -96,7 +96,7 @@ TEST(GameText, SystemColoursAddTen) {
 TEST(GameText, ErrorsNameFileSectionAndLine) {
   std::string text = kSystemFixture;
   text.replace(text.find("241"), 3, "2x1");
-  auto sys = core::parse_system_txt(text, "system.txt");
+  auto sys = units::parse_system_txt(text, "system.txt");
   ASSERT_FALSE(sys);
   EXPECT_EQ(sys.error().file, "system.txt");
   EXPECT_EQ(sys.error().chunk_path, "#VEHICLECOLORING line 7");
@@ -105,11 +105,11 @@ TEST(GameText, ErrorsNameFileSectionAndLine) {
 
   std::string short_list = kSystemFixture;
   short_list.erase(short_list.find("227, E\r\n"), 8);
-  sys = core::parse_system_txt(short_list, "system.txt");
+  sys = units::parse_system_txt(short_list, "system.txt");
   ASSERT_FALSE(sys);
   EXPECT_EQ(sys.error().chunk_path, "#VEHICLECOLORING line 2");
-  EXPECT_FALSE(core::parse_system_txt("#VEHICLECOLORING\n1\n", "s"));
-  EXPECT_FALSE(core::parse_alpha_txt("", "a"));
+  EXPECT_FALSE(units::parse_system_txt("#VEHICLECOLORING\n1\n", "s"));
+  EXPECT_FALSE(units::parse_alpha_txt("", "a"));
 }
 
 TEST(GameDir, FindsNamesIgnoringCase) {
@@ -119,7 +119,7 @@ TEST(GameDir, FindsNamesIgnoringCase) {
   fs::create_directories(dir);
   std::ofstream(dir / "VBp.cvr") << "x";
   std::ofstream(dir / "palette.PCX") << "y";
-  auto gd = core::GameDir::open(dir.string());
+  auto gd = units::GameDir::open(dir.string());
   ASSERT_TRUE(gd) << gd.error().to_string();
   EXPECT_EQ(fs::path(gd->find("VBP.CVR")).filename(), "VBp.cvr");
   EXPECT_EQ(fs::path(gd->find("Palette.pcx")).filename(), "palette.PCX");
@@ -131,7 +131,7 @@ TEST(GameDir, FindsNamesIgnoringCase) {
   auto bytes = gd->read("vbp.cvr");
   ASSERT_TRUE(bytes);
   EXPECT_EQ(bytes->size(), 1u);
-  EXPECT_FALSE(core::GameDir::open((dir / "absent").string()));
+  EXPECT_FALSE(units::GameDir::open((dir / "absent").string()));
 }
 
 std::string slurp(const std::string& path) {
@@ -142,14 +142,14 @@ std::string slurp(const std::string& path) {
 TEST(RealGameFiles, SystemTxtGivesTheShippedValues) {
   const std::string smac = test::smac_dir();
   if (smac.empty()) GTEST_SKIP() << "no ../shared/testdata/smac";
-  auto sys = core::parse_system_txt(slurp(test::find_ci(smac, "system.txt")), "system.txt");
+  auto sys = units::parse_system_txt(slurp(test::find_ci(smac, "system.txt")), "system.txt");
   ASSERT_TRUE(sys) << sys.error().to_string();
   // engine-units §2.1: k = 105, 152, 4, 72, 251, 80, 229, 237; armour 105, 243, 98, 80; TRANS colour 72.
   const std::array<int, 8> k{105, 152, 4, 72, 251, 80, 229, 237};
-  for (size_t i = 0; i < 8; ++i) EXPECT_EQ(core::SystemColours::game_index(sys->vehicle[i]), k[i]) << i;
+  for (size_t i = 0; i < 8; ++i) EXPECT_EQ(units::SystemColours::game_index(sys->vehicle[i]), k[i]) << i;
   const std::array<int, 4> ka{105, 243, 98, 80};
-  for (size_t i = 0; i < 4; ++i) EXPECT_EQ(core::SystemColours::game_index(sys->armour[i]), ka[i]) << i;
-  EXPECT_EQ(core::SystemColours::game_index(sys->trans_colour), 72);
+  for (size_t i = 0; i < 4; ++i) EXPECT_EQ(units::SystemColours::game_index(sys->armour[i]), ka[i]) << i;
+  EXPECT_EQ(units::SystemColours::game_index(sys->trans_colour), 72);
   EXPECT_EQ(sys->trans_begin, 30);
   EXPECT_EQ(sys->trans_end, 60);
   EXPECT_EQ(sys->slot_names[1], "GAIAN GREEN");
@@ -159,15 +159,15 @@ TEST(RealGameFiles, SystemTxtGivesTheShippedValues) {
 TEST(RealGameFiles, AlphaTxtListsMatchEngineUnits1) {
   const std::string smac = test::smac_dir();
   if (smac.empty()) GTEST_SKIP() << "no ../shared/testdata/smac";
-  auto a = core::parse_alpha_txt(slurp(test::find_ci(smac, "alpha.txt")), "alpha.txt");
+  auto a = units::parse_alpha_txt(slurp(test::find_ci(smac, "alpha.txt")), "alpha.txt");
   ASSERT_TRUE(a) << a.error().to_string();
   const std::vector<std::string> chassis{"Infantry", "Speeder", "Hovertank", "Foil",   "Cruiser",
                                          "Needlejet", "'Copter", "Gravship", "Missile"};
   ASSERT_EQ(a->chassis.size(), chassis.size());
   for (size_t i = 0; i < chassis.size(); ++i) EXPECT_EQ(a->chassis[i].name, chassis[i]);
   EXPECT_EQ(a->chassis[8].missile, 1);
-  EXPECT_EQ(a->chassis[5].triad, core::kAir);
-  ASSERT_EQ(a->weapons.size(), core::kWeaponRows);
+  EXPECT_EQ(a->chassis[5].triad, units::kAir);
+  ASSERT_EQ(a->weapons.size(), units::kWeaponRows);
   EXPECT_EQ(a->weapons[0].name, "Hand Weapons");
   EXPECT_EQ(a->weapons[11].name, "Singularity Laser");
   EXPECT_EQ(a->weapons[12].offence, -1);
@@ -175,7 +175,7 @@ TEST(RealGameFiles, AlphaTxtListsMatchEngineUnits1) {
   EXPECT_EQ(a->weapons[18].mode, 11);
   EXPECT_EQ(a->weapons[20].name, "Conventional Payload");
   EXPECT_EQ(a->weapons[19].preq, "Disable");
-  ASSERT_EQ(a->defenses.size(), core::kDefenseRows);
+  ASSERT_EQ(a->defenses.size(), units::kDefenseRows);
   EXPECT_EQ(a->defenses[0].rating, 1);
   EXPECT_EQ(a->defenses[9].name, "Psi Defense");
   EXPECT_EQ(a->reactors[0].short_name, "Fission");
@@ -204,18 +204,18 @@ TEST(RealGameFiles, TruncatedAndGarbledInputsGiveErrors) {
   const std::string alpha = slurp(test::find_ci(smac, "alpha.txt"));
   const std::string sys = slurp(test::find_ci(smac, "system.txt"));
   int errors = 0;
-  for (size_t n = 0; n < alpha.size(); n += 211) errors += !core::parse_alpha_txt(alpha.substr(0, n), "a");
-  for (size_t n = 0; n < sys.size(); n += 37) errors += !core::parse_system_txt(sys.substr(0, n), "s");
+  for (size_t n = 0; n < alpha.size(); n += 211) errors += !units::parse_alpha_txt(alpha.substr(0, n), "a");
+  for (size_t n = 0; n < sys.size(); n += 37) errors += !units::parse_system_txt(sys.substr(0, n), "s");
   EXPECT_GT(errors, 0);
   uint32_t seed = 12345;
   const auto next = [&seed] { return seed = seed * 1103515245u + 12345u; };
   for (int round = 0; round < 200; ++round) {
     std::string text = round % 2 ? alpha : sys;
     for (int k = 0; k < 40; ++k) text[next() % text.size()] = static_cast<char>(next() >> 8);
-    (void)core::parse_alpha_txt(text, "a");
-    (void)core::parse_system_txt(text, "s");
+    (void)units::parse_alpha_txt(text, "a");
+    (void)units::parse_system_txt(text, "s");
     std::vector<uint8_t> bytes(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(next() % text.size()));
-    (void)core::read_pcx_palette(bytes, "p");
+    (void)units::read_pcx_palette(bytes, "p");
   }
 }
 
@@ -224,7 +224,7 @@ TEST(RealGameFiles, PaletteHeader) {
   if (smac.empty()) GTEST_SKIP() << "no ../shared/testdata/smac";
   auto bytes = core::read_file_bytes(test::find_ci(smac, "palette.pcx"));
   ASSERT_TRUE(bytes);
-  auto p = core::read_pcx_palette(bytes.value(), "palette.pcx");
+  auto p = units::read_pcx_palette(bytes.value(), "palette.pcx");
   ASSERT_TRUE(p) << p.error().to_string();
   EXPECT_EQ(p->width, 1024u);
   EXPECT_EQ(p->height, 768u);

@@ -13,9 +13,9 @@
 #include <sstream>
 
 #include "core/cvr_read.h"
-#include "core/sha256.h"
-#include "render/png_io.h"
-#include "render/sheet.h"
+#include "io/sha256.h"
+#include "io/png_io.h"
+#include "sheet/sheet.h"
 #include "tests/golden_suite.h"
 #include "tests/testutil.h"
 
@@ -80,7 +80,7 @@ TEST(Golden, OnePixelChangedIsReported) {
   ASSERT_TRUE(test::check_golden(c, scalar, changes, tmp.string()).empty()) << "the copy must pass";
 
   // A drawn pixel in the middle of the first cell.
-  auto rgba = render::read_rgba_png((tmp / (c.name + ".png")).string());
+  auto rgba = io::read_rgba_png((tmp / (c.name + ".png")).string());
   ASSERT_TRUE(rgba.ok());
   int px = -1, py = -1;
   for (int y = rgba->height() / 16; y < rgba->height() && px < 0; ++y)
@@ -89,7 +89,7 @@ TEST(Golden, OnePixelChangedIsReported) {
   ASSERT_GE(px, 0);
   const render::Rgba8 was = rgba->at(px, py);
   rgba->at(px, py).r = uint8_t(was.r ^ 0x40);
-  ASSERT_TRUE(render::write_rgba_png((tmp / (c.name + ".png")).string(), *rgba));
+  ASSERT_TRUE(io::write_rgba_png((tmp / (c.name + ".png")).string(), *rgba));
   auto failures = test::check_golden(c, scalar, changes, tmp.string());
   ASSERT_EQ(failures.size(), 1u);
   const std::string at = "first at (" + std::to_string(px) + ", " + std::to_string(py) + ")";
@@ -109,7 +109,7 @@ TEST(Golden, OnePixelChangedIsReported) {
 
   // Restore the RGBA, change one index.
   fs::copy_file(src / (c.name + ".png"), tmp / (c.name + ".png"), fs::copy_options::overwrite_existing);
-  auto indexed = render::read_indexed_png((tmp / (c.name + "_indexed.png")).string());
+  auto indexed = io::read_indexed_png((tmp / (c.name + "_indexed.png")).string());
   ASSERT_TRUE(indexed.ok());
   const uint8_t old_index = indexed->indices.at(px, py);
   indexed->indices.at(px, py) = uint8_t(old_index + 1);
@@ -117,7 +117,7 @@ TEST(Golden, OnePixelChangedIsReported) {
   for (int y = 0; y < drawn.height(); ++y)
     for (int x = 0; x < drawn.width(); ++x) drawn.at(x, y) = indexed->alpha[indexed->indices.at(x, y)] != 0;
   drawn.at(px, py) = 1;
-  ASSERT_TRUE(render::write_indexed_png((tmp / (c.name + "_indexed.png")).string(), indexed->indices,
+  ASSERT_TRUE(io::write_indexed_png((tmp / (c.name + "_indexed.png")).string(), indexed->indices,
                                         &drawn, indexed->palette));
   failures = test::check_golden(c, scalar, changes, tmp.string());
   ASSERT_EQ(failures.size(), 1u);
@@ -143,7 +143,7 @@ std::string index_sha(const render::ImageU8& img) {  // row-major, width × heig
   bytes.reserve(size_t(img.width()) * size_t(img.height()));
   for (int y = 0; y < img.height(); ++y)
     bytes.append(reinterpret_cast<const char*>(img.row(y)), size_t(img.width()));
-  return core::sha256_hex(bytes);
+  return io::sha256_hex(bytes);
 }
 
 // "file<TAB>frame" -> "width<TAB>height<TAB>sha256" of the indexed sheet, all
@@ -162,13 +162,13 @@ Manifest real_manifest(const std::vector<test::KernelVariant>& variants, std::ve
     const render::Scene scene = render::Scene::of(*m);
     const int last = std::max(1, int(m->frames)) - 1;
     for (int frame : last ? std::vector<int>{0, last} : std::vector<int>{0}) {
-      render::SheetSpec spec;
+      sheet::SheetSpec spec;
       spec.view.colour = m->material ? render::ColourPath::material : render::ColourPath::palette;
       spec.indexed = true;
       spec.first_frame = spec.last_frame = frame;
       const std::string key = fs::path(path).filename().string() + "\t" + std::to_string(frame);
       for (const auto& v : variants) {
-        const render::Sheet s = test::make_sheet_with(scene, spec, v);
+        const sheet::Sheet s = test::make_sheet_with(scene, spec, v);
         const std::string row =
             std::to_string(s.width) + "\t" + std::to_string(s.height) + "\t" + index_sha(s.index);
         if (!out.count(key)) out[key] = row;

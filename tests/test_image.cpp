@@ -10,16 +10,16 @@
 #include <string>
 #include <vector>
 
-#include "core/sha256.h"
-#include "render/atomic_file.h"
+#include "io/sha256.h"
+#include "io/atomic_file.h"
 #include "render/image.h"
-#include "render/png_io.h"
+#include "io/png_io.h"
 
 namespace fs = std::filesystem;
 using namespace cvrsplat;
 using render::ImageRgba8;
 using render::ImageU8;
-using render::Palette;
+using io::Palette;
 using render::Rgba8;
 
 namespace {
@@ -134,8 +134,8 @@ TEST(Png, RgbaRoundTripKeepsStraightAlpha) {
   img.at(1, 1) = {200, 100, 50, 0};    // colour under zero alpha must survive
   img.at(2, 3) = {201, 99, 13, 128};   // partial alpha: no premultiply round trip
   const std::string path = dir.file("rgba.png");
-  ASSERT_TRUE(render::write_rgba_png(path, img, 9).ok());
-  auto back = render::read_rgba_png(path);
+  ASSERT_TRUE(io::write_rgba_png(path, img, 9).ok());
+  auto back = io::read_rgba_png(path);
   ASSERT_TRUE(back.ok()) << back.error().to_string();
   EXPECT_TRUE(*back == img);
 }
@@ -145,10 +145,10 @@ TEST(Png, CompressionLevelChangesSizeNotPixels) {
   ImageRgba8 img(64, 64);
   for (int y = 0; y < 64; ++y)
     for (int x = 0; x < 64; ++x) img.at(x, y) = {uint8_t(x), uint8_t(x ^ y), 0, 255};
-  ASSERT_TRUE(render::write_rgba_png(dir.file("l0.png"), img, 0).ok());
-  ASSERT_TRUE(render::write_rgba_png(dir.file("l9.png"), img, 9).ok());
+  ASSERT_TRUE(io::write_rgba_png(dir.file("l0.png"), img, 0).ok());
+  ASSERT_TRUE(io::write_rgba_png(dir.file("l9.png"), img, 9).ok());
   EXPECT_LT(fs::file_size(dir.file("l9.png")), fs::file_size(dir.file("l0.png")));
-  EXPECT_TRUE(*render::read_rgba_png(dir.file("l0.png")) == img);
+  EXPECT_TRUE(*io::read_rgba_png(dir.file("l0.png")) == img);
 }
 
 TEST(Png, IndexedRoundTripKeepsIndicesPaletteAndTransparency) {
@@ -156,8 +156,8 @@ TEST(Png, IndexedRoundTripKeepsIndicesPaletteAndTransparency) {
   const Palette pal = test_palette();
   const ImageU8 idx = ramp_indices(37, 11);
   const std::string path = dir.file("idx.png");
-  ASSERT_TRUE(render::write_indexed_png(path, idx, nullptr, pal, 6).ok());
-  auto back = render::read_indexed_png(path);
+  ASSERT_TRUE(io::write_indexed_png(path, idx, nullptr, pal, 6).ok());
+  auto back = io::read_indexed_png(path);
   ASSERT_TRUE(back.ok()) << back.error().to_string();
   EXPECT_TRUE(back->indices == idx);
   EXPECT_EQ(back->palette, pal);
@@ -165,7 +165,7 @@ TEST(Png, IndexedRoundTripKeepsIndicesPaletteAndTransparency) {
   for (int i = 1; i < 256; ++i) ASSERT_EQ(back->alpha[i], 255) << i;
 
   // The same file through OIIO: index 0 is see-through, the rest opaque palette colours.
-  auto rgba = render::read_rgba_png(path);
+  auto rgba = io::read_rgba_png(path);
   ASSERT_TRUE(rgba.ok()) << rgba.error().to_string();
   EXPECT_EQ(rgba->at(0, 0).a, 0);
   const uint8_t i5 = idx.at(5, 2);
@@ -179,8 +179,8 @@ TEST(Png, CoverageMakesUndrawnTransparent) {
   cov.at(1, 0) = 1;
   idx.at(1, 0) = 12;
   const std::string path = dir.file("cov.png");
-  ASSERT_TRUE(render::write_indexed_png(path, idx, &cov, pal, 6).ok());
-  auto back = render::read_indexed_png(path);
+  ASSERT_TRUE(io::write_indexed_png(path, idx, &cov, pal, 6).ok());
+  auto back = io::read_indexed_png(path);
   ASSERT_TRUE(back.ok());
   EXPECT_EQ(back->indices.at(1, 0), 12);
   EXPECT_EQ(back->indices.at(0, 0), 0);  // undrawn 77 becomes the background 0
@@ -194,17 +194,17 @@ TEST(Png, DrawnIndexZeroStaysVisible) {
   ImageU8 idx(6, 1, 0), cov(6, 1, 1);
   for (int x = 0; x < 6; ++x) idx.at(x, 0) = uint8_t(x);  // 0..5 all drawn
   cov.at(5, 0) = 0;                                       // except the last
-  EXPECT_EQ(render::pick_transparent_index(idx, cov), 5);
+  EXPECT_EQ(io::pick_transparent_index(idx, cov), 5);
   const std::string path = dir.file("zero.png");
-  ASSERT_TRUE(render::write_indexed_png(path, idx, &cov, pal, 6).ok());
-  auto back = render::read_indexed_png(path);
+  ASSERT_TRUE(io::write_indexed_png(path, idx, &cov, pal, 6).ok());
+  auto back = io::read_indexed_png(path);
   ASSERT_TRUE(back.ok());
   for (int x = 0; x < 5; ++x) EXPECT_EQ(back->indices.at(x, 0), x);
   EXPECT_EQ(back->indices.at(5, 0), 5);
   EXPECT_EQ(back->alpha[0], 255);  // the drawn black stays opaque
   EXPECT_EQ(back->alpha[5], 0);    // the spare index is the background
   EXPECT_EQ(back->palette, pal);   // palette unchanged
-  auto rgba = render::read_rgba_png(path);
+  auto rgba = io::read_rgba_png(path);
   ASSERT_TRUE(rgba.ok());
   EXPECT_EQ(rgba->at(0, 0), (Rgba8{0, 0, 0, 255}));
   EXPECT_EQ(rgba->at(5, 0).a, 0);
@@ -218,10 +218,10 @@ TEST(Png, DrawnIndexZeroWithoutSpareIndexRemaps) {
   ImageU8 idx(256, 2, 0), cov(256, 2, 1);
   for (int x = 0; x < 256; ++x) idx.at(x, 0) = uint8_t(x);
   cov.at(3, 1) = 0;
-  EXPECT_EQ(render::pick_transparent_index(idx, cov), -1);
+  EXPECT_EQ(io::pick_transparent_index(idx, cov), -1);
   const std::string path = dir.file("full.png");
-  ASSERT_TRUE(render::write_indexed_png(path, idx, &cov, pal, 6).ok());
-  auto back = render::read_indexed_png(path);
+  ASSERT_TRUE(io::write_indexed_png(path, idx, &cov, pal, 6).ok());
+  auto back = io::read_indexed_png(path);
   ASSERT_TRUE(back.ok());
   EXPECT_EQ(back->indices.at(0, 0), 200);
   EXPECT_EQ(back->indices.at(0, 1), 200);
@@ -232,27 +232,27 @@ TEST(Png, DrawnIndexZeroWithoutSpareIndexRemaps) {
 
 TEST(Png, ReadIndexedRejectsRgbAndGarbage) {
   TempDir dir;
-  ASSERT_TRUE(render::write_rgba_png(dir.file("rgba.png"), ImageRgba8(2, 2, {1, 2, 3, 4}), 6).ok());
-  auto r = render::read_indexed_png(dir.file("rgba.png"));
+  ASSERT_TRUE(io::write_rgba_png(dir.file("rgba.png"), ImageRgba8(2, 2, {1, 2, 3, 4}), 6).ok());
+  auto r = io::read_indexed_png(dir.file("rgba.png"));
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("not a palette PNG"), std::string::npos);
   EXPECT_EQ(r.error().file, dir.file("rgba.png"));
 
   std::ofstream(dir.file("junk.png")) << "definitely not a png";
-  EXPECT_FALSE(render::read_indexed_png(dir.file("junk.png")).ok());
-  EXPECT_FALSE(render::read_rgba_png(dir.file("junk.png")).ok());
-  auto missing = render::read_rgba_png(dir.file("missing.png"));
+  EXPECT_FALSE(io::read_indexed_png(dir.file("junk.png")).ok());
+  EXPECT_FALSE(io::read_rgba_png(dir.file("junk.png")).ok());
+  auto missing = io::read_rgba_png(dir.file("missing.png"));
   ASSERT_FALSE(missing.ok());
-  EXPECT_FALSE(render::read_indexed_png(dir.file("missing.png")).ok());
+  EXPECT_FALSE(io::read_indexed_png(dir.file("missing.png")).ok());
 }
 
 TEST(Png, TruncatedIndexedFileIsAnError) {
   TempDir dir;
   const std::string path = dir.file("t.png");
-  ASSERT_TRUE(render::write_indexed_png(path, ramp_indices(50, 50), nullptr, test_palette(), 0).ok());
+  ASSERT_TRUE(io::write_indexed_png(path, ramp_indices(50, 50), nullptr, test_palette(), 0).ok());
   std::string bytes = slurp(path);
   std::ofstream(path, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
-  auto r = render::read_indexed_png(path);
+  auto r = io::read_indexed_png(path);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().file, path);
 }
@@ -262,7 +262,7 @@ TEST(Png, TruncatedIndexedFileIsAnError) {
 TEST(Png, OversizedHeaderIsAnError) {
   TempDir dir;
   const std::string path = dir.file("huge.png");
-  ASSERT_TRUE(render::write_indexed_png(path, ImageU8(1, 1), nullptr, test_palette(), 6).ok());
+  ASSERT_TRUE(io::write_indexed_png(path, ImageU8(1, 1), nullptr, test_palette(), 6).ok());
   std::string b = slurp(path);
   ASSERT_EQ(b.substr(12, 4), "IHDR");
   const uint32_t width = 100000;
@@ -270,11 +270,11 @@ TEST(Png, OversizedHeaderIsAnError) {
   const uint32_t crc = uint32_t(::crc32(0, reinterpret_cast<const Bytef*>(b.data() + 12), 17));
   for (int i = 0; i < 4; ++i) b[29 + i] = char(crc >> (24 - 8 * i));
   std::ofstream(path, std::ios::binary) << b;
-  auto r = render::read_indexed_png(path);
+  auto r = io::read_indexed_png(path);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().file, path);
   EXPECT_NE(r.error().message.find("IHDR"), std::string::npos) << r.error().message;
-  auto rgba = render::read_rgba_png(path);
+  auto rgba = io::read_rgba_png(path);
   ASSERT_FALSE(rgba.ok());
   EXPECT_NE(rgba.error().message.find("100000x1"), std::string::npos) << rgba.error().message;
 }
@@ -298,7 +298,7 @@ TEST(Png, LowBitDepthPaletteIsUnpacked) {
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   std::fclose(f);
-  auto r = render::read_indexed_png(path);
+  auto r = io::read_indexed_png(path);
   ASSERT_TRUE(r.ok()) << r.error().to_string();
   for (int x = 0; x < 4; ++x) EXPECT_EQ(r->indices.at(x, 0), x);
   EXPECT_EQ(r->palette[3], (std::array<uint8_t, 3>{70, 80, 90}));
@@ -308,10 +308,10 @@ TEST(Png, LowBitDepthPaletteIsUnpacked) {
 
 TEST(Png, EmptyImageAndMismatchedCoverageAreErrors) {
   TempDir dir;
-  EXPECT_FALSE(render::write_rgba_png(dir.file("e.png"), ImageRgba8{}, 6).ok());
-  EXPECT_FALSE(render::write_indexed_png(dir.file("e.png"), ImageU8{}, nullptr, test_palette(), 6).ok());
+  EXPECT_FALSE(io::write_rgba_png(dir.file("e.png"), ImageRgba8{}, 6).ok());
+  EXPECT_FALSE(io::write_indexed_png(dir.file("e.png"), ImageU8{}, nullptr, test_palette(), 6).ok());
   ImageU8 idx(4, 4), cov(4, 3);
-  EXPECT_FALSE(render::write_indexed_png(dir.file("e.png"), idx, &cov, test_palette(), 6).ok());
+  EXPECT_FALSE(io::write_indexed_png(dir.file("e.png"), idx, &cov, test_palette(), 6).ok());
   EXPECT_TRUE(dir.names().empty());
 }
 
@@ -321,7 +321,7 @@ TEST(AtomicFile, WritesBytesAndLeavesNoTemp) {
   TempDir dir;
   const std::string path = dir.file("out.bin");
   const std::vector<uint8_t> bytes = {1, 2, 3, 250};
-  ASSERT_TRUE(render::write_file_atomic(path, bytes).ok());
+  ASSERT_TRUE(io::write_file_atomic(path, bytes).ok());
   EXPECT_EQ(slurp(path), std::string("\x01\x02\x03\xfa", 4));
   EXPECT_EQ(dir.names(), std::vector<std::string>{"out.bin"});
 }
@@ -331,7 +331,7 @@ TEST(AtomicFile, FailingWriterKeepsPreviousFileAndRemovesTemp) {
   const std::string path = dir.file("keep.txt");
   std::ofstream(path) << "previous";
   std::string seen_temp;
-  core::Status st = render::write_atomic(path, [&](const std::string& temp) -> core::Status {
+  core::Status st = io::write_atomic(path, [&](const std::string& temp) -> core::Status {
     seen_temp = temp;
     std::ofstream(temp) << "half-writ";
     return core::Error{temp, "", 0, "disk on fire"};
@@ -348,7 +348,7 @@ TEST(AtomicFile, FailingWriterKeepsPreviousFileAndRemovesTemp) {
 TEST(AtomicFile, ThrowingWriterIsAnError) {
   TempDir dir;
   const std::string path = dir.file("x");
-  core::Status st = render::write_atomic(path, [](const std::string&) -> core::Status {
+  core::Status st = io::write_atomic(path, [](const std::string&) -> core::Status {
     throw std::runtime_error("boom");
   });
   ASSERT_FALSE(st.ok());
@@ -359,7 +359,7 @@ TEST(AtomicFile, ThrowingWriterIsAnError) {
 TEST(AtomicFile, MissingFolderNamesThePath) {
   TempDir dir;
   const std::string missing = dir.file("no/such/folder/out.png");
-  auto st = render::write_rgba_png(missing, ImageRgba8(2, 2), 6);
+  auto st = io::write_rgba_png(missing, ImageRgba8(2, 2), 6);
   ASSERT_FALSE(st.ok());
   EXPECT_EQ(st.error().file, missing);
   EXPECT_NE(st.error().to_string().find(missing), std::string::npos);
@@ -371,7 +371,7 @@ TEST(AtomicFile, FolderThatIsAFileNamesThePath) {
   TempDir dir;
   std::ofstream(dir.file("plain")) << "x";
   const std::string bad = dir.file("plain/out.png");
-  auto st = render::write_indexed_png(bad, ImageU8(2, 2), nullptr, test_palette(), 6);
+  auto st = io::write_indexed_png(bad, ImageU8(2, 2), nullptr, test_palette(), 6);
   ASSERT_FALSE(st.ok());
   EXPECT_EQ(st.error().file, bad);
   EXPECT_EQ(dir.names(), std::vector<std::string>{"plain"});
@@ -383,7 +383,7 @@ TEST(AtomicFile, ReadOnlyFolderNamesThePath) {
   fs::create_directory(dir.file("ro"));
   fs::permissions(dir.file("ro"), fs::perms::owner_read | fs::perms::owner_exec);
   const std::string ro = dir.file("ro/out.png");
-  auto st = render::write_indexed_png(ro, ImageU8(2, 2), nullptr, test_palette(), 6);
+  auto st = io::write_indexed_png(ro, ImageU8(2, 2), nullptr, test_palette(), 6);
   ASSERT_FALSE(st.ok());
   EXPECT_EQ(st.error().file, ro);
 }
@@ -391,7 +391,7 @@ TEST(AtomicFile, ReadOnlyFolderNamesThePath) {
 TEST(AtomicFile, TargetIsADirectoryIsAnError) {
   TempDir dir;
   fs::create_directory(dir.file("d"));
-  auto st = render::write_file_atomic(dir.file("d"), std::vector<uint8_t>{1});
+  auto st = io::write_file_atomic(dir.file("d"), std::vector<uint8_t>{1});
   ASSERT_FALSE(st.ok());
   EXPECT_EQ(st.error().file, dir.file("d"));
   EXPECT_EQ(dir.names(), std::vector<std::string>{"d"});
@@ -401,22 +401,22 @@ TEST(AtomicFile, RefusesToOverwriteTheInput) {
   TempDir dir;
   const std::string in = dir.file("in.png");
   std::ofstream(in) << "x";
-  EXPECT_FALSE(render::check_not_input(in, in).ok());
+  EXPECT_FALSE(io::check_not_input(in, in).ok());
   const std::string dotted = dir.file("./sub/../in.png");
-  EXPECT_FALSE(render::check_not_input(dotted, in).ok());
+  EXPECT_FALSE(io::check_not_input(dotted, in).ok());
   fs::create_hard_link(in, dir.file("link.png"));
-  EXPECT_FALSE(render::check_not_input(dir.file("link.png"), in).ok());
-  EXPECT_TRUE(render::check_not_input(dir.file("out.png"), in).ok());
+  EXPECT_FALSE(io::check_not_input(dir.file("link.png"), in).ok());
+  EXPECT_TRUE(io::check_not_input(dir.file("out.png"), in).ok());
 }
 
 // ---------------------------------------------------------------- SHA-256
 
 TEST(Sha256, KnownVectors) {
-  EXPECT_EQ(core::sha256_hex(std::string_view("abc")),
+  EXPECT_EQ(io::sha256_hex(std::string_view("abc")),
             "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-  EXPECT_EQ(core::sha256_hex(std::string_view("")),
+  EXPECT_EQ(io::sha256_hex(std::string_view("")),
             "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-  EXPECT_EQ(core::sha256_hex(std::string_view("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq")),
+  EXPECT_EQ(io::sha256_hex(std::string_view("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq")),
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
 }
 
@@ -424,16 +424,16 @@ TEST(Sha256, FileMatchesBytesAcrossBlocks) {
   TempDir dir;
   std::vector<uint8_t> big(200000);
   for (size_t i = 0; i < big.size(); ++i) big[i] = uint8_t(i * 31 + (i >> 9));
-  ASSERT_TRUE(render::write_file_atomic(dir.file("big"), big).ok());
-  auto h = core::sha256_file(dir.file("big"));
+  ASSERT_TRUE(io::write_file_atomic(dir.file("big"), big).ok());
+  auto h = io::sha256_file(dir.file("big"));
   ASSERT_TRUE(h.ok());
-  EXPECT_EQ(*h, core::sha256_hex(big));
+  EXPECT_EQ(*h, io::sha256_hex(big));
   // One million 'a': the FIPS 180-2 long vector.
   std::string a(1000000, 'a');
   std::ofstream(dir.file("a")) << a;
-  EXPECT_EQ(*core::sha256_file(dir.file("a")),
+  EXPECT_EQ(*io::sha256_file(dir.file("a")),
             "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
-  auto missing = core::sha256_file(dir.file("nope"));
+  auto missing = io::sha256_file(dir.file("nope"));
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.error().file, dir.file("nope"));
 }

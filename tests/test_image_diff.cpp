@@ -1,4 +1,4 @@
-// Image comparison (render/image_diff.h) and the `cvrsplat diff` command.
+// Image comparison (io/image_diff.h) and the `cvrsplat diff` command.
 #include <gtest/gtest.h>
 
 #include "tests/testutil.h"
@@ -10,10 +10,11 @@
 #include <filesystem>
 #include <string>
 
-#include "render/image_diff.h"
-#include "render/png_io.h"
+#include "io/image_diff.h"
+#include "io/png_io.h"
 
 namespace fs = std::filesystem;
+using namespace cvrsplat;
 using namespace cvrsplat::render;
 
 namespace {
@@ -33,7 +34,7 @@ TEST(ImageDiff, IdenticalImages) {
   ImageRgba8 b(8, 5);
   for (int y = 0; y < 5; ++y)
     for (int x = 0; x < 8; ++x) b.at(x, y) = a.at(x, y);
-  const DiffStats s = compare_images(a, b);
+  const io::DiffStats s = io::compare_images(a, b);
   EXPECT_EQ(s.pixels, 40u);
   EXPECT_EQ(s.differing, 0u);
   EXPECT_EQ(s.failing, 0u);
@@ -41,7 +42,7 @@ TEST(ImageDiff, IdenticalImages) {
   EXPECT_EQ(s.max_channel, -1);
   EXPECT_EQ(s.first.x, -1);
   EXPECT_TRUE(std::isinf(s.psnr));
-  EXPECT_TRUE(passes(s));
+  EXPECT_TRUE(io::passes(s));
 }
 
 TEST(ImageDiff, CountsFirstPixelMaxAndPsnr) {
@@ -50,7 +51,7 @@ TEST(ImageDiff, CountsFirstPixelMaxAndPsnr) {
   b.at(7, 2).g += 3;   // first in row-major order, within threshold 3
   b.at(1, 6).b -= 40;  // the largest
   b.at(9, 9).r += 40;  // ties the largest later: max_at stays the first
-  const DiffStats s = compare_images(a, b, 3);
+  const io::DiffStats s = io::compare_images(a, b, 3);
   EXPECT_EQ(s.differing, 3u);
   EXPECT_EQ(s.failing, 2u);
   EXPECT_EQ(s.first.x, 7);
@@ -69,30 +70,30 @@ TEST(ImageDiff, CountsFirstPixelMaxAndPsnr) {
   EXPECT_NEAR(s.psnr, 10.0 * std::log10(255.0 * 255.0 / mse), 1e-9);
   EXPECT_DOUBLE_EQ(s.percent(s.failing), 2.0);
 
-  EXPECT_FALSE(passes(s));
-  EXPECT_TRUE(passes(s, 2));
-  EXPECT_FALSE(passes(s, 1));
-  EXPECT_TRUE(passes(s, 0, 2.0));
-  EXPECT_FALSE(passes(s, 0, 1.9));
-  EXPECT_TRUE(passes(compare_images(a, b, 40)));  // threshold is "more than"
+  EXPECT_FALSE(io::passes(s));
+  EXPECT_TRUE(io::passes(s, 2));
+  EXPECT_FALSE(io::passes(s, 1));
+  EXPECT_TRUE(io::passes(s, 0, 2.0));
+  EXPECT_FALSE(io::passes(s, 0, 1.9));
+  EXPECT_TRUE(io::passes(io::compare_images(a, b, 40)));  // threshold is "more than"
 }
 
 TEST(ImageDiff, BothTransparentIsEqualWhateverTheColour) {
   ImageRgba8 a(2, 1, {0, 0, 0, 0}), b(2, 1, {9, 8, 7, 0});
-  EXPECT_EQ(compare_images(a, b).differing, 0u);
+  EXPECT_EQ(io::compare_images(a, b).differing, 0u);
   b.at(1, 0).a = 1;  // now visible in B
-  const DiffStats s = compare_images(a, b);
+  const io::DiffStats s = io::compare_images(a, b);
   EXPECT_EQ(s.differing, 1u);
   EXPECT_EQ(s.max_error, 9);
 }
 
 TEST(ImageDiff, SizeMismatchFails) {
-  const DiffStats s = compare_images(checker(4, 4), checker(4, 5));
+  const io::DiffStats s = io::compare_images(checker(4, 4), checker(4, 5));
   EXPECT_FALSE(s.same_size());
   EXPECT_EQ(s.height_b, 5);
   EXPECT_EQ(s.pixels, 0u);
-  EXPECT_FALSE(passes(s, 1000, 100.0));
-  EXPECT_TRUE(make_diff_image(checker(4, 4), checker(4, 5)).empty());
+  EXPECT_FALSE(io::passes(s, 1000, 100.0));
+  EXPECT_TRUE(io::make_diff_image(checker(4, 4), checker(4, 5)).empty());
 }
 
 TEST(ImageDiff, DiffImageMarksFailingAndWithinThreshold) {
@@ -100,7 +101,7 @@ TEST(ImageDiff, DiffImageMarksFailingAndWithinThreshold) {
   ImageRgba8 b = checker(3, 1);
   b.at(0, 0).r += 1;
   b.at(2, 0).r += 9;
-  const ImageRgba8 d = make_diff_image(a, b, 4);
+  const ImageRgba8 d = io::make_diff_image(a, b, 4);
   EXPECT_EQ(d.at(0, 0), (Rgba8{255, 160, 0, 255}));
   EXPECT_EQ(d.at(2, 0), (Rgba8{255, 0, 0, 255}));
   const Rgba8 ctx = d.at(1, 0);
@@ -125,10 +126,10 @@ class DiffCli : public ::testing::Test {
     fs::create_directories(dir_);
     ImageRgba8 a = checker(20, 10), b = checker(20, 10);
     b.at(4, 3).g += 5;
-    ASSERT_TRUE(write_rgba_png(f("a.png"), a, 6).ok());
-    ASSERT_TRUE(write_rgba_png(f("a2.png"), a, 1).ok());
-    ASSERT_TRUE(write_rgba_png(f("b.png"), b, 6).ok());
-    ASSERT_TRUE(write_rgba_png(f("small.png"), checker(20, 9), 6).ok());
+    ASSERT_TRUE(io::write_rgba_png(f("a.png"), a, 6).ok());
+    ASSERT_TRUE(io::write_rgba_png(f("a2.png"), a, 1).ok());
+    ASSERT_TRUE(io::write_rgba_png(f("b.png"), b, 6).ok());
+    ASSERT_TRUE(io::write_rgba_png(f("small.png"), checker(20, 9), 6).ok());
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string f(const std::string& n) const { return (dir_ / n).string(); }
@@ -148,7 +149,7 @@ TEST_F(DiffCli, ExitCodesAndReport) {
   EXPECT_NE(diff.out.find("Max error  = 5 @ (4, 3, G)"), std::string::npos) << diff.out;
   EXPECT_NE(diff.out.find("1 pixels (0.5%) over 0"), std::string::npos) << diff.out;
   EXPECT_NE(diff.out.find("FAILURE"), std::string::npos);
-  auto img = read_rgba_png(f("d.png"));
+  auto img = io::read_rgba_png(f("d.png"));
   ASSERT_TRUE(img.ok());
   EXPECT_EQ(img->at(4, 3), (Rgba8{255, 0, 0, 255}));
 
@@ -167,5 +168,5 @@ TEST_F(DiffCli, ExitCodesAndReport) {
 
   auto self = run_cli("diff " + f("a.png") + " " + f("b.png") + " -o " + f("b.png"));
   EXPECT_EQ(self.code, 2) << self.out;
-  EXPECT_TRUE(read_rgba_png(f("b.png")).ok());  // input untouched
+  EXPECT_TRUE(io::read_rgba_png(f("b.png")).ok());  // input untouched
 }

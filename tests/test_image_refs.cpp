@@ -8,8 +8,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "core/sha256.h"
-#include "render/png_io.h"
+#include "io/sha256.h"
+#include "io/png_io.h"
 #include "testutil.h"
 
 namespace fs = std::filesystem;
@@ -20,7 +20,7 @@ namespace {
 std::string index_hash(const render::ImageU8& img) {
   std::vector<uint8_t> raw;  // row-major, width × height: the manifest's definition
   for (int y = 0; y < img.height(); ++y) raw.insert(raw.end(), img.row(y), img.row(y) + img.width());
-  return core::sha256_hex(raw);
+  return io::sha256_hex(raw);
 }
 
 }  // namespace
@@ -38,7 +38,7 @@ TEST(ImageRefs, ReadsAndRewritesEveryReferenceExactly) {
   const std::string out = (tmp / "again.png").string();
   int checked = 0;
   for (const auto& [name, entry] : manifest.items()) {
-    auto img = render::read_indexed_png(refs + "/" + name);
+    auto img = io::read_indexed_png(refs + "/" + name);
     ASSERT_TRUE(img.ok()) << img.error().to_string();
     ASSERT_EQ(img->indices.width(), entry["size"][0].get<int>()) << name;
     ASSERT_EQ(img->indices.height(), entry["size"][1].get<int>()) << name;
@@ -53,8 +53,8 @@ TEST(ImageRefs, ReadsAndRewritesEveryReferenceExactly) {
     ASSERT_EQ(drawn, entry["pixels"].get<int>()) << name;
 
     for (const render::ImageU8* cov : std::array<const render::ImageU8*, 2>{nullptr, &coverage}) {
-      ASSERT_TRUE(render::write_indexed_png(out, img->indices, cov, img->palette, 6).ok());
-      auto back = render::read_indexed_png(out);
+      ASSERT_TRUE(io::write_indexed_png(out, img->indices, cov, img->palette, 6).ok());
+      auto back = io::read_indexed_png(out);
       ASSERT_TRUE(back.ok()) << back.error().to_string();
       ASSERT_TRUE(back->indices == img->indices) << name;
       ASSERT_EQ(back->palette, img->palette) << name;

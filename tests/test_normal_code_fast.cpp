@@ -15,9 +15,9 @@
 #include <set>
 
 #include "core/cvr_read.h"
-#include "core/normal_code.h"
-#include "core/vox_import.h"
-#include "core/voxel_normals.h"
+#include "import/normal_code.h"
+#include "import/vox_import.h"
+#include "import/voxel_normals.h"
 #include "tests/testutil.h"
 
 namespace fs = std::filesystem;
@@ -41,7 +41,7 @@ class Checker {
   size_t checked() const { return checked_; }
   void one(const Vec3f& v) {
     ++checked_;
-    const uint16_t fast = core::encode_normal(v), ref = core::encode_normal_reference(v);
+    const uint16_t fast = import::encode_normal(v), ref = import::encode_normal_reference(v);
     if (fast != ref && failures_++ < 20)
       ADD_FAILURE() << "(" << v[0] << ", " << v[1] << ", " << v[2] << ") [bits " << bits(v[0]) << " "
                     << bits(v[1]) << " " << bits(v[2]) << "]: fast " << fast << ", reference " << ref;
@@ -160,17 +160,17 @@ TEST(NormalCodeFast, EveryNormalTheImporterComputesForTheRealModels) {
     if (e.path().extension() != ".vox") continue;
     auto bytes = core::read_file_bytes(e.path().string());
     ASSERT_TRUE(bytes) << bytes.error().to_string();
-    auto scene = core::parse_vox(*bytes, e.path().string());
+    auto scene = import::parse_vox(*bytes, e.path().string());
     ASSERT_TRUE(scene) << scene.error().to_string();
     ++files;
-    for (const core::VoxModel& vm : scene->models) {
-      core::VoxelGrid grid{std::min(vm.sx, 256), std::min(vm.sy, 256), std::min(vm.sz, 256), {}};
+    for (const import::VoxModel& vm : scene->models) {
+      import::VoxelGrid grid{std::min(vm.sx, 256), std::min(vm.sy, 256), std::min(vm.sz, 256), {}};
       grid.filled.assign(size_t(grid.sx) * grid.sy * grid.sz, 0);
       for (const auto& v : vm.voxels)
         if (v[0] < grid.sx && v[1] < grid.sy && v[2] < grid.sz)
           grid.filled[(size_t(v[2]) * grid.sy + v[1]) * grid.sx + v[0]] = 1;
       for (int radius : {2, 3})  // the fuzz target's and the default radius
-        for (const core::SurfaceVoxel& s : core::surface_voxels(grid, radius)) {
+        for (const import::SurfaceVoxel& s : import::surface_voxels(grid, radius)) {
           std::array<uint32_t, 3> key;
           std::memcpy(key.data(), s.normal.data(), sizeof key);
           if (!seen.insert(key).second) continue;

@@ -11,8 +11,8 @@
 #include <string>
 
 #include "core/cvr_read.h"
-#include "core/sha256.h"
-#include "render/png_io.h"
+#include "io/sha256.h"
+#include "io/png_io.h"
 #include "render/render.h"
 #include "tests/testutil.h"
 
@@ -30,7 +30,7 @@ std::string index_sha(const render::ImageU8& img) {
   std::vector<uint8_t> raw;
   raw.reserve(size_t(img.width()) * img.height());
   for (int y = 0; y < img.height(); ++y) raw.insert(raw.end(), img.row(y), img.row(y) + img.width());
-  return core::sha256_hex(raw);
+  return io::sha256_hex(raw);
 }
 
 TEST(EngineRefs, EveryImageMatchesTheGame) {
@@ -72,7 +72,7 @@ TEST(EngineRefs, EveryImageMatchesTheGame) {
       if (kTies.count(name)) std::printf("engine-ref %s: 0 differing pixels (listed tie)\n", name.c_str());
       continue;
     }
-    auto ref = render::read_indexed_png(refs + "/" + name);
+    auto ref = io::read_indexed_png(refs + "/" + name);
     ASSERT_TRUE(ref.ok()) << ref.error().to_string();
     int diff = 0;
     for (int y = 0; y < frame.canvas.height; ++y)

@@ -8,20 +8,20 @@
 #include <nlohmann/json.hpp>
 
 #include "core/cvr_read.h"
-#include "render/png_io.h"
-#include "render/recipe.h"
+#include "io/png_io.h"
+#include "sheet/recipe.h"
 #include "render/render.h"
 #include "render/shadow.h"
-#include "render/sheet.h"
-#include "render/sheet_meta.h"
+#include "sheet/sheet.h"
+#include "sheet/sheet_meta.h"
 #include "testutil.h"
 
 namespace cvrsplat {
 namespace {
 
 namespace fs = std::filesystem;
-using render::Sheet;
-using render::SheetSpec;
+using sheet::Sheet;
+using sheet::SheetSpec;
 
 std::string golden(const std::string& name) {
   return test::source_dir() + "/golden/inputs/" + name;
@@ -41,7 +41,7 @@ fs::path temp_dir(const std::string& name) {
 }
 
 // The cell pixel (cx, cy) of a frame in a sheet image, transparent outside its trimmed rectangle.
-render::Rgba8 cell_pixel(const render::ImageRgba8& img, const render::SheetCell& c, int cx, int cy) {
+render::Rgba8 cell_pixel(const render::ImageRgba8& img, const sheet::SheetCell& c, int cx, int cy) {
   const int x = cx - c.trim_x, y = cy - c.trim_y;
   if (x < 0 || y < 0 || x >= c.w || y >= c.h) return {};
   return img.at(c.x + x, c.y + y);
@@ -50,18 +50,18 @@ render::Rgba8 cell_pixel(const render::ImageRgba8& img, const render::SheetCell&
 TEST(Sheet, JsonAgreesWithPng) {
   const core::Model model = load("turret.cvr");
   const render::Scene scene = render::Scene::of(model);
-  for (render::SheetLayout layout : {render::SheetLayout::grid, render::SheetLayout::packed}) {
+  for (sheet::SheetLayout layout : {sheet::SheetLayout::grid, sheet::SheetLayout::packed}) {
     SheetSpec spec;
     spec.layout = layout;
     spec.shadow = true;
-    const Sheet sheet = render::make_sheet(scene, spec);
+    const Sheet sheet = sheet::make_sheet(scene, spec);
     ASSERT_EQ(sheet.cells.size(), 8u * model.frames);
-    const fs::path dir = temp_dir(layout == render::SheetLayout::grid ? "json_grid" : "json_packed");
-    render::SheetMeta meta;
+    const fs::path dir = temp_dir(layout == sheet::SheetLayout::grid ? "json_grid" : "json_packed");
+    sheet::SheetMeta meta;
     meta.name = "turret";
-    auto written = render::write_sheet_files(sheet, spec, meta, dir.string(), 1);
+    auto written = sheet::write_sheet_files(sheet, spec, meta, dir.string(), 1);
     ASSERT_TRUE(written.ok()) << written.error().to_string();
-    auto png = render::read_rgba_png((dir / "turret.png").string());
+    auto png = io::read_rgba_png((dir / "turret.png").string());
     ASSERT_TRUE(png.ok());
     std::ifstream in(dir / "turret.json");
     const nlohmann::json j = nlohmann::json::parse(in);
@@ -78,8 +78,8 @@ TEST(Sheet, JsonAgreesWithPng) {
     render::ImageU8 owner(png->width(), png->height(), 0);
     size_t i = 0;
     for (const auto& [name, f] : j["frames"].items()) {
-      const render::SheetCell& c = sheet.cells[i++];
-      EXPECT_EQ(name, render::frame_name("turret", c.facing, c.frame));
+      const sheet::SheetCell& c = sheet.cells[i++];
+      EXPECT_EQ(name, sheet::frame_name("turret", c.facing, c.frame));
       const int x = f["frame"]["x"], y = f["frame"]["y"], w = f["frame"]["w"], h = f["frame"]["h"];
       EXPECT_GE(x, 0);
       EXPECT_GE(y, 0);
@@ -122,8 +122,8 @@ TEST(Sheet, CellsAreDirectRendersAtTheAnchor) {
   SheetSpec spec;
   spec.padding = 0;
   spec.view.zoom = 8;
-  const Sheet sheet = render::make_sheet(scene, spec);
-  for (const render::SheetCell& c : sheet.cells) {
+  const Sheet sheet = sheet::make_sheet(scene, spec);
+  for (const sheet::SheetCell& c : sheet.cells) {
     render::ViewSpec v = spec.view;
     v.facing = c.facing;
     v.frame = c.frame;
@@ -142,9 +142,9 @@ TEST(Sheet, PackedEqualsGridCellForCell) {
   const render::Scene scene = render::Scene::of(model);
   SheetSpec spec;
   spec.composite = true;
-  const Sheet grid = render::make_sheet(scene, spec);
-  spec.layout = render::SheetLayout::packed;
-  const Sheet packed = render::make_sheet(scene, spec);
+  const Sheet grid = sheet::make_sheet(scene, spec);
+  spec.layout = sheet::SheetLayout::packed;
+  const Sheet packed = sheet::make_sheet(scene, spec);
   ASSERT_EQ(grid.cell, packed.cell);
   EXPECT_LT(int64_t(packed.width) * packed.height, int64_t(grid.width) * grid.height);
   for (size_t i = 0; i < grid.cells.size(); ++i) {
@@ -164,8 +164,8 @@ TEST(Sheet, ShadowFallsBelowLeft) {
     SheetSpec spec;
     spec.composite = true;
     spec.view.zoom = 16;
-    const Sheet sheet = render::make_sheet(render::Scene::of(model), spec);
-    for (const render::SheetCell& c : sheet.cells) {
+    const Sheet sheet = sheet::make_sheet(render::Scene::of(model), spec);
+    for (const sheet::SheetCell& c : sheet.cells) {
       double ux = 0, uy = 0, sx = 0, sy = 0;
       int un = 0, sn = 0, shadow_under_unit = 0;
       for (int y = 0; y < c.h; ++y)
@@ -212,8 +212,8 @@ TEST(Sheet, AssemblyIsTheUnionOfItsParts) {
   spec.padding = 0;
   spec.indexed = true;  // the scene's palette is the first part's: compare indices
   spec.facings = {0, 3};
-  const Sheet s = render::make_sheet(both, spec), sa = render::make_sheet(only_a, spec),
-              sb = render::make_sheet(only_b, spec);
+  const Sheet s = sheet::make_sheet(both, spec), sa = sheet::make_sheet(only_a, spec),
+              sb = sheet::make_sheet(only_b, spec);
   int from_a = 0, from_b = 0;
   for (size_t i = 0; i < s.cells.size(); ++i)
     for (int y = 0; y < s.cell.height; ++y)
@@ -242,27 +242,27 @@ TEST(Sheet, FrameRangeAndFacings) {
   spec.facings = {0, 2, 4};
   spec.first_frame = 2;
   spec.last_frame = 5;
-  const Sheet s = render::make_sheet(scene, spec);
+  const Sheet s = sheet::make_sheet(scene, spec);
   ASSERT_EQ(s.cells.size(), 12u);
   EXPECT_EQ(s.cells[0].frame, 2);
   EXPECT_EQ(s.cells[5].facing, 2);
   EXPECT_EQ(s.cells[5].frame, 3);
-  EXPECT_EQ(render::frame_name("turret", 4, 7), "turret_f4_007");
+  EXPECT_EQ(sheet::frame_name("turret", 4, 7), "turret_f4_007");
   spec.first_frame = 99;
   spec.last_frame = -1;
-  EXPECT_EQ(render::SheetBuilder(scene, spec).views(), 0);
+  EXPECT_EQ(sheet::SheetBuilder(scene, spec).views(), 0);
 }
 
 TEST(Sheet, ArrayMetaListsTheSameFrames) {
   const core::Model model = load("cube.cvr");
   SheetSpec spec;
   spec.last_frame = 0;
-  const Sheet s = render::make_sheet(render::Scene::of(model), spec);
-  render::SheetMeta meta;
+  const Sheet s = sheet::make_sheet(render::Scene::of(model), spec);
+  sheet::SheetMeta meta;
   meta.name = "cube";
-  const auto hash = nlohmann::json::parse(render::sheet_json(s, spec, meta, "cube.png"));
-  meta.format = render::MetaFormat::array;
-  const auto array = nlohmann::json::parse(render::sheet_json(s, spec, meta, "cube.png"));
+  const auto hash = nlohmann::json::parse(sheet::sheet_json(s, spec, meta, "cube.png"));
+  meta.format = sheet::MetaFormat::array;
+  const auto array = nlohmann::json::parse(sheet::sheet_json(s, spec, meta, "cube.png"));
   ASSERT_TRUE(array["frames"].is_array());
   ASSERT_EQ(array["frames"].size(), hash["frames"].size());
   for (const auto& f : array["frames"]) {
@@ -275,16 +275,16 @@ TEST(Sheet, ArrayMetaListsTheSameFrames) {
 }
 
 TEST(Recipe, PartSyntax) {
-  auto p = render::parse_part("a/VB.cvr,anim=AVB.cvr,offset=1.5:-2:3,frame=4");
+  auto p = sheet::parse_part("a/VB.cvr,anim=AVB.cvr,offset=1.5:-2:3,frame=4");
   ASSERT_TRUE(p.ok()) << p.error().to_string();
   EXPECT_EQ(p->file, "a/VB.cvr");
   EXPECT_EQ(p->anim, "AVB.cvr");
   EXPECT_EQ(p->offset, (core::Vec3f{1.5f, -2.f, 3.f}));
   EXPECT_EQ(p->frame, 4);
-  EXPECT_FALSE(render::parse_part("x.cvr,offset=1:2").ok());
-  EXPECT_FALSE(render::parse_part("x.cvr,frame=-1").ok());
-  EXPECT_FALSE(render::parse_part("x.cvr,colour=3").ok());
-  EXPECT_FALSE(render::parse_part(",frame=1").ok());
+  EXPECT_FALSE(sheet::parse_part("x.cvr,offset=1:2").ok());
+  EXPECT_FALSE(sheet::parse_part("x.cvr,frame=-1").ok());
+  EXPECT_FALSE(sheet::parse_part("x.cvr,colour=3").ok());
+  EXPECT_FALSE(sheet::parse_part(",frame=1").ok());
 }
 
 TEST(Recipe, FileSchema) {
@@ -293,7 +293,7 @@ TEST(Recipe, FileSchema) {
     std::ofstream(dir / name) << text;
     return (dir / name).string();
   };
-  auto r = render::read_recipe(write("rover.json", R"({"parts": [
+  auto r = sheet::read_recipe(write("rover.json", R"({"parts": [
       {"file": "VB.cvr"}, {"file": "sub/VW01.cvr", "anim": "A.cvr", "offset": [1, 2, 3], "frame": 2}]})"));
   ASSERT_TRUE(r.ok()) << r.error().to_string();
   EXPECT_EQ(r->name, "rover");
@@ -302,14 +302,14 @@ TEST(Recipe, FileSchema) {
   EXPECT_EQ(r->parts[1].anim, (dir / "A.cvr").string());
   EXPECT_EQ(r->parts[1].offset, (core::Vec3f{1, 2, 3}));
   EXPECT_EQ(r->parts[1].frame, 2);
-  auto named = render::read_recipe(write("n.json", R"({"name": "unit7", "parts": [{"file": "a.cvr"}]})"));
+  auto named = sheet::read_recipe(write("n.json", R"({"name": "unit7", "parts": [{"file": "a.cvr"}]})"));
   ASSERT_TRUE(named.ok());
   EXPECT_EQ(named->name, "unit7");
   for (const char* bad : {"[1]", "{}", R"({"parts": []})", R"({"parts": [{"anim": "a"}]})",
                           R"({"parts": [{"file": "a", "offset": [1, 2]}]})",
                           R"({"parts": [{"file": "a", "typo": 1}]})", R"({"name": "../x", "parts": [{"file": "a"}]})",
                           "{not json"}) {
-    auto e = render::read_recipe(write("bad.json", bad));
+    auto e = sheet::read_recipe(write("bad.json", bad));
     ASSERT_FALSE(e.ok()) << bad;
     EXPECT_NE(e.error().to_string().find("bad.json"), std::string::npos) << e.error().to_string();
   }

@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "render/png_io.h"
+#include "io/png_io.h"
 #include "tests/testutil.h"
 
 namespace cvrsplat {
@@ -51,9 +51,9 @@ TEST(UnitCli, SpeederLaserMatchesTheGameAndListsItsParts) {
   ASSERT_EQ(ok.code, 0) << ok.output;
   const std::string name = "Speeder-Laser-Synthmetal_Armor-Fission_Plant-slot1";
   for (int f = 0; f < 8; ++f) {
-    auto mine = render::read_indexed_png((out / (name + "_f" + std::to_string(f) + ".png")).string());
+    auto mine = io::read_indexed_png((out / (name + "_f" + std::to_string(f) + ".png")).string());
     ASSERT_TRUE(mine) << mine.error().to_string();
-    auto ref = render::read_indexed_png(refs + "/units/Speeder-Laser-Synthmetal_Armor-Fission_Reactor-slot1_f" +
+    auto ref = io::read_indexed_png(refs + "/units/Speeder-Laser-Synthmetal_Armor-Fission_Reactor-slot1_f" +
                                         std::to_string(f) + ".png");
     ASSERT_TRUE(ref) << ref.error().to_string();
     ASSERT_EQ(mine->indices.width(), ref->indices.width());
@@ -120,7 +120,7 @@ TEST(UnitCli, UnitsSpeederWritesEveryAllowedDesignAndAnIndex) {
   std::ifstream jf(out / "index.json");
   ASSERT_TRUE(jf) << r.output;
   const auto index = nlohmann::json::parse(jf);
-  ASSERT_EQ(index["units"].size(), 18u * 10u * 4u);  // render::unit_catalogue's speeders
+  ASSERT_EQ(index["units"].size(), 18u * 10u * 4u);  // units::unit_catalogue's speeders
   int ok = 0, failed = 0;
   for (const auto& u : index["units"]) {
     if (u.contains("error")) {

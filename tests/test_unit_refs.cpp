@@ -9,9 +9,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "render/png_io.h"
+#include "io/png_io.h"
 #include "render/render.h"
-#include "render/units/unit_scene.h"
+#include "units/unit_scene.h"
 #include "tests/testutil.h"
 
 namespace cvrsplat {
@@ -20,29 +20,29 @@ namespace {
 TEST(UnitRefs, RendersMatchTheGamesUnitImages) {
   const std::string smac = test::smac_dir(), refs = test::refs_dir();
   if (smac.empty() || refs.empty()) GTEST_SKIP() << "no ../shared/testdata/smac or engine-refs";
-  auto data = render::load_unit_data(smac);
+  auto data = units::load_unit_data(smac);
   ASSERT_TRUE(data) << data.error().to_string();
   std::ifstream f(refs + "/units/manifest.json");
   ASSERT_TRUE(f) << "units/manifest.json";
   const auto manifest = nlohmann::json::parse(f);
-  render::ModelCache cache;
+  units::ModelCache cache;
   render::PreparedView scratch;
   render::Frame frame;
   int images = 0, exact = 0;
   long long differing = 0;
   for (const auto& [name, m] : manifest.items()) {
     const auto ids = m["ids"].get<std::vector<int>>();
-    render::UnitSpec s;
+    units::UnitSpec s;
     s.chassis = ids[0], s.weapon = ids[1], s.armour = ids[2], s.reactor = ids[3];
     s.faction = m["faction_slot"].get<int>();
     s.counter = m["frame_counter"].get<int>();
-    auto unit = render::build_unit(data->components, s, data->offsets);
+    auto unit = units::build_unit(data->components, s, data->offsets);
     ASSERT_TRUE(unit) << name << ": " << unit.error().to_string();
-    auto us = render::unit_scene(data.value(), unit.value(), cache);
+    auto us = units::unit_scene(data.value(), unit.value(), cache);
     ASSERT_TRUE(us) << us.error().to_string();
     for (int facing = 0; facing < 8; ++facing) {
       const std::string file = name + "_f" + std::to_string(facing) + ".png";
-      auto ref = render::read_indexed_png(refs + "/units/" + file);
+      auto ref = io::read_indexed_png(refs + "/units/" + file);
       ASSERT_TRUE(ref) << ref.error().to_string();
       render::ViewSpec spec = unit->view(m["zoom"].get<int>());
       spec.facing = facing;

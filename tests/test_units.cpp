@@ -1,4 +1,4 @@
-// The unit catalogue (render/units): part lists against the game's own
+// The unit catalogue (units/): part lists against the game's own
 // builder (engine-refs/units/manifest.json) and against engine-details §5 by
 // hand, the faction/armour tables recomputed by hand, the A*.cvr offsets, and
 // the design rule. Real-data tests skip when ../shared/testdata is absent.
@@ -13,19 +13,19 @@
 #include <sstream>
 
 #include "core/cvr_read.h"
-#include "core/pcx.h"
-#include "render/units/unit_assets.h"
-#include "render/units/unit_builder.h"
-#include "render/units/unit_catalogue.h"
-#include "render/units/unit_scene.h"
+#include "units/pcx.h"
+#include "units/unit_assets.h"
+#include "units/unit_builder.h"
+#include "units/unit_catalogue.h"
+#include "units/unit_scene.h"
 #include "tests/testutil.h"
 
 namespace cvrsplat {
 namespace {
 
-using render::PartTable;
-using render::UnitPart;
-using render::UnitSpec;
+using units::PartTable;
+using units::UnitPart;
+using units::UnitSpec;
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -33,10 +33,10 @@ std::string lower(std::string s) {
 }
 
 // The folder's unit data, loaded once for all tests (nullptr without real data).
-const render::UnitData* data() {
-  static const std::optional<render::UnitData> d = []() -> std::optional<render::UnitData> {
+const units::UnitData* data() {
+  static const std::optional<units::UnitData> d = []() -> std::optional<units::UnitData> {
     if (test::smac_dir().empty()) return std::nullopt;
-    auto r = render::load_unit_data(test::smac_dir());
+    auto r = units::load_unit_data(test::smac_dir());
     EXPECT_TRUE(r) << r.error().to_string();
     if (!r) return std::nullopt;
     return std::move(r.value());
@@ -47,10 +47,10 @@ const render::UnitData* data() {
 #define NEED_DATA() \
   if (!data()) GTEST_SKIP() << "no ../shared/testdata/smac (alpha.txt, system.txt, palette.pcx, .cvr files)"
 
-render::Unit build(const UnitSpec& s) {
-  auto u = render::build_unit(data()->components, s, data()->offsets);
+units::Unit build(const UnitSpec& s) {
+  auto u = units::build_unit(data()->components, s, data()->offsets);
   EXPECT_TRUE(u) << u.error().to_string();
-  return u ? u.value() : render::Unit{};
+  return u ? u.value() : units::Unit{};
 }
 
 UnitSpec spec(int chassis, int weapon, int armour, int reactor, uint32_t abilities = 0, int counter = 0) {
@@ -68,7 +68,7 @@ std::string describe(const std::vector<UnitPart>& parts) {
     out += lower(p.file.substr(0, p.file.size() - 4));
     std::string tag = p.table == PartTable::kFaction ? "F" : p.table == PartTable::kArmour ? "A"
                     : p.table == PartTable::kLevel   ? "L" : "";
-    if (p.offset_from != render::PartOffset::kNone) tag += "O";
+    if (p.offset_from != units::PartOffset::kNone) tag += "O";
     if (!tag.empty()) out.append(1, '/').append(tag);
     if (p.frame) out.append(1, '@').append(std::to_string(p.frame));
   }
@@ -97,12 +97,12 @@ TEST(UnitCatalogue, ManifestPartListsAndScales) {
     EXPECT_EQ(comp.find_chassis(m["chassis"].get<std::string>()).value(), ids[0]);
     EXPECT_EQ(comp.find_weapon(m["weapon"].get<std::string>()).value(), ids[1]);
     EXPECT_EQ(comp.find_armour(m["armor"].get<std::string>()).value(), ids[2]);
-    const render::Unit u = build(s);
+    const units::Unit u = build(s);
     const auto& want = m["parts"];
     ASSERT_EQ(u.parts.size(), want.size()) << describe(u.parts);
     for (size_t i = 0; i < want.size(); ++i) {
       EXPECT_EQ(lower(u.parts[i].file), lower(want[i][1].get<std::string>())) << i;
-      EXPECT_EQ(render::variant_name(u.parts[i].variant()), want[i][0].get<std::string>()) << i << " " << u.parts[i].file;
+      EXPECT_EQ(units::variant_name(u.parts[i].variant()), want[i][0].get<std::string>()) << i << " " << u.parts[i].file;
       EXPECT_EQ(u.parts[i].frame, want[i][2].get<int>()) << i;
     }
     EXPECT_TRUE(u.overlay.empty());
@@ -172,7 +172,7 @@ TEST(UnitCatalogue, HandCheckedAgainstEngineDetails5) {
       {"hand weapons (no model)", spec(0, 0, 0, 1), "vi/O viptr00/O"},
   };
   for (const auto& c : cases) {
-    const render::Unit u = build(c.spec);
+    const units::Unit u = build(c.spec);
     EXPECT_EQ(describe(u.parts), c.parts) << c.what;
     EXPECT_EQ(describe(u.overlay), c.overlay) << c.what;
   }
@@ -181,13 +181,13 @@ TEST(UnitCatalogue, HandCheckedAgainstEngineDetails5) {
 TEST(UnitCatalogue, NativesAndScaleTweaks) {
   NEED_DATA();
   UnitSpec s;
-  s.native = render::kNativeMindWorms, s.counter = 7;
-  render::Unit u = build(s);
+  s.native = units::kNativeMindWorms, s.counter = 7;
+  units::Unit u = build(s);
   EXPECT_EQ(describe(u.parts), "nw@32");  // frame 30 + 7 % 5
   EXPECT_NEAR(u.unit_scale(0), 0.084, 1e-7);  // engine-units §2.5: 0.07 · 0.8 · 1.5
-  s.native = render::kNativeIsle;  // (the documented values are rounded: compare to 1e-7)
+  s.native = units::kNativeIsle;  // (the documented values are rounded: compare to 1e-7)
   EXPECT_NEAR(build(s).unit_scale(0), 0.0525, 1e-7);
-  s.native = render::kNativeLocusts, s.faction = 0;
+  s.native = units::kNativeLocusts, s.faction = 0;
   u = build(s);
   EXPECT_EQ(describe(u.parts), "nlc@7");
   EXPECT_NEAR(u.unit_scale(0), 0.0525, 1e-7);  // L = 1 from the proto-10 bonus
@@ -225,14 +225,14 @@ TEST(UnitCatalogue, NamesAreCaseInsensitive) {
 TEST(UnitCatalogue, RejectsBadIds) {
   NEED_DATA();
   const auto& comp = data()->components;
-  EXPECT_FALSE(render::build_unit(comp, spec(9, 1, 1, 1), {}));
-  EXPECT_FALSE(render::build_unit(comp, spec(0, 21, 1, 1), {}));
-  EXPECT_FALSE(render::build_unit(comp, spec(0, 1, 10, 1), {}));
-  EXPECT_FALSE(render::build_unit(comp, spec(0, 1, 1, 5), {}));
-  EXPECT_FALSE(render::build_unit(comp, spec(0, 1, 1, 1, 0, -1), {}));
+  EXPECT_FALSE(units::build_unit(comp, spec(9, 1, 1, 1), {}));
+  EXPECT_FALSE(units::build_unit(comp, spec(0, 21, 1, 1), {}));
+  EXPECT_FALSE(units::build_unit(comp, spec(0, 1, 10, 1), {}));
+  EXPECT_FALSE(units::build_unit(comp, spec(0, 1, 1, 5), {}));
+  EXPECT_FALSE(units::build_unit(comp, spec(0, 1, 1, 1, 0, -1), {}));
   UnitSpec s = spec(0, 1, 1, 1);
   s.native = 7;
-  EXPECT_FALSE(render::build_unit(comp, s, {}));
+  EXPECT_FALSE(units::build_unit(comp, s, {}));
 }
 
 // ---- the design rule and the catalogue ----
@@ -240,33 +240,33 @@ TEST(UnitCatalogue, RejectsBadIds) {
 TEST(UnitCatalogue, DesignRule) {
   NEED_DATA();
   const auto& comp = data()->components;
-  EXPECT_TRUE(render::design_allowed(comp, spec(1, 1, 1, 2)));
-  EXPECT_FALSE(render::design_allowed(comp, spec(1, 13, 0, 1)));  // planet buster off the missile
-  EXPECT_FALSE(render::design_allowed(comp, spec(8, 1, 0, 1)));   // laser on a missile
-  EXPECT_FALSE(render::design_allowed(comp, spec(8, 20, 1, 1)));  // armoured missile
-  EXPECT_TRUE(render::design_allowed(comp, spec(8, 20, 0, 1)));
-  EXPECT_FALSE(render::design_allowed(comp, spec(0, 19, 0, 1)));  // the artifact: Disable
-  EXPECT_FALSE(render::design_allowed(comp, spec(0, 1, 0, 0)));   // no reactor
-  EXPECT_TRUE(render::design_allowed(comp, spec(0, 15, 0, 1, 1u)));        // super former on formers
-  EXPECT_FALSE(render::design_allowed(comp, spec(0, 1, 0, 1, 1u)));        // ... not on a laser
-  EXPECT_FALSE(render::design_allowed(comp, spec(0, 1, 0, 1, 1u << 7)));   // carrier deck: sea, transport
-  EXPECT_TRUE(render::design_allowed(comp, spec(4, 16, 0, 1, 1u << 7)));
-  EXPECT_FALSE(render::design_allowed(comp, spec(3, 1, 0, 1, 1u << 3)));   // amphibious pods: land only
-  EXPECT_TRUE(render::design_allowed(comp, spec(0, 1, 0, 1, 1u << 15)));
+  EXPECT_TRUE(units::design_allowed(comp, spec(1, 1, 1, 2)));
+  EXPECT_FALSE(units::design_allowed(comp, spec(1, 13, 0, 1)));  // planet buster off the missile
+  EXPECT_FALSE(units::design_allowed(comp, spec(8, 1, 0, 1)));   // laser on a missile
+  EXPECT_FALSE(units::design_allowed(comp, spec(8, 20, 1, 1)));  // armoured missile
+  EXPECT_TRUE(units::design_allowed(comp, spec(8, 20, 0, 1)));
+  EXPECT_FALSE(units::design_allowed(comp, spec(0, 19, 0, 1)));  // the artifact: Disable
+  EXPECT_FALSE(units::design_allowed(comp, spec(0, 1, 0, 0)));   // no reactor
+  EXPECT_TRUE(units::design_allowed(comp, spec(0, 15, 0, 1, 1u)));        // super former on formers
+  EXPECT_FALSE(units::design_allowed(comp, spec(0, 1, 0, 1, 1u)));        // ... not on a laser
+  EXPECT_FALSE(units::design_allowed(comp, spec(0, 1, 0, 1, 1u << 7)));   // carrier deck: sea, transport
+  EXPECT_TRUE(units::design_allowed(comp, spec(4, 16, 0, 1, 1u << 7)));
+  EXPECT_FALSE(units::design_allowed(comp, spec(3, 1, 0, 1, 1u << 3)));   // amphibious pods: land only
+  EXPECT_TRUE(units::design_allowed(comp, spec(0, 1, 0, 1, 1u << 15)));
 
-  render::CatalogueFilter f;
-  f.chassis = {render::kSpeeder};
-  const auto speeders = render::unit_catalogue(comp, f);
+  units::CatalogueFilter f;
+  f.chassis = {units::kSpeeder};
+  const auto speeders = units::unit_catalogue(comp, f);
   EXPECT_EQ(speeders.size(), 18u * 10u * 4u);  // 21 weapons minus 2 payloads and the artifact
-  f.chassis = {render::kMissile};
-  EXPECT_EQ(render::unit_catalogue(comp, f).size(), 2u * 4u);
+  f.chassis = {units::kMissile};
+  EXPECT_EQ(units::unit_catalogue(comp, f).size(), 2u * 4u);
   f.chassis = {};
   f.natives = true;
-  const auto all = render::unit_catalogue(comp, f);
+  const auto all = units::unit_catalogue(comp, f);
   EXPECT_EQ(all.size(), 8u * 720u + 8u + 3u);
   size_t built = 0;
   for (const auto& s : all) {
-    auto u = render::build_unit(comp, s, data()->offsets);
+    auto u = units::build_unit(comp, s, data()->offsets);
     ASSERT_TRUE(u) << u.error().to_string();
     EXPECT_FALSE(u->parts.empty()) << u->name;
     built += u ? 1 : 0;
@@ -277,7 +277,7 @@ TEST(UnitCatalogue, DesignRule) {
 // ---- colour tables, recomputed by hand ----
 
 struct HandPalette {
-  std::array<core::Rgb, 256> rgb{};
+  std::array<units::Rgb, 256> rgb{};
 };
 
 HandPalette hand_palette() {
@@ -343,7 +343,7 @@ TEST(UnitColours, LevelAndSheathTables) {
   // engine-units §2.3: level 0 blends 30 % toward colour 72, level 23 59 % (p = (1*30 + 23*60)/24).
   const int d = 130;
   for (const auto& [l, p] : {std::pair{0, 30}, std::pair{23, 58}, std::pair{12, 45}}) {
-    core::Rgb want{};
+    units::Rgb want{};
     for (int ch = 0; ch < 3; ++ch) want[ch] = static_cast<uint8_t>((pal.rgb[d][ch] * (100 - p) + pal.rgb[72][ch] * p) / 100);
     EXPECT_EQ(c.sheath[l * 256 + d], data()->palette.nearest(want)) << l;
   }
@@ -355,11 +355,11 @@ TEST(UnitColours, LevelAndSheathTables) {
 
 TEST(UnitOffsets, DeltasOfTheAnimationFiles) {
   NEED_DATA();
-  const std::pair<const char*, core::Vec3f render::AnimOffsets::*> files[] = {
-      {"AVGMTGUN.cvr", &render::AnimOffsets::gun},
-      {"ADROPER.cvr", &render::AnimOffsets::drop},
-      {"AVHT-GunReposition.cvr", &render::AnimOffsets::ht_gun},
-      {"AVHT-LightsReposition.cvr", &render::AnimOffsets::ht_lights}};
+  const std::pair<const char*, core::Vec3f units::AnimOffsets::*> files[] = {
+      {"AVGMTGUN.cvr", &units::AnimOffsets::gun},
+      {"ADROPER.cvr", &units::AnimOffsets::drop},
+      {"AVHT-GunReposition.cvr", &units::AnimOffsets::ht_gun},
+      {"AVHT-LightsReposition.cvr", &units::AnimOffsets::ht_lights}};
   for (const auto& [file, member] : files) {
     auto m = core::load_cvr(test::find_ci(test::smac_dir(), file));
     ASSERT_TRUE(m) << file;
@@ -369,11 +369,11 @@ TEST(UnitOffsets, DeltasOfTheAnimationFiles) {
     EXPECT_EQ(data()->offsets.*member, want) << file;
     std::printf("%s: %u frames, delta (%g, %g, %g)\n", file, m->frames, want[0], want[1], want[2]);
   }
-  const render::Unit inf = build(spec(0, 1, 1, 1));
-  EXPECT_EQ(inf.parts[0].offset, render::kInfantryOffset);
+  const units::Unit inf = build(spec(0, 1, 1, 1));
+  EXPECT_EQ(inf.parts[0].offset, units::kInfantryOffset);
   EXPECT_EQ(inf.parts[1].offset, data()->offsets.gun);
   EXPECT_EQ(build(spec(1, 14, 0, 1)).parts[9].offset, data()->offsets.drop);
-  const render::Unit ht = build(spec(2, 1, 0, 1));
+  const units::Unit ht = build(spec(2, 1, 0, 1));
   EXPECT_EQ(ht.parts[6].offset, data()->offsets.ht_lights);
   EXPECT_EQ(ht.parts[7].offset, data()->offsets.ht_gun);
 }
@@ -382,19 +382,19 @@ TEST(UnitOffsets, DeltasOfTheAnimationFiles) {
 
 TEST(UnitAssets, EveryUnitWithItsFilesRendersInAllFacings) {
   NEED_DATA();
-  render::ModelCache cache;
-  render::CatalogueFilter f;
+  units::ModelCache cache;
+  units::CatalogueFilter f;
   f.natives = true;
   f.reactors = {1};  // the reactor swaps one file (VRCP0r, VR0r): one of them keeps this test quick
   std::map<std::string, int> missing;
   int drawn = 0, lacking = 0;
   render::PreparedView scratch;
   render::Frame frame;
-  for (const auto& s : render::unit_catalogue(data()->components, f)) {
-    auto u = render::build_unit(data()->components, s, data()->offsets);
+  for (const auto& s : units::unit_catalogue(data()->components, f)) {
+    auto u = units::build_unit(data()->components, s, data()->offsets);
     ASSERT_TRUE(u);
-    auto scene = render::unit_scene(*data(), u.value(), cache);
-    const auto lack = render::missing_files(*data(), u.value());
+    auto scene = units::unit_scene(*data(), u.value(), cache);
+    const auto lack = units::missing_files(*data(), u.value());
     if (!lack.empty()) {
       ASSERT_FALSE(scene);
       EXPECT_NE(scene.error().message.find(u->name), std::string::npos);

@@ -14,9 +14,9 @@
 
 #include "core/cvr_read.h"
 #include "core/cvr_write.h"
-#include "core/normal_code.h"
-#include "core/shade_palette.h"
-#include "core/vox_import.h"
+#include "import/normal_code.h"
+#include "import/shade_palette.h"
+#include "import/vox_import.h"
 #include "render/light_table.h"
 #include "tests/testutil.h"
 
@@ -30,25 +30,25 @@ double angle_deg(const core::Vec3f& a, const core::Vec3f& b) {
   return std::acos(std::min(1.0, d)) * 180 / M_PI;  // sign-free: the code stores an axis
 }
 
-core::VoxScene one_model(core::VoxModel m) {
-  core::VoxScene s;
+import::VoxScene one_model(import::VoxModel m) {
+  import::VoxScene s;
   s.version = 150;
   s.models.push_back(std::move(m));
-  s.palette = core::vox_default_palette();
+  s.palette = import::vox_default_palette();
   s.instances.push_back({0, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {}, {}});
   return s;
 }
 
-core::VoxModel box(int sx, int sy, int sz, uint8_t colour) {
-  core::VoxModel m{sx, sy, sz, {}};
+import::VoxModel box(int sx, int sy, int sz, uint8_t colour) {
+  import::VoxModel m{sx, sy, sz, {}};
   for (int z = 0; z < sz; ++z)
     for (int y = 0; y < sy; ++y)
       for (int x = 0; x < sx; ++x) m.voxels.push_back({uint8_t(x), uint8_t(y), uint8_t(z), colour});
   return m;
 }
 
-core::Model convert(const core::VoxScene& s, core::VoxImportOptions o = {}) {
-  auto m = core::model_from_vox(s, o);
+core::Model convert(const import::VoxScene& s, import::VoxImportOptions o = {}) {
+  auto m = import::model_from_vox(s, o);
   EXPECT_TRUE(m.ok()) << (m.ok() ? "" : m.error().to_string());
   return m.ok() ? std::move(m).value() : core::Model{};
 }
@@ -111,7 +111,7 @@ TEST(NormalCode, RandomUnitVectorsWithinTheGridsWorstAngle) {
     core::Vec3f n{g(rng), g(rng), g(rng)};
     const float len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     for (float& c : n) c /= len;
-    const uint16_t code = core::encode_normal(n);
+    const uint16_t code = import::encode_normal(n);
     ASSERT_LT(code, 2048);
     worst = std::max(worst, angle_deg(table[code], n));
   }
@@ -121,35 +121,35 @@ TEST(NormalCode, RandomUnitVectorsWithinTheGridsWorstAngle) {
     for (int a = 0; a < 88; ++a) {
       const double th = (b + 0.5) * M_PI / 46, ph = (a + 0.5) * M_PI / 44;
       const core::Vec3f n{float(std::cos(ph) * std::sin(th)), float(-std::sin(ph) * std::sin(th)), float(std::cos(th))};
-      corner = std::max(corner, angle_deg(table[core::encode_normal(n)], n));
+      corner = std::max(corner, angle_deg(table[import::encode_normal(n)], n));
     }
-  EXPECT_LE(corner, core::kNormalGridWorstDeg);
+  EXPECT_LE(corner, import::kNormalGridWorstDeg);
   EXPECT_LE(worst, corner + 1e-3);
   EXPECT_GT(worst, 2.0);  // the bound is not loose: random vectors come close to it
   std::printf("worst angle over 100,000 random unit vectors: %.4f deg (grid corners %.4f, bound %.4f)\n", worst,
-              corner, core::kNormalGridWorstDeg);
+              corner, import::kNormalGridWorstDeg);
 }
 
 TEST(NormalCode, EveryCodeEncodesToAVectorWithItsOwnDirection) {
   const auto& table = core::normal_table();
   for (int c = 0; c < 2048; ++c) {
-    const uint16_t back = core::encode_normal(table[c]);
+    const uint16_t back = import::encode_normal(table[c]);
     EXPECT_LT(angle_deg(table[back], table[c]), 0.05) << c;  // float rounding; φ = 0 and 2π are one axis
     const core::Vec3f neg{-table[c][0], -table[c][1], -table[c][2]};
-    EXPECT_EQ(core::encode_normal(neg), back) << "the stored hemisphere folds the sign";
+    EXPECT_EQ(import::encode_normal(neg), back) << "the stored hemisphere folds the sign";
   }
-  EXPECT_EQ(core::encode_normal({0, 0, 1}), 0);
-  EXPECT_EQ(core::encode_normal({0, 0, -1}), 0);
-  EXPECT_EQ(core::encode_normal({0, 0, 0}), 0);
+  EXPECT_EQ(import::encode_normal({0, 0, 1}), 0);
+  EXPECT_EQ(import::encode_normal({0, 0, -1}), 0);
+  EXPECT_EQ(import::encode_normal({0, 0, 0}), 0);
 }
 
 TEST(EngineLevel, DocumentedSamplesOfTheDefaultLight) {
   // engine-render §1.3: the default light gives a2L = 14, a1L = 33 and these levels.
-  const auto a = core::light_angles({-0.57735f, 0.57735f, 0.57735f});
+  const auto a = import::light_angles({-0.57735f, 0.57735f, 0.57735f});
   EXPECT_EQ(a, (std::array<int, 2>{14, 33}));
   const std::pair<int, int> samples[] = {{0, 8}, {44, 10}, {89, 7}, {1000, 13}, {2047, 9}};
-  for (const auto& [n, level] : samples) EXPECT_EQ(core::engine_level(14, 33, uint16_t(n)), level) << n;
-  EXPECT_EQ(core::face_level(), 22);  // the one-band offset of §1.3 keeps it below 23
+  for (const auto& [n, level] : samples) EXPECT_EQ(import::engine_level(14, 33, uint16_t(n)), level) << n;
+  EXPECT_EQ(import::face_level(), 22);  // the one-band offset of §1.3 keeps it below 23
 }
 
 TEST(EngineLevel, SameAsTheRenderersLightTable) {
@@ -158,23 +158,23 @@ TEST(EngineLevel, SameAsTheRenderersLightTable) {
   for (int a2 = 0; a2 < 24; ++a2)
     for (int a1 = 0; a1 < 89; a1 += 4) {
       const uint8_t* row = render::light_row({a2, a1});
-      for (int n = 0; n < 2048; ++n) ASSERT_EQ(core::engine_level(a2, a1, uint16_t(n)), row[n]) << a2 << " " << a1 << " " << n;
+      for (int n = 0; n < 2048; ++n) ASSERT_EQ(import::engine_level(a2, a1, uint16_t(n)), row[n]) << a2 << " " << a1 << " " << n;
     }
   const core::Vec3f l{-0.3f, 0.5f, -0.8f};
-  const auto a = core::light_angles(l);
+  const auto a = import::light_angles(l);
   const auto r = render::quantise_light(-l[0], -l[1], -l[2]);  // folded already
   EXPECT_EQ(a, (std::array<int, 2>{r.a2L, r.a1L}));
 }
 
 TEST(VoxImport, FlatFacesOfACubeHaveOneCodeAndOneLevel) {
   const int n = 20, r = 3;
-  core::VoxImportOptions o;
+  import::VoxImportOptions o;
   o.normal_radius = r;
   const core::Model m = convert(one_model(box(n, n, n, 1)), o);
   ASSERT_EQ(m.objects.size(), 1u);
   const auto& v = m.objects[0].lods[0].voxels;
   EXPECT_EQ(v.size(), size_t(n * n * n - (n - 2) * (n - 2) * (n - 2)));
-  const auto light = core::light_angles({-0.57735f, 0.57735f, 0.57735f});
+  const auto light = import::light_angles({-0.57735f, 0.57735f, 0.57735f});
   // Per face (axis, side): the codes and engine levels of voxels farther than r from its edges.
   std::map<int, std::set<int>> codes, levels;
   const int lo = -n / 2, hi = lo + n - 1;
@@ -188,7 +188,7 @@ TEST(VoxImport, FlatFacesOfACubeHaveOneCodeAndOneLevel) {
       if (!interior) continue;
       const int face = a * 2 + (p[a] == hi);
       codes[face].insert(v.normal[i]);
-      levels[face].insert(core::engine_level(light[0], light[1], v.normal[i]));
+      levels[face].insert(import::engine_level(light[0], light[1], v.normal[i]));
     }
   }
   ASSERT_EQ(codes.size(), 6u);
@@ -212,11 +212,11 @@ TEST(VoxImport, ThinPlateGetsItsAxis) {
 }
 
 TEST(VoxImport, PaletteShadeAndMaterial) {
-  core::VoxScene s = one_model(box(8, 8, 8, 1));
+  import::VoxScene s = one_model(box(8, 8, 8, 1));
   s.models[0].voxels[0][3] = 2;  // one voxel of another colour (a corner: on the surface)
   s.palette[1] = {200, 60, 30};
   s.palette[2] = {30, 90, 200};
-  core::VoxImportOptions o;
+  import::VoxImportOptions o;
   o.material = true;
   const core::Model m = convert(s, o);
   EXPECT_EQ(m.first_index, 10);
@@ -225,8 +225,8 @@ TEST(VoxImport, PaletteShadeAndMaterial) {
     EXPECT_GE(e, 10);
     EXPECT_LE(e, 245);
   }
-  for (int i : {0, 1, 9, 246, 255}) EXPECT_EQ(m.palette[i], (core::Rgb8{0, 0, 0}));
-  const int lf = core::face_level();
+  for (int i : {0, 1, 9, 246, 255}) EXPECT_EQ(m.palette[i], (import::Rgb8{0, 0, 0}));
+  const int lf = import::face_level();
   EXPECT_GE(lf, 20);
   std::set<int> materials(m.objects[0].lods[0].voxels.colour.begin(), m.objects[0].lods[0].voxels.colour.end());
   EXPECT_EQ(materials, (std::set<int>{10, 11}));
@@ -240,7 +240,7 @@ TEST(VoxImport, PaletteShadeAndMaterial) {
   EXPECT_EQ(back->shade, m.shade);
   EXPECT_EQ(back->palette, m.palette);
   for (int k = 0; k < 2; ++k) {
-    const core::Rgb8 in = s.palette[1 + k];
+    const import::Rgb8 in = s.palette[1 + k];
     // The input colour itself at the face level, exactly, in both tables.
     EXPECT_EQ(m.palette[m.shade_at(lf, 10 + k)], in);
     const uint16_t rgb555 = uint16_t((in[0] * 31 + 127) / 255 << 10 | (in[1] * 31 + 127) / 255 << 5 | (in[2] * 31 + 127) / 255);
@@ -257,17 +257,17 @@ TEST(VoxImport, PaletteShadeAndMaterial) {
 }
 
 TEST(VoxImport, DefaultPaletteOfTheSpec) {
-  const auto& p = core::vox_default_palette();
-  EXPECT_EQ(p[0], (core::Rgb8{0, 0, 0}));
-  EXPECT_EQ(p[1], (core::Rgb8{255, 255, 255}));
-  EXPECT_EQ(p[2], (core::Rgb8{255, 255, 204}));   // 0xffccffff
-  EXPECT_EQ(p[7], (core::Rgb8{255, 204, 255}));   // 0xffffccff
-  EXPECT_EQ(p[37], (core::Rgb8{204, 255, 255}));  // 0xffffffcc
-  EXPECT_EQ(p[215], (core::Rgb8{0, 0, 51}));      // 0xff330000
-  EXPECT_EQ(p[216], (core::Rgb8{238, 0, 0}));     // 0xff0000ee
-  EXPECT_EQ(p[226], (core::Rgb8{0, 238, 0}));     // 0xff00ee00
-  EXPECT_EQ(p[236], (core::Rgb8{0, 0, 238}));     // 0xffee0000
-  EXPECT_EQ(p[255], (core::Rgb8{17, 17, 17}));    // 0xff111111
+  const auto& p = import::vox_default_palette();
+  EXPECT_EQ(p[0], (import::Rgb8{0, 0, 0}));
+  EXPECT_EQ(p[1], (import::Rgb8{255, 255, 255}));
+  EXPECT_EQ(p[2], (import::Rgb8{255, 255, 204}));   // 0xffccffff
+  EXPECT_EQ(p[7], (import::Rgb8{255, 204, 255}));   // 0xffffccff
+  EXPECT_EQ(p[37], (import::Rgb8{204, 255, 255}));  // 0xffffffcc
+  EXPECT_EQ(p[215], (import::Rgb8{0, 0, 51}));      // 0xff330000
+  EXPECT_EQ(p[216], (import::Rgb8{238, 0, 0}));     // 0xff0000ee
+  EXPECT_EQ(p[226], (import::Rgb8{0, 238, 0}));     // 0xff00ee00
+  EXPECT_EQ(p[236], (import::Rgb8{0, 0, 238}));     // 0xffee0000
+  EXPECT_EQ(p[255], (import::Rgb8{17, 17, 17}));    // 0xff111111
 }
 
 TEST(VoxImport, BytesWithoutRgbaUseTheDefaultPalette) {
@@ -275,19 +275,19 @@ TEST(VoxImport, BytesWithoutRgbaUseTheDefaultPalette) {
   b.raw({'V', 'O', 'X', ' '}).u32(150).raw({'M', 'A', 'I', 'N'}).u32(0).u32(24 + 24);
   b.raw({'S', 'I', 'Z', 'E'}).u32(12).u32(0).u32(2).u32(1).u32(1);
   b.raw({'X', 'Y', 'Z', 'I'}).u32(12).u32(0).u32(2).raw({0, 0, 0, 2}).raw({1, 0, 0, 2});
-  auto scene = core::parse_vox(b.b, "tiny");
+  auto scene = import::parse_vox(b.b, "tiny");
   ASSERT_TRUE(scene.ok()) << scene.error().to_string();
   EXPECT_FALSE(scene->has_rgba);
   const core::Model m = convert(*scene);
-  EXPECT_EQ(m.palette[m.shade_at(core::face_level(), 10)], (core::Rgb8{255, 255, 204}));
+  EXPECT_EQ(m.palette[m.shade_at(import::face_level(), 10)], (import::Rgb8{255, 255, 204}));
   // Every prefix is either a valid scene or an Error, never a crash.
   for (size_t len = 0; len < b.b.size(); ++len) {
-    auto r = core::parse_vox(std::span<const uint8_t>(b.b.data(), len), "prefix");
+    auto r = import::parse_vox(std::span<const uint8_t>(b.b.data(), len), "prefix");
     EXPECT_FALSE(r.ok()) << len;
   }
   std::vector<uint8_t> bad = b.b;
   bad[4] = 99;  // version 99
-  EXPECT_FALSE(core::parse_vox(bad).ok());
+  EXPECT_FALSE(import::parse_vox(bad).ok());
 }
 
 // Found by fuzz_vox: an XYZI chunk with 0 voxels copied 0 bytes into a null
@@ -297,7 +297,7 @@ TEST(VoxImport, EmptyModelParses) {
   b.raw({'V', 'O', 'X', ' '}).u32(150).raw({'M', 'A', 'I', 'N'}).u32(0).u32(24 + 16);
   b.raw({'S', 'I', 'Z', 'E'}).u32(12).u32(0).u32(2).u32(1).u32(1);
   b.raw({'X', 'Y', 'Z', 'I'}).u32(4).u32(0).u32(0);
-  auto scene = core::parse_vox(b.b, "empty");
+  auto scene = import::parse_vox(b.b, "empty");
   ASSERT_TRUE(scene.ok()) << scene.error().to_string();
   ASSERT_EQ(scene->models.size(), 1u);
   EXPECT_TRUE(scene->models[0].voxels.empty());
@@ -305,7 +305,7 @@ TEST(VoxImport, EmptyModelParses) {
 
 TEST(VoxImport, AxesAndRotation) {
   // An L of three voxels: (0,0,0), (1,0,0) and (0,1,0), plus one on top of the first.
-  core::VoxModel l{2, 2, 2, {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}}};
+  import::VoxModel l{2, 2, 2, {{0, 0, 0, 1}, {1, 0, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 1}}};
   auto positions = [](const core::Model& m) {
     std::set<std::array<int, 3>> s;
     const auto& v = m.objects[0].lods[0].voxels;
@@ -315,7 +315,7 @@ TEST(VoxImport, AxesAndRotation) {
   // c = (x, -y, z), then centred: extent 2 -> min -1 in c0 and c1, c2 from 0.
   EXPECT_EQ(positions(convert(one_model(l))),
             (std::set<std::array<int, 3>>{{-1, 0, 0}, {0, 0, 0}, {-1, -1, 0}, {-1, 0, 1}}));
-  core::VoxImportOptions o;
+  import::VoxImportOptions o;
   o.rotate = 1;  // (c0, c1) -> (-c1, c0), then centred again
   EXPECT_EQ(positions(convert(one_model(l), o)),
             (std::set<std::array<int, 3>>{{-1, -1, 0}, {-1, 0, 0}, {0, -1, 0}, {-1, -1, 1}}));
@@ -327,10 +327,10 @@ TEST(VoxImport, AllRealModelsConvertWithTheirSurfaceVoxels) {
   EXPECT_EQ(files.size(), 28u);
   size_t total = 0, groups = 0, blocks = 0, objects = 0;
   for (const auto& path : files) {
-    auto scene = core::parse_vox(file_bytes(path), path);
+    auto scene = import::parse_vox(file_bytes(path), path);
     ASSERT_TRUE(scene.ok()) << scene.error().to_string();
-    core::VoxImportOptions o;
-    auto model = core::model_from_vox(*scene, o);
+    import::VoxImportOptions o;
+    auto model = import::model_from_vox(*scene, o);
     ASSERT_TRUE(model.ok()) << path << ": " << model.error().to_string();
     core::WriteStats st;
     auto bytes = core::write_cvr(*model, {}, &st);
@@ -386,9 +386,9 @@ TEST(VoxImport, CommittedConversionsAreWhatConvertWritesNow) {
     for (const auto& e : fs::directory_iterator(golden + "/" + out_dir)) {
       if (e.path().extension() != ".cvr") continue;
       const std::string stem = e.path().stem().string();
-      core::VoxImportOptions o;
+      import::VoxImportOptions o;
       o.name = stem;  // what `cvrsplat convert` uses by default
-      auto m = core::load_vox(vox + "/" + src_dir + "/" + stem + ".vox", o);
+      auto m = import::load_vox(vox + "/" + src_dir + "/" + stem + ".vox", o);
       ASSERT_TRUE(m.ok()) << m.error().to_string();
       auto bytes = core::write_cvr(*m);
       ASSERT_TRUE(bytes.ok());
@@ -413,11 +413,11 @@ TEST(VoxImport, CorruptedFilesGiveErrorsOrModelsNeverCrashes) {
       if (iter % 3 == 0) b.resize(rng() % b.size());  // truncated
       const int flips = 1 + int(rng() % 8);
       for (int f = 0; f < flips && !b.empty(); ++f) b[rng() % b.size()] = uint8_t(rng());
-      auto scene = core::parse_vox(b, "corrupt");
+      auto scene = import::parse_vox(b, "corrupt");
       if (!scene.ok()) continue;
       ++parsed;
-      core::VoxImportOptions o;
-      auto model = core::model_from_vox(*scene, o);
+      import::VoxImportOptions o;
+      auto model = import::model_from_vox(*scene, o);
       if (!model.ok()) continue;
       ++converted;
       EXPECT_TRUE(core::write_cvr(*model).ok());
@@ -459,7 +459,7 @@ TEST(VoxImport, SceneGraphTranslationsAndRotations) {
     children.raw(c.b);
   test::Bytes file;
   file.raw({'V', 'O', 'X', ' '}).u32(200).raw({'M', 'A', 'I', 'N'}).u32(0).u32(uint32_t(children.size())).raw(children.b);
-  auto scene = core::parse_vox(file.b, "graph");
+  auto scene = import::parse_vox(file.b, "graph");
   ASSERT_TRUE(scene.ok()) << scene.error().to_string();
   ASSERT_EQ(scene->instances.size(), 2u);
   EXPECT_EQ(scene->instances[0].name, "plain");

@@ -1,6 +1,6 @@
 #include "tests/testutil.h"
 
-#include "core/game_dir.h"
+#include "units/game_dir.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -28,14 +28,14 @@ std::string source_dir() { return CVRSPLAT_SOURCE_DIR; }
 std::string binary_dir() { return CVRSPLAT_BINARY_DIR; }
 
 std::string find_ci(const std::string& dir, const std::string& name) {
-  auto game = core::GameDir::open(dir);
+  auto game = units::GameDir::open(dir);
   return game ? game->find(name) : std::string{};
 }
 
 std::vector<std::string> smac_cvr_files() {
   const std::string dir = smac_dir();
   if (dir.empty()) return {};
-  auto game = core::GameDir::open(dir);
+  auto game = units::GameDir::open(dir);
   return game ? game->with_extension(".cvr") : std::vector<std::string>{};
 }
 

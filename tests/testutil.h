@@ -19,7 +19,7 @@ std::string voxels_dir();
 std::string source_dir();
 std::string binary_dir();
 
-// Finds NAME in DIR ignoring case (core::GameDir::find); empty if absent.
+// Finds NAME in DIR ignoring case (units::GameDir::find); empty if absent.
 std::string find_ci(const std::string& dir, const std::string& name);
 
 // The .cvr files of smac_dir() (any case of the extension), sorted; empty without it.

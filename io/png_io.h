@@ -1,0 +1,59 @@
+// cvrsplat::io — PNG files in and out.
+//
+// RGBA images go through OpenImageIO (any PNG is read, expanded to 8-bit
+// straight-alpha RGBA); indexed images through libpng, so the raw palette
+// indices survive exactly. Writes are atomic (io/atomic_file.h): the
+// target is replaced whole or left as it was, and errors name the path.
+// zlib_level is 0 (fastest) .. 9 (smallest); other values are clamped.
+// Nothing here throws; unreadable or malformed files return an Error.
+//
+// Indexed PNGs are 8-bit with the given 256-entry PLTE and a tRNS chunk that
+// makes exactly one index transparent (the background):
+// - no coverage mask: index 0 is the background (transparent);
+// - with a coverage mask (non-zero = drawn): undrawn pixels are written as
+//   the transparent index, drawn pixels keep their own index. The
+//   transparent index is 0 unless a drawn pixel has index 0 (faction tables
+//   can map a voxel to 0, engine-details "The game palette"); then it is the
+//   lowest index that no drawn pixel uses, so every drawn index is kept
+//   exactly and the palette is unchanged. Only if drawn pixels use all 256
+//   indices are drawn index-0 pixels remapped to the other entry nearest in
+//   RGB (an exact RGB match when one exists) and index 0 stays transparent.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "core/result.h"
+#include "render/image.h"
+
+namespace cvrsplat::io {
+
+using Palette = std::array<std::array<uint8_t, 3>, 256>;  // RGB, as core::Model::palette
+
+struct IndexedImage {
+  render::ImageU8 indices;                 // raw palette indices
+  Palette palette{};               // PLTE, entries past the file's count are black
+  std::array<uint8_t, 256> alpha;  // tRNS, 255 where the file gives none
+
+  IndexedImage() { alpha.fill(255); }
+};
+
+core::Status write_rgba_png(const std::string& path, const render::ImageRgba8& image, int zlib_level = 6);
+
+// COVERAGE, when given, must have the size of INDICES.
+core::Status write_indexed_png(const std::string& path, const render::ImageU8& indices,
+                               const render::ImageU8* coverage, const Palette& palette,
+                               int zlib_level = 6);
+
+// Palette PNGs only (bit depths 1..8 are unpacked to one index per byte);
+// any other colour type is an Error.
+core::Result<IndexedImage> read_indexed_png(const std::string& path);
+
+core::Result<render::ImageRgba8> read_rgba_png(const std::string& path);
+
+// The transparent index write_indexed_png uses for INDICES under COVERAGE
+// (see above), or -1 when drawn pixels use every index. Exposed for tests.
+int pick_transparent_index(const render::ImageU8& indices, const render::ImageU8& coverage);
+
+}  // namespace cvrsplat::io

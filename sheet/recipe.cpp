@@ -1,0 +1,131 @@
+#include "sheet/recipe.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "core/cvr_read.h"
+
+namespace cvrsplat::sheet {
+namespace {
+
+namespace fs = std::filesystem;
+
+core::Error bad(const std::string& where, const std::string& what) {
+  core::Error e;
+  e.file = where;
+  e.message = what;
+  return e;
+}
+
+bool parse_int(const std::string& s, int& out) {
+  char* end = nullptr;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  if (s.empty() || *end || v < 0 || v > 1 << 20) return false;
+  out = int(v);
+  return true;
+}
+
+bool parse_float(const std::string& s, float& out) {
+  char* end = nullptr;
+  out = std::strtof(s.c_str(), &end);
+  return !s.empty() && !*end;
+}
+
+}  // namespace
+
+core::Result<PartInput> parse_part(const std::string& arg) {
+  PartInput p;
+  size_t pos = 0;
+  bool first = true;
+  while (pos <= arg.size()) {
+    const size_t comma = arg.find(',', pos);
+    const std::string item = arg.substr(pos, comma == std::string::npos ? std::string::npos : comma - pos);
+    pos = comma == std::string::npos ? arg.size() + 1 : comma + 1;
+    if (first) {
+      p.file = item;
+      first = false;
+      continue;
+    }
+    const size_t eq = item.find('=');
+    const std::string key = item.substr(0, eq), value = eq == std::string::npos ? "" : item.substr(eq + 1);
+    if (key == "anim" && !value.empty()) {
+      p.anim = value;
+    } else if (key == "frame") {
+      if (!parse_int(value, p.frame)) return bad("--part " + arg, "frame= takes a frame number >= 0");
+    } else if (key == "offset") {
+      const size_t a = value.find(':'), b = a == std::string::npos ? a : value.find(':', a + 1);
+      if (b == std::string::npos || !parse_float(value.substr(0, a), p.offset[0]) ||
+          !parse_float(value.substr(a + 1, b - a - 1), p.offset[1]) ||
+          !parse_float(value.substr(b + 1), p.offset[2]))
+        return bad("--part " + arg, "offset= takes x:y:z");
+    } else {
+      return bad("--part " + arg, "unknown key '" + item + "' (anim=FILE, offset=x:y:z, frame=N)");
+    }
+  }
+  if (p.file.empty()) return bad("--part " + arg, "the part's file is missing");
+  return p;
+}
+
+core::Result<SheetInput> read_recipe(const std::string& path) {
+  auto bytes = core::read_file_bytes(path);
+  if (!bytes) return bytes.error();
+  const nlohmann::json doc = nlohmann::json::parse(bytes->begin(), bytes->end(), nullptr, false);
+  if (doc.is_discarded() || !doc.is_object()) return bad(path, "not a JSON object");
+  SheetInput in;
+  in.label = path;
+  in.recipe = path;
+  in.name = fs::path(path).stem().string();
+  const fs::path dir = fs::path(path).parent_path();
+  if (doc.contains("name")) {
+    if (!doc["name"].is_string() || doc["name"].get<std::string>().empty())
+      return bad(path, "\"name\" must be a non-empty string");
+    in.name = doc["name"].get<std::string>();
+    if (in.name.find('/') != std::string::npos || in.name == "." || in.name == "..")
+      return bad(path, "\"name\" must be a file name, not a path");
+  }
+  if (!doc.contains("parts") || !doc["parts"].is_array() || doc["parts"].empty())
+    return bad(path, "\"parts\" must be a non-empty array");
+  for (size_t i = 0; i < doc["parts"].size(); ++i) {
+    const auto& j = doc["parts"][i];
+    const std::string where = path + ": parts[" + std::to_string(i) + "]";
+    if (!j.is_object() || !j.contains("file") || !j["file"].is_string())
+      return bad(where, "each part needs \"file\": a string");
+    for (auto it = j.begin(); it != j.end(); ++it)
+      if (it.key() != "file" && it.key() != "anim" && it.key() != "offset" && it.key() != "frame")
+        return bad(where, "unknown key \"" + it.key() + "\" (file, anim, offset, frame)");
+    PartInput p;
+    p.file = (dir / j["file"].get<std::string>()).string();
+    if (j.contains("anim")) {
+      if (!j["anim"].is_string()) return bad(where, "\"anim\" must be a string");
+      p.anim = (dir / j["anim"].get<std::string>()).string();
+    }
+    if (j.contains("offset")) {
+      const auto& o = j["offset"];
+      if (!o.is_array() || o.size() != 3 || !o[0].is_number() || !o[1].is_number() ||
+          !o[2].is_number())
+        return bad(where, "\"offset\" must be [x, y, z]");
+      for (int a = 0; a < 3; ++a) p.offset[size_t(a)] = o[size_t(a)].get<float>();
+    }
+    if (j.contains("frame")) {
+      if (!j["frame"].is_number_integer() || j["frame"].get<long long>() < 0)
+        return bad(where, "\"frame\" must be an integer >= 0");
+      p.frame = int(std::min<long long>(j["frame"].get<long long>(), 1 << 20));
+    }
+    in.parts.push_back(std::move(p));
+  }
+  return in;
+}
+
+SheetInput file_input(const std::string& path, const std::string& anim) {
+  SheetInput in;
+  in.label = path;
+  in.name = fs::path(path).stem().string();
+  PartInput p;
+  p.file = path;
+  p.anim = anim;
+  in.parts.push_back(std::move(p));
+  return in;
+}
+
+}  // namespace cvrsplat::sheet

@@ -1,0 +1,199 @@
+#include "sheet/sheet.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "render/extent_bound.h"
+#include "render/shadow.h"
+
+namespace cvrsplat::sheet {
+
+// One rendered view on its own canvas: the canvas is the view's extent (or
+// a bound of it) plus one column and row, so the game's edge rule
+// (engine-render §3) clips nothing and placing it in the cell equals
+// rendering into the cell.
+struct SheetBuilder::ViewOut {
+  render::PixelBox box, shadow_box;  // anchor-relative extents
+  render::Frame unit;
+  render::Frame shadow;
+};
+
+namespace {
+
+// The per-thread preparation storage: views of one scene reuse it.
+render::PreparedView& scratch() {
+  thread_local render::PreparedView view;
+  return view;
+}
+
+// Calls FN(cell_x, cell_y, src_x, src_y) for every pixel of a frame that lies in the cell.
+template <class Fn>
+void each_in_cell(const render::Frame& f, const render::Canvas& cell, Fn&& fn) {
+  for (int y = 0; y < f.canvas.height; ++y) {
+    const int cy = y - f.canvas.ay + cell.ay;
+    if (cy < 0 || cy >= cell.height) continue;
+    for (int x = 0; x < f.canvas.width; ++x) {
+      const int cx = x - f.canvas.ax + cell.ax;
+      if (cx >= 0 && cx < cell.width) fn(cx, cy, x, y);
+    }
+  }
+}
+
+// The clamped range first..last (empty when last < first).
+std::pair<int, int> frame_range(const render::Scene& scene, const SheetSpec& spec) {
+  const int n = render::scene_frames(scene);
+  const int first = std::max(spec.first_frame, 0);
+  const int last = spec.last_frame < 0 ? n - 1 : std::min(spec.last_frame, n - 1);
+  return {first, last};
+}
+
+// The number of columns sheet_frames would give, without listing them.
+int sheet_frame_count(const render::Scene& scene, const SheetSpec& spec) {
+  const auto [first, last] = frame_range(scene, spec);
+  return last < first ? 0 : last - first + 1;
+}
+
+}  // namespace
+
+core::Status check_sheet_frames(const render::Scene& scene, const SheetSpec& spec) {
+  const int n = sheet_frame_count(scene, spec);
+  if (n <= kMaxSheetFrames) return core::Ok{};
+  core::Error e;
+  e.message = "the sheet would have " + std::to_string(n) + " frame columns (the scene declares " +
+              std::to_string(render::scene_frames(scene)) + " frames); at most " +
+              std::to_string(kMaxSheetFrames) + ": choose a range with --frames A-B";
+  return e;
+}
+
+std::vector<int> sheet_frames(const render::Scene& scene, const SheetSpec& spec) {
+  const auto [first, last] = frame_range(scene, spec);
+  std::vector<int> out;
+  for (int f = first; f <= last; ++f) out.push_back(f);
+  return out;
+}
+
+SheetBuilder::SheetBuilder(const render::Scene& scene, const SheetSpec& spec)
+    : scene_(scene), spec_(spec), frames_(sheet_frames(scene, spec)),
+      boxes_(std::make_unique<const render::LodBoxes>(scene)) {
+  if (spec_.composite) spec_.shadow = true;
+  spec_.view.canvas.reset();
+  spec_.view.fit = false;
+  out_.resize(size_t(views()));
+}
+
+SheetBuilder::~SheetBuilder() = default;
+
+int SheetBuilder::views() const { return int(spec_.facings.size() * frames_.size()); }
+
+void SheetBuilder::render(int view) {
+  auto out = std::make_unique<ViewOut>();
+  render::ViewSpec s = spec_.view;
+  s.facing = spec_.facings[size_t(view) / frames_.size()];
+  s.frame = frames_[size_t(view) % frames_.size()];
+  render::PreparedView& pv = scratch();
+  const render::Canvas cell = render::game_cell(s.zoom);
+
+  render::prepare_view(scene_, s, cell, pv);
+  // One pass over the voxels when the extent can be bounded: on a canvas
+  // that provably clips nothing the drawn pixels' box is the extent
+  // (extent_bound.h), and the cell places frames by their anchors, so a
+  // larger canvas changes no pixel. Otherwise the extent walk sizes it.
+  const auto bound = render::extent_bound(pv, *boxes_);
+  const render::PixelBox canvas_box = bound ? *bound : render::view_extent(pv);
+  render::retarget_view(pv, render::tight_canvas(canvas_box));  // equals preparing again (prepare.h)
+  render::draw_prepared(pv, scene_.rgb(), out->unit, render::kOutIndex | render::kOutRgba, spec_.kernel);
+  out->box = bound ? render::coverage_box(out->unit) : canvas_box;
+  // Kept until finish(): only what the layers use.
+  out->unit.depth = render::ImageU16{};
+  out->unit.rgb555 = render::ImageU16{};
+
+  if (spec_.shadow) {
+    render::prepare_shadow(scene_, s, cell, pv);
+    out->shadow_box = render::view_extent(pv);
+    render::retarget_view(pv, render::tight_canvas(out->shadow_box));
+    render::draw_shadow(pv, out->shadow);
+    out->shadow.index = render::ImageU8{};
+    out->shadow.depth = render::ImageU16{};
+  }
+  out_[size_t(view)] = std::move(out);
+}
+
+Sheet SheetBuilder::finish() {
+  Sheet sheet;
+  sheet.facings = spec_.facings;
+  sheet.frames = frames_;
+  sheet.palette = scene_.rgb();
+  render::PixelBox all;
+  for (const auto& v : out_) {
+    all.add(v->box);
+    all.add(v->shadow_box);
+  }
+  sheet.cell = all.empty() ? render::Canvas{1, 1, 0, 0}
+                           : render::Canvas{all.x1 - all.x0 + 1, all.y1 - all.y0 + 1, -all.x0, -all.y0};
+  const render::Canvas& cell = sheet.cell;
+
+  // Trim boxes in cell coordinates: the pixels any layer draws.
+  std::vector<render::PixelBox> trims(out_.size());
+  for (size_t i = 0; i < out_.size(); ++i) {
+    const ViewOut& v = *out_[i];
+    auto add = [&](const render::Frame& f) {
+      each_in_cell(f, cell, [&](int cx, int cy, int x, int y) {
+        if (f.coverage.at(x, y)) trims[i].add(cx, cy);
+      });
+    };
+    add(v.unit);
+    if (spec_.shadow) add(v.shadow);
+  }
+  layout_sheet(spec_.layout, spec_.padding, cell, trims, sheet);
+
+  const int W = sheet.width, H = sheet.height;
+  sheet.rgba = render::ImageRgba8(W, H);
+  if (spec_.indexed) {
+    sheet.index = render::ImageU8(W, H);
+    sheet.coverage = render::ImageU8(W, H);
+  }
+  if (spec_.shadow) sheet.shadow = render::ImageRgba8(W, H);
+  if (spec_.composite) sheet.composite = render::ImageRgba8(W, H);
+  const render::Rgba8 shade{0, 0, 0, spec_.shadow_alpha};
+
+  for (size_t i = 0; i < out_.size(); ++i) {
+    const ViewOut& v = *out_[i];
+    const SheetCell& c = sheet.cells[i];
+    // Cell pixel (cx, cy) goes to sheet (c.x + cx − trim_x, …) when inside the frame.
+    auto dest = [&](int cx, int cy, int& dx, int& dy) {
+      dx = cx - c.trim_x;
+      dy = cy - c.trim_y;
+      if (dx < 0 || dy < 0 || dx >= c.w || dy >= c.h) return false;
+      dx += c.x;
+      dy += c.y;
+      return true;
+    };
+    if (spec_.shadow)
+      each_in_cell(v.shadow, cell, [&](int cx, int cy, int x, int y) {
+        int dx, dy;
+        if (!v.shadow.coverage.at(x, y) || !dest(cx, cy, dx, dy)) return;
+        sheet.shadow.at(dx, dy) = shade;
+        if (spec_.composite) sheet.composite.at(dx, dy) = shade;
+      });
+    each_in_cell(v.unit, cell, [&](int cx, int cy, int x, int y) {
+      int dx, dy;
+      if (!v.unit.coverage.at(x, y) || !dest(cx, cy, dx, dy)) return;
+      sheet.rgba.at(dx, dy) = v.unit.rgba.at(x, y);
+      // The game draws the unit over its own shadow (engine-details §4).
+      if (spec_.composite) sheet.composite.at(dx, dy) = v.unit.rgba.at(x, y);
+      if (spec_.indexed) {
+        sheet.index.at(dx, dy) = v.unit.index.at(x, y);
+        sheet.coverage.at(dx, dy) = 1;
+      }
+    });
+  }
+  return sheet;
+}
+
+Sheet make_sheet(const render::Scene& scene, const SheetSpec& spec) {
+  SheetBuilder b(scene, spec);
+  for (int i = 0; i < b.views(); ++i) b.render(i);
+  return b.finish();
+}
+
+}  // namespace cvrsplat::sheet

@@ -1,0 +1,117 @@
+#include "sheet/sheet_job.h"
+
+#include <filesystem>
+
+#include "core/cvr_read.h"
+#include "io/sha256.h"
+#include "io/atomic_file.h"
+
+namespace cvrsplat::sheet {
+namespace {
+
+namespace fs = std::filesystem;
+
+class SheetJob final : public SheetBuilderJob {
+ public:
+  SheetJob(SheetInput in, const SheetJobOptions& o, std::string refuse)
+      : in_(std::move(in)), opt_(o), refuse_(std::move(refuse)) {}
+
+  std::string label() const override { return in_.label; }
+
+  core::Result<int> open() override {
+    if (!refuse_.empty()) return error(refuse_);
+    meta_.name = in_.name;
+    meta_.format = opt_.format;
+    meta_.recipe = in_.recipe;
+    // Inputs are never overwritten: no output may name a part, its
+    // animation or the recipe.
+    std::vector<std::string> inputs;
+    if (!in_.recipe.empty()) inputs.push_back(in_.recipe);
+    for (const PartInput& p : in_.parts) {
+      inputs.push_back(p.file);
+      if (!p.anim.empty()) inputs.push_back(p.anim);
+    }
+    for (const std::string& out : sheet_file_names(opt_.spec, in_.name))
+      for (const std::string& input : inputs)
+        if (auto st = io::check_not_input((fs::path(opt_.out_dir) / out).string(), input); !st)
+          return st.error();
+
+    const bool several = in_.parts.size() > 1 || !in_.recipe.empty();
+    for (size_t i = 0; i < in_.parts.size(); ++i) {
+      const PartInput& p = in_.parts[i];
+      const std::string role = several ? "part " + std::to_string(i) : "model";
+      auto model = load(p.file, role);
+      if (!model) return model.error();
+      render::ScenePart part;
+      part.model = *model;
+      if (!p.anim.empty()) {
+        auto anim = load(p.anim, several ? role + " anim" : "anim");
+        if (!anim) return anim.error();
+        part.anim = *anim;
+      }
+      part.offset = p.offset;
+      part.frame = p.frame;
+      scene_.parts.push_back(part);
+    }
+    if (auto st = check_sheet_frames(scene_, opt_.spec); !st) return st.error();
+    builder_ = std::make_unique<SheetBuilder>(scene_, opt_.spec);
+    if (builder_->views() == 0)
+      return error("frames " + std::to_string(opt_.spec.first_frame) + "-" +
+                   std::to_string(opt_.spec.last_frame) + " are outside the scene's " +
+                   std::to_string(render::scene_frames(scene_)) + " frame(s)");
+    return builder_->views();
+  }
+
+  core::Result<std::vector<std::string>> close() override {
+    auto written = write_sheet(opt_.spec, meta_, opt_);
+    scene_.parts.clear();
+    models_.clear();
+    return written;
+  }
+
+ private:
+  core::Error error(const std::string& message) const {
+    core::Error e;
+    e.message = message;
+    return e;
+  }
+
+  core::Result<const core::Model*> load(const std::string& path, const std::string& role) {
+    auto model = core::load_cvr(path);
+    if (!model) return model.error();
+    auto hash = io::sha256_file(path);
+    if (!hash) return hash.error();
+    meta_.sources.push_back(SheetSource{role, path, *hash});
+    models_.push_back(std::make_unique<core::Model>(std::move(*model)));
+    return models_.back().get();
+  }
+
+  SheetInput in_;
+  const SheetJobOptions opt_;
+  std::string refuse_;
+  SheetMeta meta_;
+  std::vector<std::unique_ptr<core::Model>> models_;
+  render::Scene scene_;
+};
+
+}  // namespace
+
+core::Status SheetBuilderJob::step(int i) {
+  builder_->render(i);
+  return core::Ok{};
+}
+
+core::Result<std::vector<std::string>> SheetBuilderJob::write_sheet(const SheetSpec& spec,
+                                                                    const SheetMeta& meta,
+                                                                    const SheetJobOptions& o) {
+  const Sheet sheet = builder_->finish();
+  builder_.reset();
+  return write_sheet_files(sheet, spec, meta, o.out_dir, o.png_level);
+}
+
+std::unique_ptr<BatchJob> make_sheet_job(SheetInput input, const SheetJobOptions& options,
+                                         std::string refuse) {
+  return std::make_unique<SheetJob>(std::move(input), options, std::move(refuse));
+}
+
+}  // namespace cvrsplat::sheet

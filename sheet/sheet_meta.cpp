@@ -1,0 +1,201 @@
+#include "sheet/sheet_meta.h"
+
+#include <charconv>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_file.h"
+#include "io/png_io.h"
+#include "render/shadow.h"
+
+namespace cvrsplat::sheet {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// A float32 as the double that prints like it (shortest round trip of the float).
+double tidy(float v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  *r.ptr = 0;
+  return std::strtod(buf, nullptr);
+}
+
+Json vec(const core::Vec3f& v) { return Json::array({tidy(v[0]), tidy(v[1]), tidy(v[2])}); }
+
+Json rect(int x, int y, int w, int h) { return Json{{"x", x}, {"y", y}, {"w", w}, {"h", h}}; }
+
+const char* light_name(render::LightModel m) {
+  switch (m) {
+    case render::LightModel::engine: return "engine";
+    case render::LightModel::lambert: return "lambert";
+    case render::LightModel::flat: return "flat";
+  }
+  return "?";
+}
+
+std::string layer_name(const std::string& name, const char* suffix, const char* ext) {
+  return name + suffix + ext;
+}
+
+Json frame_json(const Sheet& s, const SheetCell& c) {
+  Json f;
+  f["frame"] = rect(c.x, c.y, c.w, c.h);
+  f["rotated"] = false;
+  f["trimmed"] = c.trimmed;
+  f["spriteSourceSize"] = rect(c.trim_x, c.trim_y, c.w, c.h);
+  f["sourceSize"] = Json{{"w", s.cell.width}, {"h", s.cell.height}};
+  // Normalised to sourceSize (the untrimmed cell), as TexturePacker writes
+  // it; PixiJS and older Phaser read the same point as "anchor".
+  const Json pivot{{"x", double(s.cell.ax) / s.cell.width}, {"y", double(s.cell.ay) / s.cell.height}};
+  f["pivot"] = pivot;
+  f["anchor"] = pivot;
+  return f;
+}
+
+Json cvrsplat_block(const Sheet& s, const SheetSpec& spec, const SheetMeta& meta) {
+  const render::ViewSpec& v = spec.view;
+  Json b;
+  b["tool_version"] = CVRSPLAT_VERSION;
+  b["name"] = meta.name;
+  if (!meta.recipe.empty()) b["recipe"] = meta.recipe;
+  Json src = Json::array();
+  for (const auto& f : meta.sources)
+    src.push_back(Json{{"role", f.role}, {"file", f.path}, {"sha256", f.sha256}});
+  b["sources"] = src;
+  Json facings = Json::array();
+  for (size_t r = 0; r < s.facings.size(); ++r) {
+    const int k = s.facings[r];
+    facings.push_back(Json{{"row", r}, {"facing", k}, {"front_points", facing_compass(k)},
+                           {"rotate_angle", (k + 3) & 7}});
+  }
+  b["facings"] = facings;
+  b["frames"] = s.frames;
+  b["anchor"] = Json{{"x", s.cell.ax}, {"y", s.cell.ay}};
+  b["cell"] = Json{{"w", s.cell.width}, {"h", s.cell.height}};
+  b["layout"] = spec.layout == SheetLayout::packed ? "packed" : "grid";
+  b["padding"] = spec.padding;
+  b["zoom"] = v.zoom;
+  b["scale"] = tidy(render::view_scale(v));
+  b["lod"] = v.lod;
+  b["offset"] = vec(v.offset);
+  b["light_model"] = light_name(v.light_model);
+  b["light"] = vec(v.light ? *v.light : core::Vec3f{-0.57735f, 0.57735f, 0.57735f});
+  if (v.light_model == render::LightModel::lambert) b["light_travels"] = v.light_travels;
+  if (v.light_model == render::LightModel::flat) b["level"] = v.level;
+  b["colour"] = v.colour == render::ColourPath::material ? "material" : "palette";
+  b["splat"] = v.splat == render::SplatMode::cover ? "cover" : "engine";
+  Json layers;
+  layers["unit"] = layer_name(meta.name, "", ".png");
+  if (spec.indexed) layers["indexed"] = layer_name(meta.name, "_indexed", ".png");
+  if (spec.shadow || spec.composite) layers["shadow"] = layer_name(meta.name, "_shadow", ".png");
+  if (spec.composite) layers["composite"] = layer_name(meta.name, "_composite", ".png");
+  b["layers"] = layers;
+  if (spec.shadow || spec.composite)
+    b["shadow"] = Json{{"vector", vec(render::shadow_vector(v))}, {"alpha", spec.shadow_alpha}};
+  return b;
+}
+
+}  // namespace
+
+std::string frame_name(const std::string& name, int facing, int frame) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "_f%d_%03d", facing, frame);
+  return name + buf;
+}
+
+const char* facing_compass(int facing) {
+  // cvr-format §4.4: facing 0 turns the model's front (+c1) to the camera,
+  // screen-down (S); Rz(45°) turns it toward −c0, so k counts clockwise from S.
+  static const char* const names[8] = {"N", "NE", "E", "SE", "S", "SW", "W", "NW"};
+  return names[(facing + 4) & 7];
+}
+
+std::string sheet_json(const Sheet& s, const SheetSpec& spec, const SheetMeta& meta,
+                       const std::string& image) {
+  Json doc;
+  Json frames = meta.format == MetaFormat::array ? Json::array() : Json::object();
+  for (const SheetCell& c : s.cells) {
+    const std::string n = frame_name(meta.name, c.facing, c.frame);
+    if (meta.format == MetaFormat::array) {
+      Json f{{"filename", n}};
+      f.update(frame_json(s, c));
+      frames.push_back(f);
+    } else {
+      frames[n] = frame_json(s, c);
+    }
+  }
+  doc["frames"] = frames;
+  Json m;
+  m["app"] = "cvrsplat";
+  m["version"] = "1.0";
+  m["image"] = image;
+  m["format"] = "RGBA8888";
+  m["size"] = Json{{"w", s.width}, {"h", s.height}};
+  m["scale"] = "1";
+  Json tags = Json::array();
+  const int cols = int(s.frames.size());
+  for (size_t r = 0; r < s.facings.size(); ++r) {
+    char name[16];
+    std::snprintf(name, sizeof name, "_f%d", s.facings[r]);
+    tags.push_back(Json{{"name", meta.name + name},
+                        {"from", int(r) * cols},
+                        {"to", int(r) * cols + cols - 1},
+                        {"direction", "forward"}});
+  }
+  m["frameTags"] = tags;
+  m["cvrsplat"] = cvrsplat_block(s, spec, meta);
+  doc["meta"] = m;
+  return doc.dump(1, '\t') + "\n";
+}
+
+std::vector<std::string> sheet_file_names(const SheetSpec& spec, const std::string& name) {
+  std::vector<std::string> out = {name + ".png", name + ".json"};
+  if (spec.indexed) out.push_back(name + "_indexed.png");
+  if (spec.shadow || spec.composite) {
+    out.push_back(name + "_shadow.png");
+    out.push_back(name + "_shadow.json");
+  }
+  if (spec.composite) {
+    out.push_back(name + "_composite.png");
+    out.push_back(name + "_composite.json");
+  }
+  return out;
+}
+
+core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
+                                                         const SheetSpec& spec,
+                                                         const SheetMeta& meta,
+                                                         const std::string& dir, int png_level) {
+  std::vector<std::string> written;
+  auto path = [&](const std::string& file) { return (std::filesystem::path(dir) / file).string(); };
+  auto pair = [&](const render::ImageRgba8& img, const char* suffix) -> core::Status {
+    const std::string png = layer_name(meta.name, suffix, ".png");
+    if (auto st = io::write_rgba_png(path(png), img, png_level); !st) return st;
+    written.push_back(path(png));
+    const std::string text = sheet_json(sheet, spec, meta, png);
+    const std::string json = path(layer_name(meta.name, suffix, ".json"));
+    if (auto st = io::write_file_atomic(json, std::span(reinterpret_cast<const uint8_t*>(text.data()),
+                                                    text.size()));
+        !st)
+      return st;
+    written.push_back(json);
+    return core::Ok{};
+  };
+  if (auto st = pair(sheet.rgba, ""); !st) return st.error();
+  if (spec.indexed) {
+    const std::string png = path(layer_name(meta.name, "_indexed", ".png"));
+    if (auto st = io::write_indexed_png(png, sheet.index, &sheet.coverage, sheet.palette, png_level); !st)
+      return st.error();
+    written.push_back(png);
+  }
+  if (spec.shadow || spec.composite)
+    if (auto st = pair(sheet.shadow, "_shadow"); !st) return st.error();
+  if (spec.composite)
+    if (auto st = pair(sheet.composite, "_composite"); !st) return st.error();
+  return written;
+}
+
+}  // namespace cvrsplat::sheet

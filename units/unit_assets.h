@@ -1,0 +1,72 @@
+// cvrsplat::units — a game folder's unit data, and a unit's parts resolved
+// to loaded models and colour tables, ready for the renderer's scene.
+//
+// load_unit_data reads (case-insensitively, units::GameDir) alpha.txt,
+// palette.pcx, system.txt, VBP.cvr and the four animation files of the
+// offsets, and builds the colour tables once. Missing alpha.txt, palette.pcx
+// or VBP.cvr is an Error; a missing system.txt falls back to the exe's
+// colours with a warning (engine-units §2.1); a missing animation file is an
+// Error only for a unit that needs its offset. resolve_parts loads each
+// part's model through a ModelCache (thread-safe, each file decoded once) and
+// returns an Error naming the unit and every missing file.
+#pragma once
+
+#include <array>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "units/game_dir.h"
+#include "core/model.h"
+#include "core/result.h"
+#include "units/colour_tables.h"
+#include "units/components.h"
+#include "units/unit_builder.h"
+
+namespace cvrsplat::units {
+
+struct UnitData {
+  units::GameDir dir;
+  Components components;
+  GamePalette palette;
+  ColourKeys keys;
+  UnitColours colours;
+  AnimOffsets offsets;
+  std::array<std::string, 8> slot_names;        // system.txt's names of the faction slots
+  std::vector<std::string> missing_anim_files;  // by PartOffset: "AVGMTGUN.cvr", ...
+  std::vector<std::string> warnings;
+};
+
+core::Result<UnitData> load_unit_data(const std::string& folder);
+
+// The animation file an offset comes from ("" for none and O_I).
+const char* offset_source_file(PartOffset o);
+
+class ModelCache {
+ public:
+  core::Result<std::shared_ptr<const core::Model>> get(const units::GameDir& dir, const std::string& file);
+  // SHA-256 (hex) of the file at PATH, computed once.
+  core::Result<std::string> sha256(const std::string& path);
+
+ private:
+  std::mutex mu_;
+  std::map<std::string, std::shared_ptr<const core::Model>> models_;  // by lower-case name
+  std::map<std::string, std::string> hashes_;                          // by path
+};
+
+struct ResolvedPart {
+  UnitPart part;
+  std::shared_ptr<const core::Model> model;
+  int frame = 0;                          // part.frame % the model's frame count (engine-details §3.2)
+  const render::ColourTable* table = nullptr;     // nullptr: the model's own shade table
+};
+
+// Every file the unit needs that the folder lacks (parts and offset sources).
+std::vector<std::string> missing_files(const UnitData& data, const Unit& unit);
+
+core::Result<std::vector<ResolvedPart>> resolve_parts(const UnitData& data, const Unit& unit,
+                                                      const std::vector<UnitPart>& parts, ModelCache& cache);
+
+}  // namespace cvrsplat::units

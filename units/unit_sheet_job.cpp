@@ -1,0 +1,91 @@
+#include "units/unit_sheet_job.h"
+
+#include <filesystem>
+
+#include "io/sha256.h"
+#include "io/atomic_file.h"
+#include "units/unit_json.h"
+#include "units/unit_scene.h"
+
+namespace cvrsplat::units {
+namespace {
+
+class UnitSheetJob final : public sheet::BatchJob {
+ public:
+  UnitSheetJob(const UnitData& d, std::shared_ptr<ModelCache> c, const UnitSpec& s, const sheet::SheetJobOptions& o,
+               bool animate)
+      : data_(d), cache_(std::move(c)), spec_(s), opt_(o), animate_(animate) {
+    label_ = unit_name(d.components, s);
+  }
+
+  std::string label() const override { return label_; }
+
+  core::Result<int> open() override {
+    auto u = build_unit(data_.components, spec_, data_.offsets);
+    if (!u) return u.error();
+    unit_ = std::move(u.value());
+    auto sc = unit_scene(data_, unit_, *cache_, animate_);
+    if (!sc) return sc.error();
+    scene_ = std::make_unique<UnitScene>(std::move(sc.value()));
+    sheet_spec_ = opt_.spec;
+    sheet_spec_.view.scale_num = unit_.scale_num;  // engine-units §2.4–2.5
+    sheet_spec_.view.scale_den = unit_.scale_den;
+    if (animate_ && sheet_spec_.last_frame < 0) sheet_spec_.first_frame = 0, sheet_spec_.last_frame = scene_->counter_frames - 1;
+    meta_.name = unit_.name;
+    meta_.format = opt_.format;
+    for (size_t i = 0; i < scene_->parts.size(); ++i) {
+      const std::string path = data_.dir.find(scene_->parts[i].part.file);
+      auto hash = cache_->sha256(path);
+      if (!hash) return hash.error();
+      meta_.sources.push_back(sheet::SheetSource{"part " + std::to_string(i), path, hash.value()});
+    }
+    if (auto st = sheet::check_sheet_frames(scene_->scene, sheet_spec_); !st) return st.error();
+    builder_ = std::make_unique<sheet::SheetBuilder>(scene_->scene, sheet_spec_);
+    return builder_->views();
+  }
+
+  core::Status step(int i) override {
+    builder_->render(i);
+    return core::Ok{};
+  }
+
+  core::Result<std::vector<std::string>> close() override {
+    const sheet::Sheet sheet = builder_->finish();
+    auto written = sheet::write_sheet_files(sheet, sheet_spec_, meta_, opt_.out_dir, opt_.png_level);
+    if (!written) return written.error();
+    std::vector<std::string> images;
+    for (const auto& p : written.value()) images.push_back(std::filesystem::path(p).filename().string());
+    const std::string json = unit_json(data_.components, unit_,
+                                       data_.slot_names[static_cast<size_t>(unit_.spec.faction)], images);
+    const std::string path = (std::filesystem::path(opt_.out_dir) / (unit_.name + ".unit.json")).string();
+    if (auto st = io::write_file_atomic(path, {reinterpret_cast<const uint8_t*>(json.data()), json.size()}); !st)
+      return st.error();
+    written->push_back(path);
+    builder_.reset();
+    scene_.reset();
+    return written;
+  }
+
+ private:
+  const UnitData& data_;
+  std::shared_ptr<ModelCache> cache_;
+  UnitSpec spec_;
+  sheet::SheetJobOptions opt_;
+  bool animate_;
+  std::string label_;
+  Unit unit_;
+  std::unique_ptr<UnitScene> scene_;
+  sheet::SheetSpec sheet_spec_;
+  sheet::SheetMeta meta_;
+  std::unique_ptr<sheet::SheetBuilder> builder_;
+};
+
+}  // namespace
+
+std::unique_ptr<sheet::BatchJob> make_unit_sheet_job(const UnitData& data, std::shared_ptr<ModelCache> cache,
+                                              const UnitSpec& spec, const sheet::SheetJobOptions& options,
+                                              bool animate) {
+  return std::make_unique<UnitSheetJob>(data, std::move(cache), spec, options, animate);
+}
+
+}  // namespace cvrsplat::units
