@@ -4,6 +4,17 @@
 
 namespace cvrsplat::core {
 
+const char* kind_name(ErrorKind kind) {
+  switch (kind) {
+    case ErrorKind::format: return "format";
+    case ErrorKind::io: return "io";
+    case ErrorKind::limit: return "limit";
+    case ErrorKind::not_found: return "not_found";
+    case ErrorKind::usage: return "usage";
+  }
+  return "format";
+}
+
 std::string Error::to_string() const {
   std::string s;
   if (!file.empty()) s += file + ": ";

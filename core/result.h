@@ -3,9 +3,12 @@
 // Every function that reads bytes from outside returns Result<T>: either the
 // value or an Error naming the file, the chunk path (e.g.
 // "FILE/SCENE_CONTAINER/OBJECT_CONTAINER[3]/GEOMETRY_CONTAINER/VOXEL_OBJECT"),
-// the absolute byte offset and what was expected. Nothing here throws or
+// the absolute byte offset and what was expected, and a kind that callers
+// (and tests) branch on instead of the message text. Nothing here throws or
 // asserts on bad input; Result is a small std::expected stand-in because
-// Debian 12's GCC 12 ships <expected> only for C++23.
+// Debian 12's GCC 12 ships <expected> only for C++23. make_error builds an
+// Error; CVRSPLAT_TRY(expr) returns the error of a failed Result from the
+// enclosing function.
 #pragma once
 
 #include <cstdint>
@@ -15,11 +18,23 @@
 
 namespace cvrsplat::core {
 
+enum class ErrorKind : uint8_t {
+  format,    // the bytes are not what the format allows (the default)
+  io,        // the system refused: open, read, write, rename (the message holds errno's text)
+  limit,     // the input is well-formed but over a stated cap (depth, size, count)
+  not_found, // a named file, section, part or component does not exist
+  usage,     // the caller's arguments contradict each other or the input
+};
+
+// "format", "io", "limit", "not_found", "usage".
+const char* kind_name(ErrorKind kind);
+
 struct Error {
   std::string file;        // path or label of the input; may be empty
   std::string chunk_path;  // slash-separated chunk names; may be empty
   uint64_t offset = 0;     // absolute byte offset in the input
   std::string message;     // what was expected and what was found
+  ErrorKind kind = ErrorKind::format;
 
   // "file: chunk/path @0x1a2b: message". The file is left out when empty;
   // the offset is shown with a chunk path or when it is not 0.
@@ -57,5 +72,21 @@ class [[nodiscard]] Result {
 // Result<void> equivalent.
 struct Ok {};
 using Status = Result<Ok>;
+
+inline Error make_error(ErrorKind kind, std::string file, std::string chunk_path, uint64_t offset,
+                        std::string message) {
+  return Error{std::move(file), std::move(chunk_path), offset, std::move(message), kind};
+}
+inline Error make_error(ErrorKind kind, std::string file, std::string message) {
+  return make_error(kind, std::move(file), {}, 0, std::move(message));
+}
+
+// Evaluates EXPR (a Result or Status); when it failed, returns its Error from
+// the enclosing function (which returns any Result<T>).
+#define CVRSPLAT_TRY(expr)                                          \
+  do {                                                              \
+    if (auto cvrsplat_try_result_ = (expr); !cvrsplat_try_result_) \
+      return std::move(cvrsplat_try_result_.error());               \
+  } while (0)
 
 }  // namespace cvrsplat::core
