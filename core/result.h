@@ -7,8 +7,8 @@
 // (and tests) branch on instead of the message text. Nothing here throws or
 // asserts on bad input; Result is a small std::expected stand-in because
 // Debian 12's GCC 12 ships <expected> only for C++23. make_error builds an
-// Error; CVRSPLAT_TRY(expr) returns the error of a failed Result from the
-// enclosing function.
+// Error; CVRSPLAT_TRY and CVRSPLAT_RETURN_IF_ERROR pass a failed Result's
+// error on to the caller.
 #pragma once
 
 #include <cstdint>
@@ -81,12 +81,19 @@ inline Error make_error(ErrorKind kind, std::string file, std::string message) {
   return make_error(kind, std::move(file), {}, 0, std::move(message));
 }
 
-// Evaluates EXPR (a Result or Status); when it failed, returns its Error from
-// the enclosing function (which returns any Result<T>).
-#define CVRSPLAT_TRY(expr)                                          \
-  do {                                                              \
-    if (auto cvrsplat_try_result_ = (expr); !cvrsplat_try_result_) \
-      return std::move(cvrsplat_try_result_.error());               \
+// CVRSPLAT_TRY(var, expr): evaluates EXPR (a Result<T>); when it failed,
+// returns its Error from the enclosing function (which returns any Result),
+// else declares VAR holding the value. CVRSPLAT_RETURN_IF_ERROR(expr) is the
+// same for a Status, or for a Result whose value is not needed.
+#define CVRSPLAT_TRY(var, expr) \
+  auto var##_r = (expr);        \
+  if (!var##_r) return var##_r.error(); \
+  auto var = std::move(var##_r.value())
+
+#define CVRSPLAT_RETURN_IF_ERROR(expr)                                 \
+  do {                                                                 \
+    if (auto cvrsplat_status_ = (expr); !cvrsplat_status_)             \
+      return std::move(cvrsplat_status_.error());                      \
   } while (0)
 
 }  // namespace cvrsplat::core
