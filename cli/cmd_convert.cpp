@@ -1,7 +1,10 @@
-// `cvrsplat convert IN OUT.cvr [--units-per-voxel X] [--lods N] [--material]
-// [--name NAME] [--rotate K] [--bridge N]`: MagicaVoxel .vox (or another .cvr, whose chains
-// are rebuilt) → .cvr, written atomically. Prints one line per LOD block with
-// its voxel and jump-group counts.
+// `cvrsplat convert IN OUT [options]`, written atomically:
+// - IN.vox → OUT.cvr [--units-per-voxel X] [--lods N] [--material] [--name NAME]
+//   [--rotate K] [--bridge N]: MagicaVoxel import (a .cvr input has its chains rebuilt);
+//   prints one line per LOD block with its voxel and jump-group counts;
+// - IN.cvr → OUT.vox [--meta M]: MagicaVoxel export plus the sidecar (default
+//   OUT.cvrmeta.json) that makes the way back lossless (docs/vox-export.md);
+// - IN.vox → OUT.cvr --meta M: the unit rebuilt from the .vox and its sidecar.
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
@@ -10,7 +13,11 @@
 #include "cli/commands.h"
 #include "core/cvr_read.h"
 #include "core/cvr_write.h"
+#include "import/cvr_meta.h"
+#include "import/vox_export.h"
 #include "import/vox_import.h"
+#include "import/vox_rebuild.h"
+#include "io/atomic_file.h"
 
 namespace cvrsplat::cli {
 namespace {
@@ -19,6 +26,48 @@ std::string lower_ext(const std::string& path) {
   std::string e = std::filesystem::path(path).extension().string();
   for (auto& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
   return e;
+}
+
+int fail(const core::Error& e) {
+  std::fprintf(stderr, "cvrsplat convert: %s\n", e.to_string().c_str());
+  return 1;
+}
+
+core::Status write_text(const std::string& path, const std::string& text) {
+  return io::write_file_atomic(path, {reinterpret_cast<const uint8_t*>(text.data()), text.size()});
+}
+
+// .cvr → .vox and its sidecar.
+int export_vox(const std::string& in, const std::string& out, std::string meta) {
+  auto model = core::load_cvr(in);
+  if (!model) return fail(model.error());
+  auto ex = import::export_vox(*model);
+  if (!ex) { ex.error().file = in; return fail(ex.error()); }
+  auto text = import::meta_json(ex->meta);
+  if (!text) { text.error().file = in; return fail(text.error()); }
+  if (meta.empty()) meta = import::meta_path_for(out);
+  if (auto st = io::write_file_atomic(out, ex->vox); !st) return fail(st.error());
+  if (auto st = write_text(meta, *text); !st) return fail(st.error());
+  size_t with_geometry = 0;
+  for (const auto& o : model->objects) with_geometry += !o.lods.empty();
+  std::printf("%s: %zu objects with geometry as %zu models, %zu bytes; sidecar %s (%zu bytes)\n", out.c_str(),
+              with_geometry, ex->models, ex->vox.size(), meta.c_str(), text->size());
+  return 0;
+}
+
+// .vox + sidecar → .cvr.
+core::Result<core::Model> rebuild(const std::string& in, const std::string& meta_path) {
+  auto text = core::read_file_bytes(meta_path);
+  if (!text) return text.error();
+  auto meta = import::parse_meta(std::string(text->begin(), text->end()), meta_path);
+  if (!meta) return meta.error();
+  auto bytes = core::read_file_bytes(in);
+  if (!bytes) return bytes.error();
+  auto scene = import::parse_vox(*bytes, in);
+  if (!scene) return scene.error();
+  auto model = import::rebuild_from_vox(*scene, *meta);
+  if (!model) model.error().file = in;
+  return model;
 }
 
 }  // namespace
@@ -30,10 +79,14 @@ Command add_convert(CLI::App& root) {
     float upp = 0;
     int lods = 1, rotate = 0, bridge = 0;
     bool material = false;
+    std::string meta;
   };
   auto args = std::make_shared<Args>();
   app->add_option("input", args->in, "input .vox (versions 150/200) or .cvr")->required();
-  app->add_option("output", args->out, "output .cvr")->required();
+  app->add_option("output", args->out, "output .cvr, or .vox to export a .cvr")->required();
+  app->add_option("--meta", args->meta,
+                  "the sidecar: written by a .cvr -> .vox export (default OUTPUT.cvrmeta.json), "
+                  "read by .vox -> .cvr to rebuild the unit it came from");
   app->add_option("--units-per-voxel", args->upp,
                   "voxel edge in scene units (default: 200 / the largest extent)")
       ->check(CLI::PositiveNumber);
@@ -50,7 +103,25 @@ Command add_convert(CLI::App& root) {
             core::Result<core::Model> model = core::Error{};
             const std::string name =
                 args->name.empty() ? std::filesystem::path(args->in).stem().string() : args->name;
-            if (lower_ext(args->in) == ".cvr") {
+            const bool in_cvr = lower_ext(args->in) == ".cvr", out_vox = lower_ext(args->out) == ".vox";
+            const bool import_options = args->upp > 0 || args->lods != 1 || args->material ||
+                                        !args->name.empty() || args->rotate != 0;
+            if (out_vox || !args->meta.empty()) {
+              if (import_options) {
+                std::fprintf(stderr, "cvrsplat convert: --units-per-voxel, --lods, --material, --name and --rotate "
+                                     "are for .vox imports without --meta\n");
+                return 2;
+              }
+              if (out_vox && !in_cvr) {
+                std::fprintf(stderr, "cvrsplat convert: a .vox output needs a .cvr input\n");
+                return 2;
+              }
+            }
+            const bool keep_chains = !out_vox && !args->meta.empty();
+            if (out_vox) return export_vox(args->in, args->out, args->meta);
+            if (keep_chains) {
+              model = rebuild(args->in, args->meta);
+            } else if (in_cvr) {
               model = core::load_cvr(args->in);
               if (model) core::add_lod_chain(*model, args->lods);
             } else {
@@ -62,18 +133,13 @@ Command add_convert(CLI::App& root) {
               o.rotate = args->rotate;
               model = import::load_vox(args->in, o);
             }
-            if (!model) {
-              std::fprintf(stderr, "cvrsplat convert: %s\n", model.error().to_string().c_str());
-              return 1;
-            }
+            if (!model) return fail(model.error());
             core::WriteStats st;
             core::WriteOptions wo;
             wo.bridge_steps = args->bridge;
+            wo.keep_chains = keep_chains;  // the rebuilt chains are the unit's own
             auto ok = core::save_cvr(*model, args->out, wo, &st);
-            if (!ok) {
-              std::fprintf(stderr, "cvrsplat convert: %s\n", ok.error().to_string().c_str());
-              return 1;
-            }
+            if (!ok) return fail(ok.error());
             std::printf("%s: %zu objects, %zu bytes\n", args->out.c_str(), model->objects.size(), st.bytes);
             for (const auto& b : st.blocks) {
               std::printf("  object %zu lod %zu: %zu voxels, %s", b.object, b.lod, b.voxels,

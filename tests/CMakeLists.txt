@@ -62,3 +62,6 @@ target_compile_definitions(test_batch PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrspl
 add_dependencies(test_batch cvrsplat)  # the interrupt test runs the built binary
 # Golden images (issue 6, docs/golden.md); CVRSPLAT_UPDATE_GOLDEN=1 rewrites them.
 cvrsplat_test(test_golden SOURCES test_golden.cpp golden_suite.cpp LIBS cvrsplat::units)
+# .cvr -> .vox export and the lossless way back (issue 17); vox_check.py reads the written .vox
+# with a second, independent parser.
+cvrsplat_test(test_vox_export SOURCES test_vox_export.cpp LIBS cvrsplat::render cvrsplat::import)
