@@ -65,3 +65,11 @@ cvrsplat_test(test_golden SOURCES test_golden.cpp golden_suite.cpp LIBS cvrsplat
 # .cvr -> .vox export and the lossless way back (issue 17); vox_check.py reads the written .vox
 # with a second, independent parser.
 cvrsplat_test(test_vox_export SOURCES test_vox_export.cpp LIBS cvrsplat::render cvrsplat::import)
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME vox_check.golden COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/vox_check.py
+  --exe $<TARGET_FILE:cvrsplat> --out ${PROJECT_BINARY_DIR}/vox_check/golden
+  ${PROJECT_SOURCE_DIR}/golden/inputs ${PROJECT_SOURCE_DIR}/golden/inputs/mmmm ${PROJECT_SOURCE_DIR}/golden/inputs/floooh
+  ${PROJECT_SOURCE_DIR}/golden/openhv)
+add_test(NAME vox_check.real COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/vox_check.py
+  --exe $<TARGET_FILE:cvrsplat> --out ${PROJECT_BINARY_DIR}/vox_check/real ${CVRSPLAT_SMAC_DIR})
+set_tests_properties(vox_check.golden vox_check.real PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
