@@ -1,11 +1,15 @@
 // `cvrsplat convert IN OUT [options]`, written atomically:
-// - IN.vox → OUT.cvr [--units-per-voxel X] [--lods N] [--material] [--name NAME]
-//   [--rotate K] [--bridge N]: MagicaVoxel import (a .cvr input has its chains rebuilt);
-//   prints one line per LOD block with its voxel and jump-group counts;
+// - IN.vox → OUT.cvr [--units-per-voxel X | --span UNITS | --size PX | --like FILE.cvr]
+//   [--lods N] [--material] [--name NAME] [--rotate K] [--bridge N]: MagicaVoxel import
+//   (a .cvr input has its chains rebuilt), by default scaled to fit the VB chassis's
+//   45×26 px at zoom 0; prints the screen size and one line per LOD block with its
+//   voxel and jump-group counts;
 // - IN.cvr → OUT.vox [--meta M]: MagicaVoxel export plus the sidecar (default
 //   OUT.cvrmeta.json) that makes the way back lossless (docs/vox-export.md);
 // - IN.vox → OUT.cvr --meta M: the unit rebuilt from the .vox and its sidecar.
+#include <algorithm>
 #include <cctype>
+#include <climits>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -18,6 +22,7 @@
 #include "import/vox_import.h"
 #include "import/vox_rebuild.h"
 #include "io/atomic_file.h"
+#include "render/screen_size.h"
 
 namespace cvrsplat::cli {
 namespace {
@@ -70,13 +75,31 @@ core::Result<core::Model> rebuild(const std::string& in, const std::string& meta
   return model;
 }
 
+// upp = UNITS / the scene's largest extent in voxels (over every object's LOD 0),
+// the importer's own rule with 200 replaced (vox_import.h).
+void set_span(core::Model& m, float units) {
+  int lo[3] = {INT32_MAX, INT32_MAX, INT32_MAX}, hi[3] = {INT32_MIN, INT32_MIN, INT32_MIN};
+  for (const auto& o : m.objects)
+    if (!o.lods.empty())
+      for (size_t i = 0; i < o.lods[0].voxels.size(); ++i) {
+        const int p[3] = {o.lods[0].voxels.x[i], o.lods[0].voxels.y[i], o.lods[0].voxels.z[i]};
+        for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], p[a]); hi[a] = std::max(hi[a], p[a]); }
+      }
+  int extent = 1;
+  for (int a = 0; a < 3; ++a) extent = std::max(extent, hi[a] - lo[a] + 1);
+  for (auto& o : m.objects)
+    if (!o.lods.empty()) o.lods[0].units_per_voxel = units / float(extent);
+}
+
 }  // namespace
 
 Command add_convert(CLI::App& root) {
   auto* app = root.add_subcommand("convert", "Convert a MagicaVoxel .vox (or a .cvr) into a .cvr");
   struct Args {
     std::string in, out, name;
-    float upp = 0;
+    float upp = 0, span = 0;
+    int size = 0;
+    std::string like;
     int lods = 1, rotate = 0, bridge = 0;
     bool material = false;
     std::string meta;
@@ -87,9 +110,21 @@ Command add_convert(CLI::App& root) {
   app->add_option("--meta", args->meta,
                   "the sidecar: written by a .cvr -> .vox export (default OUTPUT.cvrmeta.json), "
                   "read by .vox -> .cvr to rebuild the unit it came from");
-  app->add_option("--units-per-voxel", args->upp,
-                  "voxel edge in scene units (default: 200 / the largest extent)")
+  auto* upp_opt = app->add_option("--units-per-voxel", args->upp,
+                  "voxel edge in scene units (default: chassis-sized, see --like)")
       ->check(CLI::PositiveNumber);
+  auto* span = app->add_option("--span", args->span,
+                               "the largest extent spans UNITS scene units (upp = UNITS / voxels; "
+                               "200 was the default before --size)")
+                   ->check(CLI::PositiveNumber);
+  auto* size = app->add_option("--size", args->size, "the longest screen side at zoom 0, in px")
+                   ->check(CLI::Range(1, 4096));
+  auto* like = app->add_option("--like", args->like,
+                               "fit the screen size at zoom 0 of this .cvr (default: the VB chassis, 45x26 px)")
+                   ->check(CLI::ExistingFile);
+  upp_opt->excludes(span)->excludes(size)->excludes(like);
+  span->excludes(size)->excludes(like);
+  size->excludes(like);
   app->add_option("--lods", args->lods, "LOD levels, each 1.3x coarser (default 1)")->check(CLI::Range(1, 16));
   app->add_flag("--material", args->material, "also write the 16-bit MATERIAL table");
   app->add_option("--name", args->name, "DB/palette/scene name (default: the input's file name)");
@@ -104,11 +139,13 @@ Command add_convert(CLI::App& root) {
             const std::string name =
                 args->name.empty() ? std::filesystem::path(args->in).stem().string() : args->name;
             const bool in_cvr = lower_ext(args->in) == ".cvr", out_vox = lower_ext(args->out) == ".vox";
-            const bool import_options = args->upp > 0 || args->lods != 1 || args->material ||
+            const bool import_options = args->upp > 0 || args->span > 0 || args->size > 0 ||
+                                        !args->like.empty() || args->lods != 1 || args->material ||
                                         !args->name.empty() || args->rotate != 0;
             if (out_vox || !args->meta.empty()) {
               if (import_options) {
-                std::fprintf(stderr, "cvrsplat convert: --units-per-voxel, --lods, --material, --name and --rotate "
+                std::fprintf(stderr, "cvrsplat convert: --units-per-voxel, --span, --size, --like, --lods, --material, --name "
+                                     "and --rotate "
                                      "are for .vox imports without --meta\n");
                 return 2;
               }
@@ -127,13 +164,32 @@ Command add_convert(CLI::App& root) {
             } else {
               import::VoxImportOptions o;
               o.units_per_voxel = args->upp;
-              o.lods = args->lods;
+              o.lods = args->span > 0 ? 1 : args->lods;  // --span: the chain follows the new upp
               o.material = args->material;
               o.name = name;
               o.rotate = args->rotate;
               model = import::load_vox(args->in, o);
+              if (model && args->span > 0) {
+                set_span(*model, args->span);
+                core::add_lod_chain(*model, args->lods);
+              }
             }
             if (!model) return fail(model.error());
+            const bool fit = args->size > 0 || !args->like.empty() || (!in_cvr && !keep_chains && args->upp <= 0 && args->span <= 0);
+            if (fit) {
+              render::ScreenSize target = render::kChassisSize;
+              if (args->size > 0) target = {args->size, args->size};
+              if (!args->like.empty()) {
+                auto like = core::load_cvr(args->like);
+                if (!like) return fail(like.error());
+                target = render::screen_size(*like);
+              }
+              auto got = render::fit_scale(*model, target);
+              if (!got) { got.error().file = args->in; return fail(got.error()); }
+              std::printf("scaled to %dx%d px at zoom 0 (target %dx%d): %.6g units per voxel\n", got->width,
+                          got->height, target.width, target.height, model->objects.empty() || model->objects[0].lods.empty()
+                                                                        ? 0.0 : double(model->objects[0].lods[0].units_per_voxel));
+            }
             core::WriteStats st;
             core::WriteOptions wo;
             wo.bridge_steps = args->bridge;

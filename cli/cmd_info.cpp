@@ -8,6 +8,7 @@
 #include "cli/commands.h"
 #include "core/chunks.h"
 #include "core/cvr_read.h"
+#include "render/screen_size.h"
 
 namespace cvrsplat::cli {
 namespace {
@@ -35,6 +36,8 @@ json to_json(const std::string& file, const core::Model& m) {
   j["declared_objects"] = m.declared_objects;
   j["frames"] = m.frames;
   j["material"] = m.material.has_value();
+  const render::ScreenSize px = render::screen_size(m);
+  j["screen_size_zoom0"] = {px.width, px.height};
   json objs = json::array();
   for (const auto& o : m.objects) {
     json jo;
@@ -112,6 +115,8 @@ void print_summary(const core::Model& m) {
     }
   }
   std::printf("every LOD block fills its declared bbox: %s\n", all_fill ? "yes" : "no");
+  const render::ScreenSize px = render::screen_size(m);
+  std::printf("screen size at zoom 0: %dx%d px (frame 0, all 8 facings)\n", px.width, px.height);
   for (const auto& u : m.unknown_chunks)
     std::printf("skipped unknown chunk %08x at 0x%llx (%u bytes)\n", u.tag,
                 static_cast<unsigned long long>(u.offset), u.size);

@@ -65,6 +65,8 @@ cvrsplat_test(test_golden SOURCES test_golden.cpp golden_suite.cpp LIBS cvrsplat
 # .cvr -> .vox export and the lossless way back (issue 17); vox_check.py reads the written .vox
 # with a second, independent parser.
 cvrsplat_test(test_vox_export SOURCES test_vox_export.cpp LIBS cvrsplat::render cvrsplat::import)
+target_compile_definitions(test_vox_export PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
+add_dependencies(test_vox_export cvrsplat)  # the CLI tests run the built binary
 find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME vox_check.golden COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/vox_check.py
   --exe $<TARGET_FILE:cvrsplat> --out ${PROJECT_BINARY_DIR}/vox_check/golden

@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <fstream>
 #include <string>
+#include <unistd.h>
 
 #include "core/cvr_read.h"
 #include "core/cvr_write.h"
@@ -15,6 +17,7 @@
 #include "import/vox_export.h"
 #include "import/vox_rebuild.h"
 #include "render/render.h"
+#include "render/screen_size.h"
 #include "tests/testutil.h"
 
 namespace cvrsplat {
@@ -355,6 +358,81 @@ TEST(VoxExport, BadSidecarsAreErrors) {
   auto m = import::rebuild_from_vox(*scene, *meta);
   ASSERT_FALSE(m);
   EXPECT_NE(m.error().message.find("stranger"), std::string::npos);
+}
+
+std::vector<uint8_t> file_bytes(const std::string& path) {
+  auto b = core::read_file_bytes(path);
+  EXPECT_TRUE(b) << b.error().to_string();
+  return b ? std::move(b.value()) : std::vector<uint8_t>{};
+}
+
+TEST(ConvertCli, CvrToVoxAndBack) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("cvrsplat_voxexport_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string exe = CVRSPLAT_EXE, unit = test::source_dir() + "/golden/inputs/turret.cvr";
+  const std::string vox = (dir / "turret.vox").string(), meta = (dir / "turret.cvrmeta.json").string(),
+                    back = (dir / "back.cvr").string();
+  auto run = test::run_command(exe + " convert '" + unit + "' '" + vox + "'");
+  ASSERT_EQ(run.code, 0) << run.out;
+  EXPECT_TRUE(fs::exists(meta)) << "the sidecar sits next to the .vox";
+  run = test::run_command(exe + " convert '" + vox + "' '" + back + "' --meta '" + meta + "'");
+  ASSERT_EQ(run.code, 0) << run.out;
+  EXPECT_TRUE(file_bytes(back) == file_bytes(unit));
+  // Usage errors: import options with --meta, a .vox output of a .vox.
+  EXPECT_EQ(test::run_command(exe + " convert '" + vox + "' '" + back + "' --meta '" + meta + "' --lods 2").code, 2);
+  EXPECT_EQ(test::run_command(exe + " convert '" + vox + "' '" + (dir / "x.vox").string() + "'").code, 2);
+  EXPECT_EQ(test::run_command(exe + " convert '" + vox + "' '" + back + "' --meta /nonexistent.json").code, 1);
+  // A plain import is chassis-sized by default; --size and --like set the size; info reports it.
+  run = test::run_command(exe + " convert '" + vox + "' '" + back + "'");
+  ASSERT_EQ(run.code, 0) << run.out;
+  EXPECT_NE(run.out.find("(target 45x26)"), std::string::npos) << run.out;
+  const render::ScreenSize chassis = render::screen_size(core::load_cvr(back).value());
+  EXPECT_TRUE(chassis.width <= 45 && chassis.height <= 26 && (chassis.width == 45 || chassis.height >= 25))
+      << chassis.width << "x" << chassis.height;
+  run = test::run_command(exe + " convert '" + vox + "' '" + back + "' --size 64");
+  ASSERT_EQ(run.code, 0) << run.out;
+  run = test::run_command(exe + " info '" + back + "'");
+  const render::ScreenSize s64 = render::screen_size(core::load_cvr(back).value());
+  EXPECT_NE(run.out.find("screen size at zoom 0: " + std::to_string(s64.width) + "x" + std::to_string(s64.height) + " px"),
+            std::string::npos) << run.out;
+  EXPECT_GE(std::max(s64.width, s64.height), 63);
+  EXPECT_LE(std::max(s64.width, s64.height), 64);
+  run = test::run_command(exe + " convert '" + vox + "' '" + back + "' --like '" + unit + "'");
+  ASSERT_EQ(run.code, 0) << run.out;
+  const render::ScreenSize like = render::screen_size(core::load_cvr(back).value());
+  const render::ScreenSize want = render::screen_size(core::load_cvr(unit).value());
+  EXPECT_TRUE(like.width <= want.width && like.height <= want.height &&
+              (like.width >= want.width - 1 || like.height >= want.height - 1));
+  EXPECT_EQ(test::run_command(exe + " convert '" + vox + "' '" + back + "' --size 64 --units-per-voxel 3").code, 2);
+  fs::remove_all(dir);
+}
+
+TEST(ScreenSize, TheVbChassisIs45x26) {
+  const std::string vb = test::find_ci(test::smac_dir(), "VB.cvr");
+  if (vb.empty()) GTEST_SKIP() << "no VB.cvr in " << test::smac_dir() << " (set CVRSPLAT_SMAC)";
+  const render::ScreenSize s = render::screen_size(core::load_cvr(vb).value());
+  EXPECT_EQ(s.width, render::kChassisSize.width);
+  EXPECT_EQ(s.height, render::kChassisSize.height);
+}
+
+TEST(ScreenSize, FitScaleFindsTheLargestScaleThatFits) {
+  core::Model m = turret();
+  const float before = m.objects[0].lods[0].units_per_voxel;
+  auto got = render::fit_scale(m, {80, 50});
+  ASSERT_TRUE(got) << got.error().to_string();
+  const render::ScreenSize s = render::screen_size(m);
+  EXPECT_EQ(s.width, got->width);
+  EXPECT_EQ(s.height, got->height);
+  EXPECT_TRUE(s.width <= 80 && s.height <= 50);
+  EXPECT_GT(m.objects[0].lods[0].units_per_voxel, before);
+  core::Model bigger = m;  // a little more no longer fits
+  for (auto& o : bigger.objects)
+    for (auto& l : o.lods) l.units_per_voxel *= 1.01f;
+  const render::ScreenSize b = render::screen_size(bigger);
+  EXPECT_FALSE(b.width <= 80 && b.height <= 50);
+  core::Model empty;
+  EXPECT_FALSE(render::fit_scale(empty, {80, 50}));
 }
 
 }  // namespace
