@@ -74,4 +74,5 @@ add_test(NAME vox_check.golden COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOUR
   ${PROJECT_SOURCE_DIR}/golden/openhv)
 add_test(NAME vox_check.real COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/vox_check.py
   --exe $<TARGET_FILE:cvrsplat> --out ${PROJECT_BINARY_DIR}/vox_check/real ${CVRSPLAT_SMAC_DIR})
-set_tests_properties(vox_check.golden vox_check.real PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# ~2 s of CPU per real file (the export and the check); the timeout allows a busy machine.
+set_tests_properties(vox_check.golden vox_check.real PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)

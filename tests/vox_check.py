@@ -23,6 +23,7 @@ folder is skipped with a message). Exit 0 when every file checks out, 77
 (skip) when no input is present.
 """
 import argparse
+import concurrent.futures
 import json
 import os
 import struct
@@ -92,16 +93,15 @@ def parse_vox(b):
             (k,) = struct.unpack_from("<i", body, 0)
             if 4 + 4 * k != n:
                 raise Bad("XYZI count %d does not match its %d bytes" % (k, n))
-            vox = [tuple(body[4 + 4 * i:8 + 4 * i]) for i in range(k)]
-            seen = set()
-            for x, y, z, ci in vox:
-                if not (x < pending[0] and y < pending[1] and z < pending[2]):
-                    raise Bad("voxel outside its model's size")
-                if ci == 0:
-                    raise Bad("colour index 0")
-                if (x, y, z) in seen:
-                    raise Bad("a position twice in one model")
-                seen.add((x, y, z))
+            data = body[4:4 + 4 * k]
+            xs, ys, zs, cs = data[0::4], data[1::4], data[2::4], data[3::4]
+            if k and (max(xs) >= pending[0] or max(ys) >= pending[1] or max(zs) >= pending[2]):
+                raise Bad("voxel outside its model's size")
+            if 0 in cs:
+                raise Bad("colour index 0")
+            vox = list(zip(xs, ys, zs, cs))
+            if len(set(zip(xs, ys, zs))) != k:
+                raise Bad("a position twice in one model")
             models.append((pending, vox))
             pending = None
         elif cid == "RGBA":
@@ -234,16 +234,14 @@ def check(exe, cvr, out_dir):
             rtt = [[rt[k][i] for k in range(3)] for i in range(3)]
             (a, b, e), (f, g, h), (i, j, k) = matmul(rtt, r)
             o0, o1, o2 = matvec(rtt, [tt - cc - q for tt, cc, q in zip(t, matvec(r, centre), pt)])
-            for x, y, z, ci in vox:
-                c = (a * x + b * y + e * z + o0, -(f * x + g * y + h * z + o1), i * x + j * y + k * z + o2)
-                if c in got:
-                    raise Bad("%s: position %s twice" % (o["node"], c))
-                got[c] = ci
+            placed = {(a * x + b * y + e * z + o0, -(f * x + g * y + h * z + o1), i * x + j * y + k * z + o2): ci
+                      for x, y, z, ci in vox}
+            if len(placed) != len(vox) or not placed.keys().isdisjoint(got):
+                raise Bad("%s: a position twice" % o["node"])
+            got.update(placed)
         tab = o["lod0_voxels"]
-        want = {}
-        for i in range(0, len(tab), 5):
-            c = tuple(tab[i:i + 3])
-            want[c] = 255 if tab[i + 4] == 255 and c in c255 else tab[i + 4] + 1
+        want = {c: (255 if col == 255 and c in c255 else col + 1)
+                for c, col in zip(zip(tab[0::5], tab[1::5], tab[2::5]), tab[4::5])}
         if got != want:
             missing = len(set(want) - set(got))
             extra = len(set(got) - set(want))
@@ -275,19 +273,26 @@ def main():
     if not files:
         print("skipped: no .cvr input present")
         return 77  # ctest's SKIP_RETURN_CODE
-    failures = checked = 0
-    for f in files:
+    def one(f):
         try:
-            r = check(a.exe, f, a.out)
+            return check(a.exe, f, a.out)
         except (Bad, struct.error, KeyError, ValueError, IndexError) as e:
+            return e
+
+    failures = checked = 0
+    # Two at a time: one file's export runs while another's .vox is read.
+    with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
+        results = list(zip(files, pool.map(one, files)))
+    for f, r in results:
+        if isinstance(r, Exception):
             failures += 1
-            print("FAIL %s: %s" % (f, e))
+            print("FAIL %s: %s" % (f, r), flush=True)
             continue
         if r is None:
-            print("no geometry, no .vox: %s" % f)
+            print("no geometry, no .vox: %s" % f, flush=True)
             continue
         checked += 1
-        print("ok %s: version %d, %d models, %d nodes, %d objects, %d voxels" % ((f,) + r))
+        print("ok %s: version %d, %d models, %d nodes, %d objects, %d voxels" % ((f,) + r), flush=True)
     print("%d files checked, %d failed" % (checked, failures))
     return 1 if failures or not checked else 0
 
