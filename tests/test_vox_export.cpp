@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <random>
 #include <fstream>
 #include <string>
 #include <unistd.h>
@@ -358,6 +359,34 @@ TEST(VoxExport, BadSidecarsAreErrors) {
   auto m = import::rebuild_from_vox(*scene, *meta);
   ASSERT_FALSE(m);
   EXPECT_NE(m.error().message.find("stranger"), std::string::npos);
+}
+
+// Damaged sidecars (a few characters replaced) are parsed, and where they still
+// parse, rebuilt and written: each step returns a value or an Error, never
+// crashes (run under ASan+UBSan by the sanitizer stage).
+TEST(VoxExport, DamagedSidecarsNeverCrash) {
+  const core::Model unit = turret();
+  RoundTrip rt = export_model(unit);
+  auto text = import::meta_json(rt.meta);
+  ASSERT_TRUE(text);
+  std::mt19937 rng(17);
+  const char alphabet[] = "0123456789-,.[]{}\":eE+ ntrufalsAZ/=";
+  int parsed = 0, rebuilt = 0;
+  for (int round = 0; round < 300; ++round) {
+    std::string t = *text;
+    for (int k = 0; k < 1 + round % 4; ++k)
+      t[rng() % t.size()] = alphabet[rng() % (sizeof alphabet - 1)];
+    auto meta = import::parse_meta(t);
+    if (!meta) continue;
+    ++parsed;
+    auto m = import::rebuild_from_vox(rt.scene, *meta);
+    if (!m) continue;
+    ++rebuilt;
+    core::WriteOptions wo;
+    wo.keep_chains = true;
+    (void)core::write_cvr(*m, wo);
+  }
+  std::printf("of 300 damaged sidecars %d parsed and %d rebuilt\n", parsed, rebuilt);
 }
 
 std::vector<uint8_t> file_bytes(const std::string& path) {
