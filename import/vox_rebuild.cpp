@@ -74,7 +74,9 @@ core::Result<std::unordered_map<uint64_t, uint16_t>> new_normals(const Placed& p
   VoxelGrid grid{hi[0] - lo[0] + 1, hi[1] - lo[1] + 1, hi[2] - lo[2] + 1, {}};
   const uint64_t cells = uint64_t(grid.sx) * uint64_t(grid.sy) * uint64_t(grid.sz);
   if (cells > kMaxEditCells)
-    return Error{{}, {}, 0, "the edited object spans " + std::to_string(cells) + " cells (at most " + std::to_string(kMaxEditCells) + ")"};
+    return core::make_error(core::ErrorKind::limit, {}, {}, 0,
+                            "the edited object spans " + std::to_string(cells) + " cells (at most " +
+                                std::to_string(kMaxEditCells) + ")");
   grid.filled.assign(size_t(cells), 0);
   for (const auto& [k, c] : placed) {
     const Vec3s p = unkey(k);
@@ -210,13 +212,15 @@ core::Result<core::Model> rebuild_from_vox(const VoxScene& scene, const CvrMeta&
   for (const VoxInstance& in : scene.instances) {
     auto it = by_node.find(in.name);
     if (it == by_node.end())
-      return Error{{}, "nTRN", 0, "model under node \"" + in.name + "\": no object of the sidecar has that node name"};
+      return core::make_error(core::ErrorKind::not_found, {}, "nTRN", 0,
+                              "model under node \"" + in.name + "\": no object of the sidecar has that node name");
     const size_t o = it->second;
     const Placement& pl = meta.objects[o].placement;
     const VoxModel& vm = scene.models.at(size_t(in.model));
     total += vm.voxels.size();
     if (total > kMaxRebuildVoxels)
-      return Error{{}, "XYZI", 0, "the scene places more than " + std::to_string(kMaxRebuildVoxels) + " voxels"};
+      return core::make_error(core::ErrorKind::limit, {}, "XYZI", 0,
+                              "the scene places more than " + std::to_string(kMaxRebuildVoxels) + " voxels");
     std::unordered_set<uint64_t> c255;
     for (const Vec3s& p : meta.objects[o].colour255) c255.insert(key(p[0], p[1], p[2]));
     const int64_t centre[3] = {vm.sx / 2, vm.sy / 2, vm.sz / 2};

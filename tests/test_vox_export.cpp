@@ -359,6 +359,7 @@ TEST(VoxExport, BadSidecarsAreErrors) {
   auto m = import::rebuild_from_vox(*scene, *meta);
   ASSERT_FALSE(m);
   EXPECT_NE(m.error().message.find("stranger"), std::string::npos);
+  EXPECT_EQ(m.error().kind, core::ErrorKind::not_found);
 }
 
 // Damaged sidecars (a few characters replaced) are parsed, and where they still
