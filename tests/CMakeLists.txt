@@ -75,4 +75,6 @@ add_test(NAME vox_check.golden COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOUR
 add_test(NAME vox_check.real COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/vox_check.py
   --exe $<TARGET_FILE:cvrsplat> --out ${PROJECT_BINARY_DIR}/vox_check/real ${CVRSPLAT_SMAC_DIR})
 # ~2 s of CPU per real file (the export and the check); the timeout allows a busy machine.
-set_tests_properties(vox_check.golden vox_check.real PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)
+# Label "independent": the Python reader is the same in every build, so the sanitizer stages skip it
+# (test_vox_export runs the exporter itself under ASan).
+set_tests_properties(vox_check.golden vox_check.real PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800 LABELS independent)
