@@ -102,11 +102,19 @@ sheet::SheetJobOptions sheet_options(const UnitCommon& c) {
   return o;
 }
 
-// Loads the folder's unit data and makes the output folder.
-core::Result<units::UnitData> prepare(const char* cmd, const UnitCommon& c) {
+// Loads the folder's unit data and makes the output folder. Without --light
+// the units are lit as that folder's game lights them (its system.txt).
+core::Result<units::UnitData> prepare(const char* cmd, UnitCommon& c) {
   auto data = units::load_unit_data(c.smac);
   if (!data) return data.error();
   for (const auto& w : data->warnings) std::fprintf(stderr, "%s: warning: %s\n", cmd, w.c_str());
+  if (!light_given(c.view)) {
+    std::string note;
+    auto light = units::system_light(data.value(), note);
+    if (!light) return light.error();
+    if (!note.empty()) std::fprintf(stderr, "%s: note: %s\n", cmd, note.c_str());
+    c.view.spec.light = light.value();
+  }
   std::error_code ec;
   fs::create_directories(c.out, ec);
   if (!fs::is_directory(c.out)) return core::Error{c.out, {}, 0, "cannot create the output folder"};

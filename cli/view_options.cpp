@@ -1,6 +1,8 @@
 #include "cli/view_options.h"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 
 namespace cvrsplat::cli {
@@ -9,6 +11,28 @@ namespace {
 bool to_vec3(const std::vector<float>& v, core::Vec3f& out) {
   if (v.size() != 3) return false;
   out = {v[0], v[1], v[2]};
+  return true;
+}
+
+// --light / --shadow-light: "shipped", "builtin" or x,y,z, the last
+// normalised in double and stored as float32 as the game does (render/light.h).
+bool to_light(const std::string& s, core::Vec3f& out) {
+  if (s == "shipped") return out = render::kShippedLight, true;
+  if (s == "builtin") return out = render::kBuiltinLight, true;
+  double v[3];
+  const char* p = s.c_str();
+  for (int i = 0; i < 3; ++i) {
+    char* end = nullptr;
+    errno = 0;
+    v[i] = std::strtod(p, &end);
+    if (end == p || errno == ERANGE) return false;
+    p = end;
+    if (i < 2 && *p++ != ',') return false;
+  }
+  if (*p) return false;
+  const auto l = render::light_vector(v[0], v[1], v[2]);
+  if (!l) return false;
+  out = *l;
   return true;
 }
 
@@ -31,8 +55,11 @@ void add_view_options(CLI::App& app, ViewArgs& a) {
       {"flat", render::LightModel::flat}};
   app.add_option("--light-model", a.spec.light_model, "engine | lambert | flat")
       ->transform(CLI::CheckedTransformer(models, CLI::ignore_case));
-  app.add_option("--light", a.light, "x,y,z light vector, world frame (default -1,1,1 /sqrt 3)")
-      ->delimiter(',')->expected(3);
+  app.add_option("--light", a.light,
+                 "shading light: shipped (the game's 6,4,15, default) | builtin (the exe's -1,1,1) | x,y,z "
+                 "(world frame, normalised); default with --smac: its system.txt");
+  app.add_option("--shadow-light", a.shadow_light,
+                 "shadow pass light: x,y,z | builtin | shipped (default builtin, as the game: not --light)");
   app.add_flag("--light-travels", a.spec.light_travels,
                "lambert: --light is the direction light travels (lit side faces -L)");
   app.add_option("--level", a.spec.level, "flat: the level of every voxel, 0..23")
@@ -73,13 +100,17 @@ bool finish_view_options(ViewArgs& a, const char* cmd) {
     std::fprintf(stderr, "%s: --offset takes x,y,z\n", cmd);
     return false;
   }
-  if (!a.light.empty()) {
+  if (!a.light.empty() && !to_light(a.light, spec.light)) {
+    std::fprintf(stderr, "%s: --light takes shipped, builtin or x,y,z (not all 0)\n", cmd);
+    return false;
+  }
+  if (!a.shadow_light.empty()) {
     core::Vec3f l;
-    if (!to_vec3(a.light, l)) {
-      std::fprintf(stderr, "%s: --light takes x,y,z\n", cmd);
+    if (!to_light(a.shadow_light, l)) {
+      std::fprintf(stderr, "%s: --shadow-light takes shipped, builtin or x,y,z (not all 0)\n", cmd);
       return false;
     }
-    spec.light = l;
+    spec.shadow_light = l;
   }
   if (!a.scale_tweak.empty()) {
     int num = 0, den = 0;

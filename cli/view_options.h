@@ -1,6 +1,7 @@
 // The view options shared by `cvrsplat render` and `cvrsplat sheet`: one
 // registration of the flags that fill render::ViewSpec (zoom, scale,
-// scale-tweak, LOD, offset, animation file, light model and vector, level,
+// scale-tweak, LOD, offset, animation file, light model, light and shadow
+// light (render/light.h), level,
 // splat, colour path), so both commands take them with the same names,
 // checks and defaults (docs/render.md lists them). Facing, frame and canvas
 // stay with each command: a sheet has many facings and frames.
@@ -22,12 +23,16 @@ namespace cvrsplat::cli {
 struct ViewArgs {
   render::ViewSpec spec;
   std::string anim;  // --anim FILE, empty = each model's own animation
-  std::vector<float> offset, light;
+  std::vector<float> offset;
+  std::string light, shadow_light;  // "shipped" | "builtin" | "x,y,z"; empty = not given
   std::string scale_tweak;
   float scale = 0;
 };
 
 void add_view_options(CLI::App& app, ViewArgs& a);
+
+// True when --light was given (else a game folder's system.txt may set it).
+inline bool light_given(const ViewArgs& a) { return !a.light.empty(); }
 
 // Moves the parsed values into a.spec. On a usage error prints
 // "CMD: what is wrong" to stderr and returns false (exit code 2).

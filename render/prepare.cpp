@@ -48,21 +48,6 @@ const core::Animation* animation_of(const ScenePart& part, size_t i) {
   return obj.has_animation ? &obj.anim : nullptr;
 }
 
-core::Vec3f default_light() {
-  // engine-render §1.1: the static vector at 0x68b9c0.
-  return {-0.57735f, 0.57735f, 0.57735f};
-}
-
-// A given light is normalised, as the game does with VEH_LIGHT_DIR_MAP
-// (engine-render §1.1): the engine rule takes acos of the raw z.
-core::Vec3f light_of(const ViewSpec& spec) {
-  if (!spec.light) return default_light();
-  const core::Vec3f& l = *spec.light;
-  const double n = std::sqrt(double(l[0]) * l[0] + double(l[1]) * l[1] + double(l[2]) * l[2]);
-  if (!(n > 0) || !std::isfinite(n)) return default_light();
-  return {float(l[0] / n), float(l[1] / n), float(l[2] / n)};
-}
-
 // --light-model lambert: level = round(23·max(0, n·ℓ)) with the decoded
 // normal taken to the world frame and turned toward the viewer (cvr-format §3.1).
 void lambert_levels(const Camera& cam, const core::Mat3f& M, const core::Vec3f& light,
@@ -127,7 +112,9 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
   out.chains.clear();
 
   const Camera cam = make_camera(spec.facing, out.scale);
-  const core::Vec3f light = light_of(spec);
+  // Used as stored, like the game's float32 copy of 0x68b9c0: normalising
+  // again would move the last bit (the engine rule takes acos of the raw z).
+  const core::Vec3f light = spec.light;
   const bool per_object_levels = spec.light_model != LightModel::engine;
   const PaletteRgb& scene_rgb = scene.rgb();
 

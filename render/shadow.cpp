@@ -50,7 +50,9 @@ Camera shadow_camera(const Camera& cam, const core::Vec3f& L) {
 }  // namespace
 
 core::Vec3f shadow_vector(const ViewSpec& spec) {
-  const core::Vec3f light = spec.light ? *spec.light : core::Vec3f{-0.57735f, 0.57735f, 0.57735f};
+  // engine-details §7: the game's shadow vector comes from hard-coded
+  // constants (0x4c920c), never from VEH_LIGHT_DIR_MAP.
+  const core::Vec3f light = spec.shadow_light.value_or(kBuiltinLight);
   const Camera cam = make_camera(0, 1.f);
   // C is a rotation, so C⁻¹ = Cᵀ.
   core::Vec3f v;

@@ -5,8 +5,9 @@
 // scale; the projection is rounded and stepped in the same 24.8 fixed point
 // as the object pass (engine-details §2), with the object's own LOD, frame,
 // hidden flags and 1×1/2×2 footprint, and there is no depth test: the result
-// is a mask. The shadow vector is C⁻¹·light (engine-details §4, cvr-format
-// §4.3), light being the view's light vector (default (−1, 1, 1)/√3), so the
+// is a mask. The shadow vector is C⁻¹·L (engine-details §4, cvr-format §4.3)
+// with L = ViewSpec::shadow_light, by default the game's hard-coded
+// (−1, 1, 1)/√3 whatever the shading light is (engine-details §7), so the
 // default shadow falls below-left of the unit.
 //
 // prepare_shadow fills a PreparedView whose depth is 0 everywhere: drawn by
@@ -22,7 +23,7 @@
 
 namespace cvrsplat::render {
 
-// C⁻¹·light, float32 (world frame after the facing rotation).
+// C⁻¹·L, float32, L = spec.shadow_light or the built-in (−1, 1, 1)/√3.
 core::Vec3f shadow_vector(const ViewSpec& spec);
 
 // The shadow pass of the view SPEC of SCENE on CANVAS (anchor as for the unit).

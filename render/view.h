@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/model.h"
+#include "render/light.h"
 
 namespace cvrsplat::render {
 
@@ -60,7 +61,12 @@ struct ViewSpec {
   int lod = -1;                    // -1: the engine's rule; else forced (clamped to the chain)
   core::Vec3f offset{};            // scene units, added to every location of every part
   LightModel light_model = LightModel::engine;
-  std::optional<core::Vec3f> light;  // default (−1, 1, 1)/√3, world frame after the facing
+  // The shading light, a float32 unit vector in the world frame after the
+  // facing, used as given (light_vector() makes one from any direction).
+  core::Vec3f light = kShippedLight;
+  // The shadow pass's light, same frame; nullopt = the game's own (−1, 1, 1)/√3,
+  // which does not follow `light` (render/light.h).
+  std::optional<core::Vec3f> shadow_light;
   bool light_travels = false;      // lambert only: light is the direction light travels (ℓ = −L)
   int level = 23;                  // flat: the level of every voxel (clamped to 0..23)
   SplatMode splat = SplatMode::engine;

@@ -82,7 +82,8 @@ Json cvrsplat_block(const Sheet& s, const SheetSpec& spec, const SheetMeta& meta
   b["lod"] = v.lod;
   b["offset"] = vec(v.offset);
   b["light_model"] = light_name(v.light_model);
-  b["light"] = vec(v.light ? *v.light : core::Vec3f{-0.57735f, 0.57735f, 0.57735f});
+  b["light"] = vec(v.light);
+  b["shadow_light"] = vec(v.shadow_light.value_or(render::kBuiltinLight));
   if (v.light_model == render::LightModel::lambert) b["light_travels"] = v.light_travels;
   if (v.light_model == render::LightModel::flat) b["level"] = v.level;
   b["colour"] = v.colour == render::ColourPath::material ? "material" : "palette";

@@ -90,7 +90,55 @@ TEST(GameText, SystemColoursAddTen) {
   EXPECT_EQ(sys->armour[1], 233);
   EXPECT_EQ(sys->trans_colour, 62);
   EXPECT_EQ(sys->trans_end, 60);
-  EXPECT_EQ(sys->light_dir, (std::array<int, 3>{6, 4, 15}));
+  ASSERT_TRUE(sys->light_dir);
+  EXPECT_EQ(sys->light_dir->xyz, (std::array<int, 3>{6, 4, 15}));
+  EXPECT_EQ(sys->light_dir->line, 22);
+}
+
+// #VEH_LIGHT_DIR_MAP as the game reads it (engine-details §7, "The shipped light").
+std::array<int, 3> light_of(const std::string& text) {
+  const auto l = units::parse_light_dir(text);
+  return l ? l->xyz : std::array<int, 3>{-99, -99, -99};
+}
+
+TEST(GameText, LightDirIsXYZInOrderWithSignsAsWritten) {
+  EXPECT_EQ(light_of("#VEH_LIGHT_DIR_MAP\n6, 4, 15\n"), (std::array<int, 3>{6, 4, 15}));
+  EXPECT_EQ(light_of("#VEH_LIGHT_DIR_MAP\n15,4,6\n"), (std::array<int, 3>{15, 4, 6}));
+  EXPECT_EQ(light_of("#VEH_LIGHT_DIR_MAP\n-1, 1, -1\n"), (std::array<int, 3>{-1, 1, -1}));
+  EXPECT_EQ(light_of("#VEH_LIGHT_DIR_MAP\n+3,  -0 , 2"), (std::array<int, 3>{3, 0, 2}));  // no final newline
+}
+
+TEST(GameText, LightDirNumbersTruncateLikeAtoi) {
+  EXPECT_EQ(light_of("#VEH_LIGHT_DIR_MAP\n6.5, 4.9, -15.99\n"), (std::array<int, 3>{6, 4, -15}));
+  EXPECT_EQ(light_of("#VEH_LIGHT_DIR_MAP\n6 ;x, 4abc, 15 ; the sun\n"), (std::array<int, 3>{6, 4, 15}));
+  EXPECT_EQ(light_of("#VEH_LIGHT_DIR_MAP\n0x10, 0b101, 0d7\n"), (std::array<int, 3>{16, 5, 7}));
+  EXPECT_EQ(light_of("#VEH_LIGHT_DIR_MAP\n6, 4\n"), (std::array<int, 3>{6, 4, 0}));  // missing z reads 0
+  EXPECT_EQ(light_of("#VEH_LIGHT_DIR_MAP\n99999999999, -99999999999, x\n"),
+            (std::array<int, 3>{2147483647, -2147483647 - 1, 0}));
+}
+
+TEST(GameText, LightDirKeyInAnyCaseAndAnyLineEnd) {
+  EXPECT_EQ(light_of("#veh_light_dir_map\r\n6, 4, 15\r\n"), (std::array<int, 3>{6, 4, 15}));
+  EXPECT_EQ(light_of("#Veh_Light_Dir_Map  ; the sun\n6, 4, 15"), (std::array<int, 3>{6, 4, 15}));
+  EXPECT_EQ(light_of("x\r\n#VEH_LIGHT_DIR_MAP\r\n1, 2, 3\r\n#VEH_LIGHT_DIR_MAP\r\n4, 5, 6\r\n"),
+            (std::array<int, 3>{1, 2, 3}))
+      << "the first key counts";
+  const auto l = units::parse_light_dir("; c\n\n#VEH_LIGHT_DIR_MAP\r\n0, 0, 0\r\n");
+  ASSERT_TRUE(l);
+  EXPECT_EQ(l->xyz, (std::array<int, 3>{0, 0, 0}));
+  EXPECT_EQ(l->line, 4);
+  EXPECT_EQ(l->offset, 25u);
+}
+
+TEST(GameText, LightDirMissingKeyIsNotAnError) {
+  EXPECT_FALSE(units::parse_light_dir("#VEHICLECOLORING\n95\n"));
+  EXPECT_FALSE(units::parse_light_dir(""));
+  EXPECT_FALSE(units::parse_light_dir("#VEH_LIGHT_DIR\n6, 4, 15\n"));
+  std::string text = kSystemFixture;
+  text.resize(text.find("#VEH_LIGHT_DIR_MAP"));
+  auto sys = core::parse_system_txt(text, "system.txt");
+  ASSERT_TRUE(sys) << sys.error().to_string();
+  EXPECT_FALSE(sys->light_dir);
 }
 
 TEST(GameText, ErrorsNameFileSectionAndLine) {
@@ -153,7 +201,8 @@ TEST(RealGameFiles, SystemTxtGivesTheShippedValues) {
   EXPECT_EQ(sys->trans_begin, 30);
   EXPECT_EQ(sys->trans_end, 60);
   EXPECT_EQ(sys->slot_names[1], "GAIAN GREEN");
-  EXPECT_EQ(sys->light_dir, (std::array<int, 3>{6, 4, 15}));
+  ASSERT_TRUE(sys->light_dir);
+  EXPECT_EQ(sys->light_dir->xyz, (std::array<int, 3>{6, 4, 15}));
 }
 
 TEST(RealGameFiles, AlphaTxtListsMatchEngineUnits1) {

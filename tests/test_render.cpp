@@ -2,6 +2,8 @@
 // LOD rule on the real VLIGHTS.cvr.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <bit>
 #include <cmath>
 #include <numbers>
 
@@ -33,10 +35,10 @@ core::Model one_voxel_model(test::FixtureVoxel v, float upp = 2.0f, int frames =
 }
 
 // The light quantisation of engine-render §1.1, written out independently
-// for an object with identity matrix: L_obj = Rᵀ·L.
-render::LightAngles expected_light(int facing) {
+// for an object with identity matrix: L_obj = Rᵀ·L (L defaults to the
+// built-in (−1, 1, 1)/√3).
+render::LightAngles expected_light(int facing, std::array<double, 3> l = {-0.57735, 0.57735, 0.57735}) {
   const double a = double(float(facing * double(0.785375f)));
-  const double l[3] = {-0.57735, 0.57735, 0.57735};
   double x = std::cos(a) * l[0] + std::sin(a) * l[1];
   double y = -std::sin(a) * l[0] + std::cos(a) * l[1];
   double z = l[2];
@@ -62,18 +64,50 @@ TEST(LightTable, ClosedFormGivesTheDocumentedSamples) {
   EXPECT_EQ(render::light_table_entry(0, 2137), 0);  // unreachable padding
 }
 
-TEST(LightTable, DefaultLightOfAnUnrotatedObjectIsRow14Column33) {
+TEST(LightTable, BuiltinLightOfAnUnrotatedObjectIsRow14Column33) {
   const core::Model m = one_voxel_model({0, 0, 0, 0, 1});
   render::PreparedView v;
-  render::prepare_view(Scene::of(m), ViewSpec{}, render::game_cell(0), v);
+  ViewSpec spec;
+  spec.light = render::kBuiltinLight;
+  render::prepare_view(Scene::of(m), spec, render::game_cell(0), v);
   ASSERT_EQ(v.objects.size(), 1u);
   EXPECT_EQ(v.objects[0].light.a2L, 14);
   EXPECT_EQ(v.objects[0].light.a1L, 33);
-  ViewSpec spec;  // a given light is normalised first, as the game does
-  spec.light = core::Vec3f{-2, 2, 2};
+  const auto l = render::light_vector(-2, 2, 2);  // any length, normalised as the game does
+  ASSERT_TRUE(l);
+  spec.light = *l;
   render::prepare_view(Scene::of(m), spec, render::game_cell(0), v);
   EXPECT_EQ(v.objects[0].light.a2L, 14);
   EXPECT_EQ(v.objects[0].light.a1L, 33);
+}
+
+uint32_t bits(float f) { return std::bit_cast<uint32_t>(f); }
+
+// engine-details §7, "The shipped light": (6, 4, 15) normalised in double,
+// stored float32, is the default of every view.
+TEST(LightTable, ShippedLightIsTheGamesFloat32VectorAndTheDefault) {
+  const render::ViewSpec spec;
+  EXPECT_EQ(bits(spec.light[0]), 0x3eb8941fu);
+  EXPECT_EQ(bits(spec.light[1]), 0x3e761ad3u);
+  EXPECT_EQ(bits(spec.light[2]), 0x3f66b926u);
+  const auto l = render::light_vector(6, 4, 15);
+  ASSERT_TRUE(l);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(bits((*l)[i]), bits(render::kShippedLight[i])) << i;
+  EXPECT_EQ(bits(render::kBuiltinLight[0]), bits(-0.57735f));  // the exe's constants, not 1/√3 rounded
+  EXPECT_FALSE(render::light_vector(0, 0, 0));
+  EXPECT_FALSE(render::light_vector(std::nan(""), 1, 1));
+  EXPECT_FALSE(spec.shadow_light);
+
+  const core::Model m = one_voxel_model({0, 0, 0, 0, 1});
+  render::PreparedView v;
+  for (int facing : {0, 3, 6}) {
+    ViewSpec f;
+    f.facing = facing;
+    render::prepare_view(Scene::of(m), f, render::game_cell(0), v);
+    const auto want = expected_light(facing, {6 / std::sqrt(277.0), 4 / std::sqrt(277.0), 15 / std::sqrt(277.0)});
+    EXPECT_EQ(v.objects[0].light.a2L, want.a2L) << facing;
+    EXPECT_EQ(v.objects[0].light.a1L, want.a1L) << facing;
+  }
 }
 
 // cvr-format §4.2/§4.4 and engine-details §1.4 in double: pixel =
@@ -107,6 +141,7 @@ TEST(Render, OneVoxelLandsOnThePredictedPixelWithThePredictedLevel) {
     const core::Model m = one_voxel_model({v[0], v[1], v[2], normal, colour});
     ViewSpec spec;
     spec.facing = facing;
+    spec.light = render::kBuiltinLight;
     spec.canvas = Canvas{200, 200, 100, 100};
     const Frame f = render::render_view(Scene::of(m), spec);
     ASSERT_EQ(covered(f), 1) << facing;

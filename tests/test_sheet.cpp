@@ -3,6 +3,7 @@
 // is the union of its parts, recipes and --part parse (render/sheet*.h).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -190,12 +191,49 @@ TEST(Sheet, ShadowFallsBelowLeft) {
   }
 }
 
-// The shadow vector is C⁻¹·(−1, 1, 1)/√3 (engine-details §4).
-TEST(Sheet, ShadowVectorIsTheCameraInverseOfTheLight) {
-  const core::Vec3f v = render::shadow_vector(render::ViewSpec{});
+// The shadow vector is C⁻¹·(−1, 1, 1)/√3 (engine-details §4), whatever the
+// shading light (engine-details §7: the game builds it from constants);
+// ViewSpec::shadow_light replaces it.
+TEST(Sheet, ShadowVectorIsTheCameraInverseOfTheBuiltinLight) {
+  render::ViewSpec spec;
+  const core::Vec3f v = render::shadow_vector(spec);
   EXPECT_NEAR(v[0], -0.577, 1e-3);
   EXPECT_NEAR(v[1], -0.211, 1e-3);
   EXPECT_NEAR(v[2], -0.789, 1e-3);
+  for (const core::Vec3f& l : {render::kBuiltinLight, core::Vec3f{1, 0, 0}}) {
+    spec.light = l;
+    EXPECT_EQ(render::shadow_vector(spec), v);
+  }
+  spec.shadow_light = render::kBuiltinLight;
+  EXPECT_EQ(render::shadow_vector(spec), v);
+  spec.shadow_light = render::kShippedLight;
+  const core::Vec3f w = render::shadow_vector(spec);
+  EXPECT_GT(std::fabs(w[0] - v[0]), 0.1f);
+  EXPECT_NEAR(std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]), 1, 1e-6);  // C is a rotation
+}
+
+// The shadow mask of a real view does not change with the shading light.
+TEST(Sheet, ShadowMaskIgnoresTheShadingLight) {
+  const core::Model m = load("turret.cvr");
+  const render::Scene scene = render::Scene::of(m);
+  render::ViewSpec spec;
+  spec.canvas = render::Canvas{200, 160, 100, 100};
+  render::PreparedView pv;
+  render::Frame a, b, c;
+  render::prepare_shadow(scene, spec, *spec.canvas, pv);
+  render::draw_shadow(pv, a);
+  spec.light = render::kBuiltinLight;
+  render::prepare_shadow(scene, spec, *spec.canvas, pv);
+  render::draw_shadow(pv, b);
+  EXPECT_TRUE(a.coverage == b.coverage);
+  int drawn = 0;
+  for (int y = 0; y < a.coverage.height(); ++y)
+    for (int x = 0; x < a.coverage.width(); ++x) drawn += a.coverage.at(x, y);
+  EXPECT_GT(drawn, 100);
+  spec.shadow_light = render::kShippedLight;  // a steeper light: another shadow
+  render::prepare_shadow(scene, spec, *spec.canvas, pv);
+  render::draw_shadow(pv, c);
+  EXPECT_FALSE(a.coverage == c.coverage);
 }
 
 // Two parts far apart: where only one part draws, the assembly shows that

@@ -3,9 +3,11 @@
 // engine-refs unit images), its JSON the parts list; a sheet lists its parts
 // in meta.cvrsplat.sources; bad names are usage errors (2), a missing part
 // file an input error (1) naming the unit and the file; `units --chassis
-// speeder` writes one sheet per allowed design and an index of them all.
+// speeder` writes one sheet per allowed design and an index of them all;
+// the default light is the game folder's system.txt, read as the game does.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -39,6 +41,87 @@ CliRun run_cvrsplat(const std::string& args, const fs::path& dir) {
   return r;
 }
 
+// Pixels of a --views PNG whose index differs from the reference image REF.
+int views_differ(const io::IndexedImage& mine, const std::string& ref_path) {
+  auto ref = io::read_indexed_png(ref_path);
+  EXPECT_TRUE(ref) << ref.error().to_string();
+  if (!ref || mine.indices.width() != ref->indices.width() || mine.indices.height() != ref->indices.height())
+    return -1;
+  int diff = 0;
+  for (int y = 0; y < ref->indices.height(); ++y)
+    for (int x = 0; x < ref->indices.width(); ++x) {
+      // Undrawn pixels are the PNG's transparent index; the reference writes 0 there.
+      const uint8_t m = mine.indices.at(x, y);
+      diff += (mine.alpha[m] == 0 ? 0 : m) != ref->indices.at(x, y);
+    }
+  return diff;
+}
+
+// A game folder at DIR: links to every file of SMAC but system.txt, which is
+// SMAC's with its #VEH_LIGHT_DIR_MAP line and the next replaced by LIGHT.
+void modded_folder(const std::string& smac, const fs::path& dir, const std::string& light) {
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string sys;
+  for (const auto& e : fs::directory_iterator(smac)) {
+    std::string lower = e.path().filename().string();
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (lower != "system.txt") {
+      fs::create_symlink(e.path(), dir / e.path().filename());
+      continue;
+    }
+    std::ifstream f(e.path(), std::ios::binary);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    sys = ss.str();
+  }
+  const size_t key = sys.find("#VEH_LIGHT_DIR_MAP");
+  ASSERT_NE(key, std::string::npos);
+  const size_t numbers_end = sys.find('\n', sys.find('\n', key) + 1);
+  sys.replace(key, numbers_end == std::string::npos ? std::string::npos : numbers_end + 1 - key, light);
+  std::ofstream(dir / "system.txt", std::ios::binary) << sys;
+}
+
+TEST(UnitCli, DefaultLightIsTheFoldersSystemTxt) {
+  const std::string smac = test::smac_dir(), refs = test::refs_dir();
+  if (smac.empty() || refs.empty()) GTEST_SKIP() << "no ../shared/testdata/smac or engine-refs";
+  const fs::path root = fs::path(test::binary_dir()) / "unit_cli_light", out = root / "out", game = root / "game";
+  const std::string views = " -o '" + out.string() + "' --views --facings 0,3 --chassis speeder --weapon laser --armour synthmetal";
+  const std::string name = "Speeder-Laser-Synthmetal_Armor-Fission_Plant-slot1";
+  const std::string ref = "Speeder-Laser-Synthmetal_Armor-Fission_Reactor-slot1_f";
+  const auto differ = [&](const std::string& set, int f) {
+    auto mine = io::read_indexed_png((out / (name + "_f" + std::to_string(f) + ".png")).string());
+    EXPECT_TRUE(mine) << mine.error().to_string();
+    return mine ? views_differ(mine.value(), refs + set + ref + std::to_string(f) + ".png") : -1;
+  };
+  // Lower-case key, CR LF, decimals truncated as atoi does: the shipped 6, 4, 15.
+  modded_folder(smac, game, "#veh_light_dir_map\r\n6.9, 4.2, 15.7\r\n");
+  CliRun r = run_cvrsplat("unit --smac '" + game.string() + "'" + views, root);
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (int f : {0, 3}) EXPECT_EQ(differ("/shipped-light/units/", f), 0) << f;
+  // --light builtin replaces it: the top-level references.
+  r = run_cvrsplat("unit --smac '" + game.string() + "' --light builtin" + views, root);
+  ASSERT_EQ(r.code, 0) << r.output;
+  for (int f : {0, 3}) EXPECT_EQ(differ("/units/", f), 0) << f;
+  // No key: the exe's built-in light, with a note.
+  modded_folder(smac, game, "");
+  r = run_cvrsplat("unit --smac '" + game.string() + "'" + views, root);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(r.output.find("no #VEH_LIGHT_DIR_MAP"), std::string::npos) << r.output;
+  for (int f : {0, 3}) EXPECT_EQ(differ("/units/", f), 0) << f;
+  // 0, 0, 0: an input error naming the file and the line.
+  modded_folder(smac, game, "#VEH_LIGHT_DIR_MAP\n0, 0, 0\n");
+  r = run_cvrsplat("unit --smac '" + game.string() + "'" + views, root);
+  EXPECT_EQ(r.code, 1) << r.output;
+  EXPECT_NE(r.output.find("system.txt"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("#VEH_LIGHT_DIR_MAP line "), std::string::npos) << r.output;
+  // ... unless --light replaces it.
+  r = run_cvrsplat("unit --smac '" + game.string() + "' --light 6,4,15" + views, root);
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(differ("/shipped-light/units/", 3), 0);
+  fs::remove_all(root);
+}
+
 TEST(UnitCli, SpeederLaserMatchesTheGameAndListsItsParts) {
   const std::string smac = test::smac_dir(), refs = test::refs_dir();
   if (smac.empty() || refs.empty()) GTEST_SKIP() << "no ../shared/testdata/smac or engine-refs";
@@ -53,19 +136,8 @@ TEST(UnitCli, SpeederLaserMatchesTheGameAndListsItsParts) {
   for (int f = 0; f < 8; ++f) {
     auto mine = io::read_indexed_png((out / (name + "_f" + std::to_string(f) + ".png")).string());
     ASSERT_TRUE(mine) << mine.error().to_string();
-    auto ref = io::read_indexed_png(refs + "/units/Speeder-Laser-Synthmetal_Armor-Fission_Reactor-slot1_f" +
-                                        std::to_string(f) + ".png");
-    ASSERT_TRUE(ref) << ref.error().to_string();
-    ASSERT_EQ(mine->indices.width(), ref->indices.width());
-    ASSERT_EQ(mine->indices.height(), ref->indices.height());
-    int diff = 0;
-    for (int y = 0; y < ref->indices.height(); ++y)
-      for (int x = 0; x < ref->indices.width(); ++x) {
-        // Undrawn pixels are the PNG's transparent index; the reference writes 0 there.
-        const uint8_t m = mine->indices.at(x, y);
-        diff += (mine->alpha[m] == 0 ? 0 : m) != ref->indices.at(x, y);
-      }
-    EXPECT_EQ(diff, 0) << "facing " << f;
+    EXPECT_EQ(views_differ(mine.value(), refs + "/shipped-light/units/Speeder-Laser-Synthmetal_Armor-Fission_Reactor-slot1_f" +
+                                        std::to_string(f) + ".png"), 0) << "facing " << f;
   }
   std::ifstream jf(out / (name + ".unit.json"));
   ASSERT_TRUE(jf);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <climits>
+#include <cstdint>
 
 namespace cvrsplat::units {
 namespace {
@@ -128,7 +130,54 @@ int find_row(const std::vector<Row>& rows, std::string_view name, bool short_nam
   return -1;
 }
 
+// The game's number reader on one field (parse_light_dir's contract).
+int game_number(std::string_view f) {
+  size_t i = 0;
+  while (i < f.size() && (f[i] == ' ' || f[i] == '\t')) ++i;
+  bool negative = false;
+  if (i < f.size() && (f[i] == '-' || f[i] == '+')) negative = f[i++] == '-';
+  int base = 10;
+  if (i + 1 < f.size() && f[i] == '0') {
+    const char p = static_cast<char>(std::tolower(static_cast<unsigned char>(f[i + 1])));
+    base = p == 'x' ? 16 : p == 'b' ? 2 : 10;
+    if (p == 'x' || p == 'b' || p == 'd') i += 2;
+  }
+  int64_t v = 0;
+  for (; i < f.size(); ++i) {
+    const int c = std::tolower(static_cast<unsigned char>(f[i]));
+    const int d = c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : 99;
+    if (d >= base) break;
+    v = std::min<int64_t>(v * base + d, int64_t{1} << 32);  // saturates below
+  }
+  if (negative) v = -v;
+  return static_cast<int>(std::clamp<int64_t>(v, INT32_MIN, INT32_MAX));
+}
+
+std::optional<LightDir> read_light_dir(const GameText& gt, std::string_view text) {
+  const TextSection* s = gt.find("VEH_LIGHT_DIR_MAP");
+  if (!s) return std::nullopt;
+  LightDir out;
+  out.line = s->line + 1;
+  // The line right after the key, whatever it holds (the game reads it as is).
+  const size_t eol = text.find('\n', s->offset);
+  out.offset = eol == std::string_view::npos ? text.size() : eol + 1;
+  std::string_view line = text.substr(out.offset);
+  line = line.substr(0, line.find('\n'));
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  for (size_t i = 0, start = 0; i < 3 && start <= line.size(); ++i) {
+    const size_t comma = line.find(',', start);
+    out.xyz[i] = game_number(line.substr(start, comma == std::string_view::npos ? comma : comma - start));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
 }  // namespace
+
+std::optional<LightDir> parse_light_dir(std::string_view text) {
+  return read_light_dir(parse_game_text(text), text);
+}
 
 const TextSection* GameText::find(std::string_view name) const {
   for (const auto& s : sections)
@@ -190,11 +239,7 @@ core::Result<SystemColours> parse_system_txt(std::string_view text, const std::s
   CVRSPLAT_TRY(tb, rd.number(*tr, tr->rows[0], 1));
   CVRSPLAT_TRY(te, rd.number(*tr, tr->rows[0], 2));
   out.trans_colour = tc, out.trans_begin = tb, out.trans_end = te;
-  CVRSPLAT_TRY(ld, rd.section("VEH_LIGHT_DIR_MAP", 1));
-  for (size_t i = 0; i < 3; ++i) {
-    CVRSPLAT_TRY(v, rd.number(*ld, ld->rows[0], i));
-    out.light_dir[i] = v;
-  }
+  out.light_dir = read_light_dir(gt, text);
   return out;
 }
 

@@ -7,7 +7,8 @@
 // 1-based line number, byte offset and comma-separated fields, trimmed.
 //
 // parse_system_txt and parse_alpha_txt read the sections the unit builder
-// needs (engine-units §1, §2.1). Names are kept exactly as the file spells
+// needs (engine-units §1, §2.1); #VEH_LIGHT_DIR_MAP is optional, as in the
+// game (parse_light_dir). Names are kept exactly as the file spells
 // them ("'Copter", "Fission Plant"). Every error (missing section, too few
 // rows, a field that is not a number, a #UNITS reference to an unknown name)
 // is an Error whose file is the label, whose chunk_path is "#SECTION line N"
@@ -16,6 +17,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -49,13 +51,29 @@ GameText parse_game_text(std::string_view text, const std::string& label = {});
 
 // ---- system.txt (engine-units §2.1) ----
 
+// `#VEH_LIGHT_DIR_MAP` read as the game reads it (engine-details §7, "The
+// shipped light", 0x4564a5): the first line "#VEH_LIGHT_DIR_MAP" in any case,
+// then the very next line's comma-separated numbers as x, y, z in that order,
+// each parsed by the game's number reader (leading blanks, an optional sign,
+// a 0x / 0b / 0d prefix for hex / binary / decimal, else C atoi: digits up
+// to the first other character, so "6.5" reads 6); a missing number is 0.
+// Values saturate at the int range. No sign change, no axis swap.
+struct LightDir {
+  std::array<int, 3> xyz{};
+  int line = 0;          // 1-based line of the numbers
+  uint64_t offset = 0;   // its byte offset
+};
+
+// nullopt when the file has no such key.
+std::optional<LightDir> parse_light_dir(std::string_view text);
+
 struct SystemColours {
   std::array<int, 8> vehicle{};              // #VEHICLECOLORING values as written, slot order
   std::array<std::string, 8> slot_names;     // the text after each value ("GAIAN GREEN")
   std::array<int, 4> armour{};               // #ARMORCOLORING: Plasma, Silksteel, Neutronium, Antimatter
   std::array<std::string, 4> armour_names;
   int trans_colour = 0, trans_begin = 0, trans_end = 0;  // #ARMORCOLORING_TRANS
-  std::array<int, 3> light_dir{};            // #VEH_LIGHT_DIR_MAP, unmapped (engine-details §7)
+  std::optional<LightDir> light_dir;         // #VEH_LIGHT_DIR_MAP; nullopt = no such key
 
   // The palette index the game uses: value + 10, wrapped to a byte (`add eax,0xa; and eax,0xff`).
   static uint8_t game_index(int value) { return static_cast<uint8_t>((value + 10) & 0xff); }

@@ -8,6 +8,7 @@
 #include "units/game_text.h"
 #include "units/pcx.h"
 #include "io/sha256.h"
+#include "render/light.h"
 
 namespace cvrsplat::units {
 namespace {
@@ -49,7 +50,7 @@ const char* offset_source_file(PartOffset o) {
 core::Result<UnitData> load_unit_data(const std::string& folder) {
   auto dir = units::GameDir::open(folder);
   if (!dir) return dir.error();
-  UnitData d{std::move(dir.value()), {}, {}, {}, {}, {}, {}, {}, {}};
+  UnitData d{std::move(dir.value()), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
 
   auto alpha_text = read_text(d.dir, "alpha.txt");
   if (!alpha_text) return alpha_text.error();
@@ -68,12 +69,14 @@ core::Result<UnitData> load_unit_data(const std::string& folder) {
     d.warnings.push_back(folder + ": system.txt not found; using the exe's default colours, which do not match "
                                   "the shipped game (engine-units §2.1)");
   } else {
+    d.system_txt = d.dir.find("system.txt");
     auto sys_text = read_text(d.dir, "system.txt");
     if (!sys_text) return sys_text.error();
-    auto sys = units::parse_system_txt(sys_text.value(), d.dir.find("system.txt"));
+    auto sys = units::parse_system_txt(sys_text.value(), d.system_txt);
     if (!sys) return sys.error();
     d.keys = colour_keys(sys.value());
     d.slot_names = sys->slot_names;
+    d.light_dir = sys->light_dir;
   }
 
   auto vbp_path = d.dir.require("VBP.cvr", "the faction colour template");
@@ -97,6 +100,20 @@ core::Result<UnitData> load_unit_data(const std::string& folder) {
                                                                     : d.offsets.ht_lights) = delta;
   }
   return d;
+}
+
+core::Result<core::Vec3f> system_light(const UnitData& data, std::string& note) {
+  note.clear();
+  if (!data.light_dir) {
+    note = (data.system_txt.empty() ? std::string("no system.txt") : data.system_txt + " has no #VEH_LIGHT_DIR_MAP") +
+           ": the exe's built-in light (-1, 1, 1)/sqrt 3, as the game";
+    return render::kBuiltinLight;
+  }
+  const auto& v = data.light_dir->xyz;
+  if (auto l = render::light_vector(v[0], v[1], v[2])) return *l;
+  return core::make_error(core::ErrorKind::format, data.system_txt,
+                          "#VEH_LIGHT_DIR_MAP line " + std::to_string(data.light_dir->line), data.light_dir->offset,
+                          "the light vector is 0, 0, 0 (the game would shade with NaN)");
 }
 
 core::Result<std::shared_ptr<const core::Model>> ModelCache::get(const units::GameDir& dir, const std::string& file) {

@@ -5,7 +5,8 @@
 // palette.pcx, system.txt, VBP.cvr and the four animation files of the
 // offsets, and builds the colour tables once. Missing alpha.txt, palette.pcx
 // or VBP.cvr is an Error; a missing system.txt falls back to the exe's
-// colours with a warning (engine-units §2.1); a missing animation file is an
+// colours with a warning (engine-units §2.1) and the built-in light
+// (system_light); a missing animation file is an
 // Error only for a unit that needs its offset. resolve_parts loads each
 // part's model through a ModelCache (thread-safe, each file decoded once) and
 // returns an Error naming the unit and every missing file.
@@ -15,10 +16,12 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "units/game_dir.h"
+#include "units/game_text.h"
 #include "core/model.h"
 #include "core/result.h"
 #include "units/colour_tables.h"
@@ -37,9 +40,18 @@ struct UnitData {
   std::array<std::string, 8> slot_names;        // system.txt's names of the faction slots
   std::vector<std::string> missing_anim_files;  // by PartOffset: "AVGMTGUN.cvr", ...
   std::vector<std::string> warnings;
+  std::string system_txt;                       // its path, "" when the folder has none
+  std::optional<LightDir> light_dir;         // its #VEH_LIGHT_DIR_MAP, nullopt when absent
 };
 
 core::Result<UnitData> load_unit_data(const std::string& folder);
+
+// The shading light the folder's game uses (engine-details §7, "The shipped
+// light"): system.txt's #VEH_LIGHT_DIR_MAP normalised in double, stored
+// float32. A missing file or key keeps the exe's built-in vector and sets
+// NOTE to one line saying so; 0, 0, 0 (NaN in the game) is an Error naming
+// system.txt and the line.
+core::Result<core::Vec3f> system_light(const UnitData& data, std::string& note);
 
 // The animation file an offset comes from ("" for none and O_I).
 const char* offset_source_file(PartOffset o);
