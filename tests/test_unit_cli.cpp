@@ -175,7 +175,7 @@ TEST(UnitCli, SheetListsThePartsInItsMeta) {
   ASSERT_TRUE(jf);
   const auto j = nlohmann::json::parse(jf);
   const auto& sources = j["meta"]["cvrsplat"]["sources"];
-  ASSERT_EQ(sources.size(), 7u);  // VI VW01 VGMT VGMTP viptawal vipta01 viptr00
+  ASSERT_EQ(sources.size(), 6u);  // VI VW01 VGMT VGMTP viptawal viptr00 (no class-2 file)
   EXPECT_EQ(fs::path(sources[4]["file"].get<std::string>()).filename(), "Viptawal.cvr");
   EXPECT_EQ(j["frames"].size(), 8u * 15u);  // counters 0..14: VI's cnt % 15
 }

@@ -77,18 +77,28 @@ std::string describe(const std::vector<UnitPart>& parts) {
 
 // ---- against the game's own builder ----
 
-TEST(UnitCatalogue, ManifestPartListsAndScales) {
-  NEED_DATA();
-  const std::string refs = test::refs_dir();
-  if (refs.empty()) GTEST_SKIP() << "no ../shared/testdata/engine-refs";
-  std::ifstream f(refs + "/units/manifest.json");
-  ASSERT_TRUE(f) << "units/manifest.json";
+// The colour table a manifest's part_tables entry names (units-matrix README).
+std::string table_of(const UnitPart& p) {
+  static const char* const kArmour[4] = {"0x78ca2c", "0x78e22c", "0x78fa2c", "0x79122c"};  // tints 2, 3, 6, 7
+  if (p.table == PartTable::kFaction) return "0x7962fc";
+  if (p.table == PartTable::kArmour) return kArmour[static_cast<int>(p.tint)];
+  return p.table == PartTable::kOwn ? "null" : "level";
+}
+
+// Every unit of MANIFEST built by build_unit against the game builder's part
+// list: variant, file, frame, and where the manifest records them, the
+// sub-builder and the colour table. Returns the number of units.
+int check_manifest_parts(const std::string& manifest_path) {
+  std::ifstream f(manifest_path);
+  EXPECT_TRUE(f) << manifest_path;
+  if (!f) return 0;
   const auto manifest = nlohmann::json::parse(f);
   int units = 0;
   for (const auto& [name, m] : manifest.items()) {
     SCOPED_TRACE(name);
     const auto ids = m["ids"].get<std::vector<int>>();
-    ASSERT_EQ(ids.size(), 4u);
+    EXPECT_EQ(ids.size(), 4u);
+    if (ids.size() != 4) continue;
     UnitSpec s = spec(ids[0], ids[1], ids[2], ids[3]);
     s.faction = m["faction_slot"].get<int>();
     s.counter = m["frame_counter"].get<int>();
@@ -99,17 +109,44 @@ TEST(UnitCatalogue, ManifestPartListsAndScales) {
     EXPECT_EQ(comp.find_armour(m["armor"].get<std::string>()).value(), ids[2]);
     const units::Unit u = build(s);
     const auto& want = m["parts"];
-    ASSERT_EQ(u.parts.size(), want.size()) << describe(u.parts);
+    EXPECT_EQ(u.parts.size(), want.size()) << describe(u.parts);
+    if (u.parts.size() != want.size()) continue;
     for (size_t i = 0; i < want.size(); ++i) {
-      EXPECT_EQ(lower(u.parts[i].file), lower(want[i][1].get<std::string>())) << i;
-      EXPECT_EQ(units::variant_name(u.parts[i].variant()), want[i][0].get<std::string>()) << i << " " << u.parts[i].file;
-      EXPECT_EQ(u.parts[i].frame, want[i][2].get<int>()) << i;
+      const UnitPart& p = u.parts[i];
+      EXPECT_EQ(lower(p.file), lower(want[i][1].get<std::string>())) << i;
+      EXPECT_EQ(units::variant_name(p.variant()), want[i][0].get<std::string>()) << i << " " << p.file;
+      EXPECT_EQ(p.frame, want[i][2].get<int>()) << i;
+      if (m.contains("part_builders")) {
+        EXPECT_EQ(units::builder_name(p.builder), m["part_builders"][i].get<std::string>()) << i << " " << p.file;
+      }
+      if (m.contains("part_tables")) {
+        const auto& t = m["part_tables"][i];
+        EXPECT_EQ(table_of(p), t.is_null() ? "null" : t.get<std::string>()) << i << " " << p.file;
+      }
     }
-    EXPECT_TRUE(u.overlay.empty());
+    // The sheath's overlay pass is ours alone (the references hold the first pass).
+    EXPECT_EQ(u.overlay.empty(), s.armour != units::kArmourSheath);
+    EXPECT_EQ(m.contains("sheath_overlay_pass"), s.armour == units::kArmourSheath);
     EXPECT_EQ(u.unit_scale(m["zoom"].get<int>()), m["unit_scale"].get<float>());
     ++units;
   }
-  EXPECT_EQ(units, 58);
+  return units;
+}
+
+TEST(UnitCatalogue, ManifestPartListsAndScales) {
+  NEED_DATA();
+  const std::string refs = test::refs_dir();
+  if (refs.empty()) GTEST_SKIP() << "no ../shared/testdata/engine-refs";
+  EXPECT_EQ(check_manifest_parts(refs + "/units/manifest.json"), 58);
+}
+
+// engine-refs/shipped-light/units-matrix: every chassis × armour × reactor
+// and every chassis × weapon whose files are all in the folder (246 units).
+TEST(UnitCatalogue, MatrixPartListsBuildersAndTables) {
+  NEED_DATA();
+  const std::string dir = test::refs_dir() + "/shipped-light/units-matrix";
+  if (test::refs_dir().empty() || !std::ifstream(dir + "/manifest.json")) GTEST_SKIP() << "no " << dir;
+  EXPECT_EQ(check_manifest_parts(dir + "/manifest.json"), 246);
 }
 
 // ---- against engine-details §5, by hand ----
@@ -149,21 +186,35 @@ TEST(UnitCatalogue, HandCheckedAgainstEngineDetails5) {
       {"copter probe", spec(6, 18, 0, 1), "vrcp00 vb vbp/F vgmc vgmcp/F vct vctp/F vctb vct00/F ptmod vr00"},
       // each special armour (§5.4)
       {"infantry laser photon, counter 16", spec(0, 1, 4, 1, 0, 16),
-       "vi/O@1 vw01/O vgmt vgmtp/F viptawal/O@16 vipta01/O@1 viptr00/O"},
+       "vi/O@1 vw01/O vgmt vgmtp/F viptawal/O@16 viptr00/O"},
       {"speeder laser photon", spec(1, 1, 4, 1),
-       "vrcp00 vgmc vgmcp/F vb vbp/F vsp vsptb vsptf vlights vw01 a apwall va01 vspa02 vr00"},
-      {"foil laser stasis", spec(3, 1, 8, 1), "vrcp00 vgmc vgmcp/F vb vbp/F vfl vw01 a asgen va01 vr00"},
+       "vrcp00 vgmc vgmcp/F vb vbp/F vsp vsptb vsptf vlights vw01 a apwall vr00"},
+      {"foil laser stasis", spec(3, 1, 8, 1), "vrcp00 vgmc vgmcp/F vb vbp/F vfl vw01 a asgen vr00"},
       {"gravship laser psi", spec(7, 1, 9, 1), "vrcp00 vb vbp/F vgmc vgmcp/F vgs vgsp/F vw01 a apsid vr00"},
       {"infantry laser psi", spec(0, 1, 9, 1), "vi/O vw01/O vgmt vgmtp/F viptapsi/O viptr00/O"},
       {"speeder laser plasma", spec(1, 1, 2, 1),
        "vrcp00 vgmc vgmcp/F vb vbp/F vsp vsptb vsptf vlights vw01 va01/A vspa01/A vr00"},
-      {"hovertank laser silksteel", spec(2, 1, 3, 1), "vb vht-vbp/F vhtp/F vhttp/F vlights/O vw01/O vhta00/A vhtta00/A vr00"},
-      {"needlejet laser neutronium", spec(5, 1, 6, 1), "vrcp00 vb vbp/F vgmc vgmcp/F vjtp/F vw01 va01/A vjt00/A vr00"},
-      {"cruiser laser antimatter", spec(4, 1, 7, 1), "vb vbp/F vgmc vgmcp/F vcu vcup/F vcuw vw01 vcua00/A vr00"},
-      {"copter laser antimatter", spec(6, 1, 7, 1), "vrcp00 vb vbp/F vgmc vgmcp/F vct vctp/F vctb vw01 vct00/A va01/A vr00"},
+      {"hovertank laser silksteel", spec(2, 1, 3, 1), "vb vht-vbp/F vhtp/F vhttp/F vlights/O vw01/O vhta01/A vhtta01/A vr00"},
+      {"needlejet laser neutronium", spec(5, 1, 6, 1), "vrcp00 vb vbp/F vgmc vgmcp/F vjtp/F vw01 va01/A vjt01/A vr00"},
+      {"cruiser laser antimatter", spec(4, 1, 7, 1), "vb vbp/F vgmc vgmcp/F vcu vcup/F vcuw vw01 vcua01/A vr00"},
+      {"copter laser antimatter", spec(6, 1, 7, 1), "vrcp00 vb vbp/F vgmc vgmcp/F vct vctp/F vctb vw01 vct01/A va01/A vr00"},
       {"needlejet laser probability sheath", spec(5, 1, 5, 1),
-       "vrcp00 vb vbp/F vgmc vgmcp/F vjtp/F vw01 va01 vjt01 vr00", "va01/L vjt01/L"},
-      {"infantry laser sheath", spec(0, 1, 5, 1), "vi/O vw01/O vgmt vgmtp/F vipta00/O viptr00/O", "vipta00/LO"},
+       "vrcp00 vb vbp/F vgmc vgmcp/F vjtp/F vw01 vr00", "va01/L vjt01/L"},
+      {"infantry laser sheath", spec(0, 1, 5, 1), "vi/O vw01/O vgmt vgmtp/F viptr00/O", "vipta00/LO"},
+      // the units-matrix README's armour table: hovertank Plasma Steel takes the 01 files
+      // (tinted), Psi the 00 files twice, the sheath's first pass the 00 files
+      {"hovertank laser plasma steel", spec(2, 1, 2, 1),
+       "vb vht-vbp/F vhtp/F vhttp/F vlights/O vw01/O vhta01/A vhtta01/A vr00"},
+      {"hovertank laser psi", spec(2, 1, 9, 1),
+       "vb vht-vbp/F vhtp/F vhttp/F vhta00 vhtta00 vlights/O vw01/O a apsid vhta00 vhtta00 vr00"},
+      {"hovertank laser photon", spec(2, 1, 4, 1),
+       "vb vht-vbp/F vhtp/F vhttp/F vlights/O vw01/O a apwall vhta00 vhtta00 vr00"},
+      {"hovertank laser sheath", spec(2, 1, 5, 1),
+       "vb vht-vbp/F vhtp/F vhttp/F vlights/O vw01/O vhta00 vhtta00 vr00", "vhta00/L vhtta00/L"},
+      {"copter laser psi", spec(6, 1, 9, 1),
+       "vrcp00 vb vbp/F vgmc vgmcp/F vct vctp/F vctb vct00/F vw01 a apsid vct00 va01 vr00"},
+      {"cruiser laser stasis", spec(4, 1, 8, 1), "vb vbp/F vgmc vgmcp/F vcu vcup/F vcuw vw01 a asgen vcua00 vr00"},
+      {"speeder probe psi -> chassis 0", spec(1, 18, 9, 1), "vpt/O viptapsi/O viptr00/O"},
       // abilities (§5.6; Heavy Artillery also from the reactor builder, §5.5)
       {"speeder laser heavy artillery", spec(1, 1, 0, 1, 1u << 15),
        "vrcp00 vgmc vgmcp/F vb vbp/F vsp vsptb vsptf vlights vw01 vr00 vhr vhr"},

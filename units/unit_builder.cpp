@@ -8,7 +8,9 @@ namespace cvrsplat::units {
 namespace {
 
 struct Ctx {
-  int chassis, weapon, mode, armour, cls, reactor, counter;
+  int chassis, weapon, mode, armour;
+  bool class0;  // armour 0 or 9 (ArmourRow::class0)
+  int reactor, counter;
   int faction;
   bool combat() const { return mode < 3; }
   bool combat_or_probe() const { return chassis == kInfantry && (combat() || weapon == kProbeTeam); }
@@ -18,7 +20,7 @@ bool holds(When w, const Ctx& c) {
   switch (w) {
     case When::kAlways: return true;
     case When::kReactor: return c.reactor != 0;
-    case When::kArmourClass0: return c.cls == 0;
+    case When::kArmourClass0: return c.class0;
     case When::kInfantryCombat: return c.chassis == kInfantry && c.combat();
     case When::kInfantryProbe: return c.chassis == kInfantry && c.weapon == kProbeTeam;
     case When::kInfantryOther:
@@ -51,20 +53,16 @@ struct Builder {
   const AnimOffsets& offsets;
   std::vector<UnitPart>& out;
 
-  // armour_table: the armour pass's table (kOwn = none); armour parts take it
-  // and their special file when it is set (§5.4).
+  SubBuilder by;  // the sub-builder whose parts are being added
+
+  // armour_table: the armour pass's table (kOwn = none), which the armour
+  // builder's chassis files take (§5.4).
   void add(const PartRule& r, const std::string& cite, PartTable armour_table = PartTable::kOwn,
            ArmourTint tint = ArmourTint::kPlasma) {
     if (!holds(r.when, c)) return;
     UnitPart p;
     p.file = r.file;
-    if (armour_table != PartTable::kOwn && r.special_file && !(r.sheath_keeps_file && c.armour == kArmourSheath))
-      p.file = r.special_file;
-    const int digit = r.digit == Digit::kReactorMinus1 ? c.reactor - 1
-                      : r.digit == Digit::kClass       ? c.cls
-                      : r.digit == Digit::kClassMinus1 ? c.cls - 1
-                                                       : -1;
-    if (r.digit != Digit::kNone) p.file += std::to_string(digit) + ".cvr";
+    if (r.digit == Digit::kReactorMinus1) p.file += std::to_string(c.reactor - 1) + ".cvr";
     p.table = armour_table != PartTable::kOwn ? armour_table : r.table;
     p.tint = tint;
     p.offset_from = r.offset;
@@ -72,6 +70,7 @@ struct Builder {
     p.frame = r.frame == FrameRule::kCounter ? c.counter : r.frame == FrameRule::kCounterMod15 ? c.counter % 15 : 0;
     p.frame_rule = r.frame;
     p.rule = cite;
+    p.builder = by;
     out.push_back(std::move(p));
   }
   void add_all(const RuleRow& row) {
@@ -107,12 +106,33 @@ void add_weapon(Builder& b, const Components& comp) {
   if (const RuleRow* row = row_for(weapon_mode_table(), c.mode)) b.add_all(*row);
 }
 
-// §5.4, 0x4cad10. table: the armour's table in this pass (kLevel in the overlay pass).
-void add_armour(Builder& b, const ArmourRow& arm, PartTable table) {
+const ArmourChassisRow* armour_row_for(int chassis) {
+  for (const auto& r : armour_chassis_table())
+    if (r.chassis == chassis) return &r;
+  return nullptr;
+}
+
+// §5.4, 0x4cad10, first pass: the armour's own model, then the chassis's
+// files for the armour's kind (units-matrix README table).
+void add_armour(Builder& b, const ArmourRow& arm) {
+  b.by = SubBuilder::kArmour;
   for (const auto& r : arm.special) b.add(r, arm.cite);
-  if (b.c.cls == 0) return;
-  if (const RuleRow* row = row_for(armour_chassis_table(), b.c.chassis))
-    for (const auto& r : row->parts) b.add(r, row->cite, table, arm.tint);
+  const ArmourChassisRow* row = armour_row_for(b.c.chassis);
+  if (!row) return;
+  const std::vector<PartRule>& files = arm.parts == ArmourParts::kClass1    ? row->class1
+                                       : arm.parts == ArmourParts::kSpecial ? row->special
+                                       : arm.parts == ArmourParts::kSheath  ? row->sheath
+                                                                            : std::vector<PartRule>{};
+  const PartTable table = arm.has_table ? PartTable::kArmour : PartTable::kOwn;
+  for (const auto& r : files) b.add(r, row->cite, table, arm.tint);
+}
+
+// The Probability Sheath's overlay pass (armour builder argument 1), drawn
+// with the level table 0x782008 (see the header).
+void add_sheath_overlay(Builder& b) {
+  b.by = SubBuilder::kArmour;
+  if (const ArmourChassisRow* row = armour_row_for(b.c.chassis))
+    for (const auto& r : row->overlay) b.add(r, row->cite, PartTable::kLevel);
 }
 
 // §5.5, 0x4cb3b0.
@@ -218,19 +238,22 @@ core::Result<Unit> build_unit(const Components& comp, const UnitSpec& in, const 
   const ArmourRow& arm = armour_table()[static_cast<size_t>(s.armour)];
   // §5.1 / engine-units §2.6: a Probe Team speeder with armour defence <= 1 is built as chassis 0.
   u.built_chassis = (s.weapon == kProbeTeam && s.chassis == kSpeeder && armour_def.rating <= 1) ? kInfantry : s.chassis;
-  const Ctx c{u.built_chassis, s.weapon, weapon.mode, s.armour, arm.armour_class, s.reactor, s.counter, s.faction};
+  const Ctx c{u.built_chassis, s.weapon, weapon.mode, s.armour, arm.class0, s.reactor, s.counter, s.faction};
 
-  Builder b{c, offsets, u.parts};
+  Builder b{c, offsets, u.parts, SubBuilder::kChassis};
   b.add_all(chassis_table()[static_cast<size_t>(c.chassis)]);
+  b.by = SubBuilder::kWeapon;
   add_weapon(b, comp);
-  add_armour(b, arm, arm.has_table ? PartTable::kArmour : PartTable::kOwn);
+  add_armour(b, arm);
+  b.by = SubBuilder::kReactor;
   add_reactor(b, s.abilities);
+  b.by = SubBuilder::kAbility;
   for (const auto& row : ability_table())
     if (s.abilities & (1u << row.id)) b.add_all(row);
 
   if (s.armour == kArmourSheath) {  // engine-details §3.4 overlay pass (see the header)
-    Builder ob{c, offsets, u.overlay};
-    add_armour(ob, arm, PartTable::kLevel);
+    Builder ob{c, offsets, u.overlay, SubBuilder::kArmour};
+    add_sheath_overlay(ob);
   }
   return u;
 }

@@ -12,6 +12,17 @@ const char* variant_name(AddVariant v) {
   return "?";
 }
 
+const char* builder_name(SubBuilder b) {
+  switch (b) {
+    case SubBuilder::kChassis: return "chassis";
+    case SubBuilder::kWeapon: return "weapon";
+    case SubBuilder::kArmour: return "armour";
+    case SubBuilder::kReactor: return "reactor";
+    case SubBuilder::kAbility: return "ability";
+  }
+  return "?";
+}
+
 AddVariant UnitPart::variant() const {
   const bool table_set = table != PartTable::kOwn, moved = offset_from != PartOffset::kNone;
   if (table_set) return moved ? AddVariant::kAddObjectTableOffset : AddVariant::kAddObjectTable;

@@ -52,6 +52,11 @@ enum class FrameRule : uint8_t {
   kNative,        // 30 + cnt % 5 (nw, ni)
 };
 
+// The sub-builder of 0x4c9de0 that adds a part (engine-details §5): chassis
+// 0x4ca310, weapon 0x4ca9e0, armour 0x4cad10, reactor 0x4cb3b0, abilities 0x4ca110.
+enum class SubBuilder : uint8_t { kChassis, kWeapon, kArmour, kReactor, kAbility };
+const char* builder_name(SubBuilder b);  // "chassis", "weapon", "armour", "reactor", "ability"
+
 struct UnitPart {
   std::string file;
   PartTable table = PartTable::kOwn;
@@ -61,6 +66,7 @@ struct UnitPart {
   int frame = 0;
   FrameRule frame_rule = FrameRule::kZero;
   std::string rule;                        // the table row that added it, e.g. "§5.2 Speeder"
+  SubBuilder builder = SubBuilder::kChassis;
 
   AddVariant variant() const;
 };

@@ -122,23 +122,28 @@ PartOffset combat_weapon_offset(int chassis) {
 
 const std::vector<ArmourRow>& armour_table() {
   using A = ArmourTint;
+  using P = ArmourParts;
+  // Which armour gets which files is the units-matrix README's observed table
+  // (the game's builder run over every chassis × armour); no armour reaches
+  // a class-2 file (VSPA02, vipta01, VCT02).
   static const std::vector<ArmourRow> kRows = {
-      {0, "§5.4 armour 0 None: class 0", 0, false, A::kPlasma, {}},
-      {1, "§5.4 armour 1 Synthmetal: class 1, own palette", 1, false, A::kPlasma, {}},
-      {2, "§5.4 armour 2 Plasma: table 0x78ca2c", 1, true, A::kPlasma, {}},
-      {3, "§5.4 armour 3 Silksteel: table 0x78e22c", 1, true, A::kSilksteel, {}},
-      {4, "§5.4 armour 4 Photon Wall: own models, class 2", 2, false, A::kPlasma,
+      {0, "§5.4 armour 0 None: class 0", true, P::kNone, false, A::kPlasma, {}},
+      {1, "§5.4 armour 1 Synthmetal: class 1, own palette", false, P::kClass1, false, A::kPlasma, {}},
+      {2, "§5.4 armour 2 Plasma: class 1, table 0x78ca2c", false, P::kClass1, true, A::kPlasma, {}},
+      {3, "§5.4 armour 3 Silksteel: class 1, table 0x78e22c", false, P::kClass1, true, A::kSilksteel, {}},
+      {4, "§5.4 armour 4 Photon Wall: own models, special", false, P::kSpecial, false, A::kPlasma,
        {{"viptawal.cvr", W::kCombatOrProbe, T::kOwn, O::kInfantry, F::kCounter},
         {"a.cvr", W::kNotCombatOrProbe},
         {"apwall.cvr", W::kNotCombatOrProbe}}},
-      {5, "§5.4 armour 5 Probability Sheath: own palette (0x782008 in the overlay pass)", 1, false, A::kPlasma, {}},
-      {6, "§5.4 armour 6 Neutronium: table 0x78fa2c", 1, true, A::kNeutronium, {}},
-      {7, "§5.4 armour 7 Antimatter: table 0x79122c", 1, true, A::kAntimatter, {}},
-      {8, "§5.4 armour 8 Stasis: own models, class 2", 2, false, A::kPlasma,
+      {5, "§5.4 armour 5 Probability Sheath: sheath files (0x782008 in the overlay pass)", false, P::kSheath, false,
+       A::kPlasma, {}},
+      {6, "§5.4 armour 6 Neutronium: class 1, table 0x78fa2c", false, P::kClass1, true, A::kNeutronium, {}},
+      {7, "§5.4 armour 7 Antimatter: class 1, table 0x79122c", false, P::kClass1, true, A::kAntimatter, {}},
+      {8, "§5.4 armour 8 Stasis: own models, special", false, P::kSpecial, false, A::kPlasma,
        {{"viptasgn.cvr", W::kCombatOrProbe, T::kOwn, O::kInfantry, F::kCounter},
         {"a.cvr", W::kNotCombatOrProbe},
         {"asgen.cvr", W::kNotCombatOrProbe}}},
-      {9, "§5.4 armour 9 Psi: own models, class 0", 0, false, A::kPlasma,
+      {9, "§5.4 armour 9 Psi: own models, special and class 0", true, P::kSpecial, false, A::kPlasma,
        {{"viptapsi.cvr", W::kCombatOrProbe, T::kOwn, O::kInfantry, F::kCounter},
         {"a.cvr", W::kNotCombatOrProbe},
         {"apsid.cvr", W::kNotCombatOrProbe}}},
@@ -146,25 +151,25 @@ const std::vector<ArmourRow>& armour_table() {
   return kRows;
 }
 
-const std::vector<RuleRow>& armour_chassis_table() {
-  // Each part takes the armour's table when it has one (the special_file then
-  // replaces the file), else its own palette (§5.4).
-  static const std::vector<RuleRow> kRows = {
+const std::vector<ArmourChassisRow>& armour_chassis_table() {
+  // class1 / special / sheath: observed (units-matrix README). overlay: the
+  // Probability Sheath's second pass, not observed (the emulator ran only
+  // the first); INFERRED from §5.4 as documented in docs/units.md.
+  static const PartRule kVA01{"VA01.cvr"};
+  static const std::vector<ArmourChassisRow> kRows = {
       {kInfantry, "§5.4 infantry (0x4cb380)",
-       {{"vipta0", W::kCombatOrProbe, T::kOwn, O::kInfantry, F::kCounterMod15, D::kClassMinus1},
-        {"VA01.cvr", W::kNotCombatOrProbe}}},
-      {kSpeeder, "§5.4 speeder", {{"VA01.cvr"}, {"VSPA0", W::kAlways, T::kOwn, O::kNone, F::kZero, D::kClass}}},
-      {kHovertank, "§5.4 hovertank",
-       {{"vhta01.cvr", W::kAlways, T::kOwn, O::kNone, F::kZero, D::kNone, "vhta00.cvr"},
-        {"vhtta01.cvr", W::kAlways, T::kOwn, O::kNone, F::kZero, D::kNone, "vhtta00.cvr"}}},
-      {kFoil, "§5.4 foil", {{"VA01.cvr"}}},
-      {kCruiser, "§5.4 cruiser", {{"VCUA01.cvr", W::kAlways, T::kOwn, O::kNone, F::kZero, D::kNone, "VCUA00.cvr"}}},
-      {kNeedlejet, "§5.4 needlejet",
-       {{"VA01.cvr"}, {"VJT01.cvr", W::kAlways, T::kOwn, O::kNone, F::kZero, D::kNone, "VJT00.cvr", true}}},
-      {kCopter, "§5.4 copter",
-       {{"vct01.cvr", W::kAlways, T::kOwn, O::kNone, F::kZero, D::kNone, "vct00.cvr"}, {"VA01.cvr"}}},
-      {kGravship, "§5.4 gravship", {{"VA01.cvr"}}},
-      // Missile (8) has no row in the jump table: no armour parts (INFERRED from §5.4's table).
+       {{"vipta00.cvr", W::kCombatOrProbe, T::kOwn, O::kInfantry, F::kCounterMod15}, {"VA01.cvr", W::kNotCombatOrProbe}},
+       {},
+       {},
+       {{"vipta00.cvr", W::kCombatOrProbe, T::kOwn, O::kInfantry, F::kCounterMod15}, {"VA01.cvr", W::kNotCombatOrProbe}}},
+      {kSpeeder, "§5.4 speeder", {kVA01, {"VSPA01.cvr"}}, {}, {}, {kVA01, {"VSPA01.cvr"}}},
+      {kHovertank, "§5.4 hovertank", {{"vhta01.cvr"}, {"vhtta01.cvr"}}, {{"vhta00.cvr"}, {"vhtta00.cvr"}},
+       {{"vhta00.cvr"}, {"vhtta00.cvr"}}, {{"vhta00.cvr"}, {"vhtta00.cvr"}}},
+      {kFoil, "§5.4 foil", {kVA01}, {}, {}, {kVA01}},
+      {kCruiser, "§5.4 cruiser", {{"VCUA01.cvr"}}, {{"VCUA00.cvr"}}, {}, {{"VCUA00.cvr"}}},
+      {kNeedlejet, "§5.4 needlejet", {kVA01, {"VJT01.cvr"}}, {{"VJT00.cvr"}}, {}, {kVA01, {"VJT01.cvr"}}},
+      {kCopter, "§5.4 copter", {{"vct01.cvr"}, kVA01}, {{"vct00.cvr"}, kVA01}, {}, {{"vct00.cvr"}, kVA01}},
+      {kGravship, "§5.4 gravship", {kVA01}, {}, {}, {kVA01}},
   };
   return kRows;
 }

@@ -16,7 +16,7 @@ namespace cvrsplat::units {
 enum class When : uint8_t {
   kAlways,
   kReactor,          // reactor != 0 (VRCP(r), §5.1)
-  kArmourClass0,     // armour class 0 (§5.2)
+  kArmourClass0,     // armour 0 or 9: the chassis's class-0 files (§5.2)
   kInfantryCombat,   // chassis 0 with a combat weapon (mode < 3)
   kInfantryProbe,    // chassis 0 with the Probe Team (w = 18)
   kInfantryOther,    // chassis 0, any other weapon except the Alien Artifact (w = 19)
@@ -29,8 +29,8 @@ enum class When : uint8_t {
   kMissile,          // chassis 8
 };
 
-// How the file name ends: "VRCP0" + (r-1), "VSPA0" + class, "vipta0" + (class-1).
-enum class Digit : uint8_t { kNone, kReactorMinus1, kClass, kClassMinus1 };
+// How the file name ends: "VRCP0" + (r-1).
+enum class Digit : uint8_t { kNone, kReactorMinus1 };
 
 struct PartRule {
   const char* file;
@@ -39,8 +39,6 @@ struct PartRule {
   PartOffset offset = PartOffset::kNone;
   FrameRule frame = FrameRule::kZero;
   Digit digit = Digit::kNone;
-  const char* special_file = nullptr;  // armour parts: the file used when the armour has a table
-  bool sheath_keeps_file = false;      // ... except for armour 5 (needlejet VJT01, §5.4)
 };
 
 struct RuleRow {
@@ -58,18 +56,38 @@ int combat_weapon_model(int offence);
 // §5.3: attachment offset of the combat weapon model by chassis.
 PartOffset combat_weapon_offset(int chassis);
 
+// What the armour builder adds besides its own model (engine-refs
+// shipped-light/units-matrix README, "Armour files the builder adds",
+// observed over every chassis × armour by running the game's builder).
+enum class ArmourParts : uint8_t {
+  kNone,     // armour 0: nothing (the chassis builder added the …00 files)
+  kClass1,   // 1, 2, 3, 6, 7: the chassis's …01 files (vipta00 on infantry)
+  kSpecial,  // 4, 8, 9: after the model, the chassis's special …00 files, own palette
+  kSheath,   // 5, first pass: the sheath files (vhta00 vhtta00 on the hovertank only)
+};
+
 struct ArmourRow {
   int id;
   const char* cite;
-  int armour_class;              // §5.2: 0 for 0 and 9, 2 for 4 and 8, else 1
-  bool has_table;                // 2, 3, 6, 7 use a tint table (§5.4)
+  bool class0;                   // the chassis builder adds its …00 files (armours 0 and 9)
+  ArmourParts parts;
+  bool has_table;                // 2, 3, 6, 7 draw the armour builder's parts with a tint table
   ArmourTint tint;
   std::vector<PartRule> special; // Photon, Stasis, Psi models (§5.4)
 };
 // §5.4, 0x4cad10 (jump table 0x4cb358): by armour id.
 const std::vector<ArmourRow>& armour_table();
-// §5.4 (jump table 0x4cb380): class parts by chassis id, when the class is not 0.
-const std::vector<RuleRow>& armour_chassis_table();
+
+// The armour builder's chassis files (jump table 0x4cb380) by ArmourParts,
+// plus the Probability Sheath's overlay pass (armour builder argument 1).
+struct ArmourChassisRow {
+  int chassis;
+  const char* cite;
+  std::vector<PartRule> class1, special, sheath, overlay;
+};
+// By chassis id; the missile (8) has no row: it takes no armour parts.
+const std::vector<ArmourChassisRow>& armour_chassis_table();
+
 // §5.5, 0x4cb3b0, applies when r != 0: row 0 holds alternatives (the first
 // part whose condition holds is added), row 1 (id = ability bit 15, Heavy
 // Artillery) is added when the unit has that ability.
