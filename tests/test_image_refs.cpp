@@ -25,11 +25,10 @@ std::string index_hash(const render::ImageU8& img) {
 
 }  // namespace
 
-// Every reference decodes to the raw indices the manifest hashes, and
-// writing them back (with and without a coverage mask) loses nothing.
-TEST(ImageRefs, ReadsAndRewritesEveryReferenceExactly) {
-  const std::string refs = test::refs_dir();
-  if (refs.empty()) GTEST_SKIP() << "no engine-refs folder (../shared/testdata/engine-refs)";
+// Every reference of REFS/manifest.json decodes to the raw indices the
+// manifest hashes, and writing them back (with and without a coverage mask)
+// loses nothing.
+static void check_refs(const std::string& refs) {
   std::ifstream mf(refs + "/manifest.json");
   ASSERT_TRUE(mf) << "manifest.json missing in " << refs;
   const auto manifest = nlohmann::json::parse(mf);
@@ -64,4 +63,16 @@ TEST(ImageRefs, ReadsAndRewritesEveryReferenceExactly) {
   }
   fs::remove_all(tmp);
   EXPECT_EQ(checked, 1472);
+}
+
+TEST(ImageRefs, ReadsAndRewritesEveryReferenceExactly) {
+  const std::string refs = test::refs_dir();
+  if (refs.empty()) GTEST_SKIP() << "no engine-refs folder (../shared/testdata/engine-refs)";
+  check_refs(refs);
+}
+
+TEST(ImageRefs, ReadsAndRewritesEveryShippedLightReferenceExactly) {
+  const std::string refs = test::refs_dir() + "/shipped-light";
+  if (test::refs_dir().empty() || !fs::exists(refs + "/manifest.json")) GTEST_SKIP() << "no " << refs;
+  check_refs(refs);
 }

@@ -1,12 +1,14 @@
-// The game's own renders (engine-refs): every image must match the default
-// render's palette indices exactly, except the float ties the folder's
-// README lists, which are held to its counts.
+// The game's own renders (engine-refs): every image must match the render's
+// palette indices exactly, except the float ties the folder's README lists,
+// which are held to its counts. Two sets: shipped-light/ with the default
+// options (the shipped game's light), and the top level with --light builtin.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -20,7 +22,7 @@ namespace cvrsplat {
 namespace {
 
 // engine-refs/README.md "Known float ties": the most pixels each may differ.
-const std::map<std::string, int> kTies = {
+const std::map<std::string, int> kBuiltinTies = {
     {"VSPTf_z0_f0.png", 21},  {"VSPTf_z16_f0.png", 79}, {"VCUA00_z16_f7.png", 2},
     {"VCUA01_z0_f6.png", 3},  {"VCUA01_z16_f6.png", 8}, {"VI_z16_f1.png", 1},
     {"VT_z16_f3.png", 4},     {"Vwntu_z0_f6.png", 2},
@@ -33,9 +35,13 @@ std::string index_sha(const render::ImageU8& img) {
   return io::sha256_hex(raw);
 }
 
-TEST(EngineRefs, EveryImageMatchesTheGame) {
-  const std::string refs = test::refs_dir(), smac = test::smac_dir();
-  if (refs.empty() || smac.empty()) GTEST_SKIP() << "engine-refs or smac folder absent";
+// README "shipped-light/": only VT_z16_f3's stale-depth tie remains.
+const std::map<std::string, int> kShippedTies = {{"VT_z16_f3.png", 4}};
+
+// Every image of REFS/manifest.json against the render with LIGHT (nullopt:
+// the default ViewSpec).
+void check_set(const std::string& refs, std::optional<core::Vec3f> light, const std::map<std::string, int>& kTies) {
+  const std::string smac = test::smac_dir();
   std::ifstream in(refs + "/manifest.json");
   ASSERT_TRUE(in) << "no manifest.json in " << refs;
   const nlohmann::json manifest = nlohmann::json::parse(in);
@@ -53,6 +59,7 @@ TEST(EngineRefs, EveryImageMatchesTheGame) {
       m = std::make_unique<core::Model>(std::move(r.value()));
     }
     render::ViewSpec spec;
+    if (light) spec.light = *light;
     spec.zoom = e["zoom"];
     spec.facing = e["facing"];
     spec.frame = e["frame"];
@@ -88,9 +95,22 @@ TEST(EngineRefs, EveryImageMatchesTheGame) {
       ADD_FAILURE() << name << ": " << diff << " differing pixels";
     }
   }
-  std::printf("engine-refs: %d images, %d identical, %d listed ties within their counts\n", images,
-              exact, tie_images);
+  std::printf("engine-refs %s: %d images, %d identical, %d listed ties within their counts\n", refs.c_str(),
+              images, exact, tie_images);
   EXPECT_EQ(images, 1472);
+}
+
+TEST(EngineRefs, ShippedLightImagesMatchTheDefaultRender) {
+  const std::string refs = test::refs_dir(), smac = test::smac_dir();
+  if (refs.empty() || smac.empty()) GTEST_SKIP() << "engine-refs or smac folder absent";
+  if (!std::ifstream(refs + "/shipped-light/manifest.json")) GTEST_SKIP() << "no engine-refs/shipped-light";
+  check_set(refs + "/shipped-light", std::nullopt, kShippedTies);
+}
+
+TEST(EngineRefs, BuiltinLightImagesMatchTheBuiltinRender) {
+  const std::string refs = test::refs_dir(), smac = test::smac_dir();
+  if (refs.empty() || smac.empty()) GTEST_SKIP() << "engine-refs or smac folder absent";
+  check_set(refs, render::kBuiltinLight, kBuiltinTies);
 }
 
 }  // namespace
