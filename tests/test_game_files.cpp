@@ -136,7 +136,7 @@ TEST(GameText, LightDirMissingKeyIsNotAnError) {
   EXPECT_FALSE(units::parse_light_dir("#VEH_LIGHT_DIR\n6, 4, 15\n"));
   std::string text = kSystemFixture;
   text.resize(text.find("#VEH_LIGHT_DIR_MAP"));
-  auto sys = core::parse_system_txt(text, "system.txt");
+  auto sys = units::parse_system_txt(text, "system.txt");
   ASSERT_TRUE(sys) << sys.error().to_string();
   EXPECT_FALSE(sys->light_dir);
 }

@@ -276,28 +276,28 @@ TEST(UnitCatalogue, NamesAreCaseInsensitive) {
 // engine-details §7: the folder's #VEH_LIGHT_DIR_MAP, the built-in light
 // without it (with a note), an error naming the file and line for 0, 0, 0.
 TEST(UnitLight, SystemLightFromTheFoldersKey) {
-  render::UnitData d;
+  units::UnitData d;
   std::string note;
-  auto l = render::system_light(d, note);
+  auto l = units::system_light(d, note);
   ASSERT_TRUE(l);
   EXPECT_EQ(l.value(), render::kBuiltinLight);
   EXPECT_NE(note.find("no system.txt"), std::string::npos) << note;
   d.system_txt = "game/System.txt";
-  l = render::system_light(d, note);
+  l = units::system_light(d, note);
   ASSERT_TRUE(l);
   EXPECT_EQ(l.value(), render::kBuiltinLight);
   EXPECT_NE(note.find("game/System.txt has no #VEH_LIGHT_DIR_MAP"), std::string::npos) << note;
-  d.light_dir = core::LightDir{{6, 4, 15}, 40, 1234};
-  l = render::system_light(d, note);
+  d.light_dir = units::LightDir{{6, 4, 15}, 40, 1234};
+  l = units::system_light(d, note);
   ASSERT_TRUE(l);
   EXPECT_EQ(l.value(), render::kShippedLight);
   EXPECT_TRUE(note.empty());
   d.light_dir->xyz = {-3, 0, 0};
-  l = render::system_light(d, note);
+  l = units::system_light(d, note);
   ASSERT_TRUE(l);
   EXPECT_EQ(l.value(), (core::Vec3f{-1, 0, 0}));
   d.light_dir->xyz = {0, 0, 0};
-  l = render::system_light(d, note);
+  l = units::system_light(d, note);
   ASSERT_FALSE(l);
   EXPECT_EQ(l.error().file, "game/System.txt");
   EXPECT_EQ(l.error().chunk_path, "#VEH_LIGHT_DIR_MAP line 40");
