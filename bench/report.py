@@ -136,6 +136,9 @@ def main(src, out_md, out_png):
         except (OSError, subprocess.CalledProcessError) as e:
             print(f"report: no plot ({e})", file=sys.stderr)
         os.remove(data)
+    jobs = os.path.join(os.path.dirname(__file__), "JOBS.md")  # bench/jobs: the job-level table
+    if os.path.exists(jobs):
+        lines.extend(open(jobs).read().splitlines())
     notes = os.path.join(os.path.dirname(__file__), "NOTES.md")
     if os.path.exists(notes):
         lines.extend(open(notes).read().splitlines())

@@ -219,6 +219,7 @@ int run_sheet(SheetArgs& a) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   const sheet::BatchReport report = sheet::run_batch(jobs, bo);
+  print_stats(a.batch, report, "sheet");
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (report.ok > 0) std::fprintf(stderr, "sheet: wrote to %s\n", a.out_dir.c_str());

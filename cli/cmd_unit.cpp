@@ -121,6 +121,7 @@ sheet::BatchReport run_jobs(std::vector<std::unique_ptr<sheet::BatchJob>>& jobs,
   std::signal(SIGINT, on_unit_signal);
   std::signal(SIGTERM, on_unit_signal);
   sheet::BatchReport r = sheet::run_batch(jobs, bo);
+  print_stats(c.batch, r, what);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   return r;

@@ -1,7 +1,12 @@
 #include "cli/view_options.h"
 
+#include <sys/resource.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <map>
+
+#include "render/stage_stats.h"
 
 namespace cvrsplat::cli {
 namespace {
@@ -51,14 +56,39 @@ void add_batch_options(CLI::App& app, BatchArgs& a, const std::string& what) {
   app.add_option("-j,--jobs", a.jobs, "worker threads (default: every core)")->check(CLI::NonNegativeNumber);
   app.add_flag("--progress", a.progress, "one JSON line per finished " + what + " on stdout");
   app.add_flag("--no-progress", a.no_progress, "no progress bar, even on a terminal");
+  app.add_flag("--stats", a.stats, "print where the time went: decode, prepare, splat, resolve, layout, PNG, I/O");
 }
 
 sheet::BatchOptions batch_options(const BatchArgs& a) {
   sheet::BatchOptions bo;
   bo.jobs = a.jobs;
+  render::enable_stage_stats(a.stats);
   bo.progress = a.progress ? sheet::Progress::lines
                            : a.no_progress ? sheet::Progress::none : sheet::Progress::automatic;
   return bo;
+}
+
+void print_stats(const BatchArgs& a, const sheet::BatchReport& report, const char* cmd) {
+  if (!a.stats) return;
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  const double cpu = double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+                     1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  uint64_t bytes = 0;
+  for (const auto& files : report.written)
+    for (const auto& f : files) {
+      std::error_code ec;
+      const auto n = std::filesystem::file_size(f, ec);
+      if (!ec) bytes += n;
+    }
+  const render::StageTotals t = render::stage_totals();
+  const double wall = report.seconds > 0 ? report.seconds : 1e-9;
+  std::fprintf(stderr,
+               "%s: stats: wall %.3f s, cpu %.3f s (process); %lld views %.0f/s, %.3f G voxels %.3f G/s, "
+               "%.2f MB written %.2f MB/s\n",
+               cmd, report.seconds, cpu, report.views, double(report.views) / wall, double(t.voxels) * 1e-9,
+               double(t.voxels) * 1e-9 / wall, double(bytes) * 1e-6, double(bytes) * 1e-6 / wall);
+  std::fprintf(stderr, "%s: stats: %s\n", cmd, render::format_stage_stats(t).c_str());
 }
 
 void add_shadow_options(CLI::App& app, bool& shadow, bool& composite) {

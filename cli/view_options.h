@@ -36,13 +36,20 @@ bool finish_view_options(ViewArgs& a, const char* cmd);
 struct BatchArgs {
   int jobs = 0;  // 0 = every core
   bool progress = false, no_progress = false;
+  bool stats = false;  // --stats: where the time went (render/stage_stats.h), after the summary
 };
 
 // -j/--jobs, --progress ("one JSON line per finished WHAT on stdout"), --no-progress.
 void add_batch_options(CLI::App& app, BatchArgs& a, const std::string& what);
 
 // jobs and progress of sheet::BatchOptions; the rest left at their defaults.
+// Turns the stage timers on with --stats.
 sheet::BatchOptions batch_options(const BatchArgs& a);
+
+// With --stats, "CMD: stats: ..." lines on stderr: wall and process CPU
+// seconds, views/s, voxels/s, MB/s written (the sizes of REPORT's files) and
+// the stages' thread CPU seconds.
+void print_stats(const BatchArgs& a, const sheet::BatchReport& report, const char* cmd);
 
 // --shadow and --composite (the extra NAME_shadow / NAME_composite sheets).
 void add_shadow_options(CLI::App& app, bool& shadow, bool& composite);

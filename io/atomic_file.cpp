@@ -8,10 +8,15 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <optional>
 #include <utility>
+
+#include "render/stage_stats.h"
 
 namespace cvrsplat::io {
 namespace fs = std::filesystem;
+using render::Stage;
+using render::StageTimer;
 
 namespace {
 
@@ -65,7 +70,9 @@ core::Status write_all(const std::string& temp, std::span<const uint8_t> bytes) 
 }  // namespace
 
 core::Status write_atomic(const std::string& path, const TempWriter& writer) {
+  std::optional<StageTimer> io(std::in_place, Stage::io);
   auto temp = create_temp(path);
+  io.reset();
   if (!temp) return temp.error();
   core::Status written = core::Ok{};
   try {
@@ -83,6 +90,7 @@ core::Status write_atomic(const std::string& path, const TempWriter& writer) {
     e.file = path;
     return e;
   }
+  const StageTimer rename_io(Stage::io);
   if (::rename(temp->c_str(), path.c_str()) != 0) {
     core::Error e = fail(path, errno_text("cannot rename the temporary file into place"));
     ::unlink(temp->c_str());
@@ -92,7 +100,10 @@ core::Status write_atomic(const std::string& path, const TempWriter& writer) {
 }
 
 core::Status write_file_atomic(const std::string& path, std::span<const uint8_t> bytes) {
-  return write_atomic(path, [bytes](const std::string& temp) { return write_all(temp, bytes); });
+  return write_atomic(path, [bytes](const std::string& temp) {
+    const StageTimer io(Stage::io);
+    return write_all(temp, bytes);
+  });
 }
 
 core::Status check_not_input(const std::string& output, const std::string& input) {

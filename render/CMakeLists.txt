@@ -2,7 +2,8 @@
 # setup, light table and splat kernels (scalar reference + Highway dynamic
 # dispatch), colour resolve, shadow and extent bounds. Pure functions; links
 # no image, JSON or file library. render/detail/ holds engine internals.
-set(_sources light_table.cpp camera.cpp prepare.cpp splat_scalar.cpp render.cpp shadow.cpp extent_bound.cpp)
+set(_sources light_table.cpp camera.cpp prepare.cpp splat_scalar.cpp render.cpp shadow.cpp extent_bound.cpp
+  stage_stats.cpp)
 if(NOT CVRSPLAT_FORCE_SCALAR)
   list(APPEND _sources splat_hwy.cpp)
 endif()

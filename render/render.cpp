@@ -1,4 +1,5 @@
 #include "render/render.h"
+#include "render/stage_stats.h"
 
 #include <algorithm>
 
@@ -140,6 +141,7 @@ uint8_t widen5(unsigned v) { return uint8_t((v << 3) | (v >> 2)); }
 
 void draw_prepared(const PreparedView& view, const PaletteRgb& palette, Frame& out,
                    unsigned outputs, Kernel kernel) {
+  const StageTimer resolve(Stage::resolve);  // the clears and the colour pass; the kernel is timed apart
   const Canvas& c = view.canvas;
   out.canvas = c;
   out.clip = {};
@@ -164,10 +166,12 @@ void draw_prepared(const PreparedView& view, const PaletteRgb& palette, Frame& o
   t.width = c.width;
   t.height = c.height;
   if (c.width > 0 && c.height > 0) {
+    const StageTimer splat(Stage::splat);
     if (kernel == Kernel::scalar)
       splat_view_scalar(view, t, out.clip);
     else
       splat_view(view, t, out.clip);
+    count_voxels(out.clip.voxels);
   }
 
   // A written depth is always below 0xFFFF (strict test), so depth is the coverage.

@@ -1,12 +1,17 @@
 #include "sheet/sheet.h"
 
 #include <algorithm>
+#include <optional>
 #include <utility>
 
 #include "render/extent_bound.h"
 #include "render/shadow.h"
+#include "render/stage_stats.h"
 
 namespace cvrsplat::sheet {
+
+using render::Stage;
+using render::StageTimer;
 
 // One rendered view on its own canvas: the canvas is the view's extent (or
 // a bound of it) plus one column and row, so the game's edge rule
@@ -74,7 +79,7 @@ std::vector<int> sheet_frames(const render::Scene& scene, const SheetSpec& spec)
 
 SheetBuilder::SheetBuilder(const render::Scene& scene, const SheetSpec& spec)
     : scene_(scene), spec_(spec), frames_(sheet_frames(scene, spec)),
-      boxes_(std::make_unique<const render::LodBoxes>(scene)) {
+      boxes_(render::timed(Stage::prepare, [&] { return std::make_unique<const render::LodBoxes>(scene); })) {
   if (spec_.composite) spec_.shadow = true;
   spec_.view.canvas.reset();
   spec_.view.fit = false;
@@ -93,6 +98,7 @@ void SheetBuilder::render(int view) {
   render::PreparedView& pv = scratch();
   const render::Canvas cell = render::game_cell(s.zoom);
 
+  std::optional<StageTimer> prepare(std::in_place, Stage::prepare);
   render::prepare_view(scene_, s, cell, pv);
   // One pass over the voxels when the extent can be bounded: on a canvas
   // that provably clips nothing the drawn pixels' box is the extent
@@ -101,6 +107,8 @@ void SheetBuilder::render(int view) {
   const auto bound = render::extent_bound(pv, *boxes_);
   const render::PixelBox canvas_box = bound ? *bound : render::view_extent(pv);
   render::retarget_view(pv, render::tight_canvas(canvas_box));  // equals preparing again (prepare.h)
+  prepare.reset();
+  render::count_views(1, 0);
   render::draw_prepared(pv, scene_.rgb(), out->unit, render::kOutIndex | render::kOutRgba, spec_.kernel);
   out->box = bound ? render::coverage_box(out->unit) : canvas_box;
   // Kept until finish(): only what the layers use.
@@ -108,9 +116,12 @@ void SheetBuilder::render(int view) {
   out->unit.rgb555 = render::ImageU16{};
 
   if (spec_.shadow) {
+    prepare.emplace(Stage::prepare);
     render::prepare_shadow(scene_, s, cell, pv);
     out->shadow_box = render::view_extent(pv);
     render::retarget_view(pv, render::tight_canvas(out->shadow_box));
+    prepare.reset();
+    const StageTimer splat(Stage::splat);
     render::draw_shadow(pv, out->shadow);
     out->shadow.index = render::ImageU8{};
     out->shadow.depth = render::ImageU16{};
@@ -119,6 +130,7 @@ void SheetBuilder::render(int view) {
 }
 
 Sheet SheetBuilder::finish() {
+  const StageTimer layout(Stage::layout);
   Sheet sheet;
   sheet.facings = spec_.facings;
   sheet.frames = frames_;

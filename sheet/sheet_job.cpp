@@ -5,6 +5,7 @@
 #include "core/cvr_read.h"
 #include "io/sha256.h"
 #include "io/atomic_file.h"
+#include "render/stage_stats.h"
 
 namespace cvrsplat::sheet {
 namespace {
@@ -77,7 +78,7 @@ class SheetJob final : public SheetBuilderJob {
   }
 
   core::Result<const core::Model*> load(const std::string& path, const std::string& role) {
-    auto model = core::load_cvr(path);
+    auto model = render::timed(render::Stage::decode, [&] { return core::load_cvr(path); });
     if (!model) return model.error();
     auto hash = io::sha256_file(path);
     if (!hash) return hash.error();

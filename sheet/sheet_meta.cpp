@@ -9,6 +9,7 @@
 #include "io/atomic_file.h"
 #include "io/png_io.h"
 #include "render/shadow.h"
+#include "render/stage_stats.h"
 
 namespace cvrsplat::sheet {
 namespace {
@@ -173,7 +174,8 @@ core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
   auto path = [&](const std::string& file) { return (std::filesystem::path(dir) / file).string(); };
   auto pair = [&](const render::ImageRgba8& img, const char* suffix) -> core::Status {
     const std::string png = layer_name(meta.name, suffix, ".png");
-    if (auto st = io::write_rgba_png(path(png), img, png_level); !st) return st;
+    if (auto st = render::timed(render::Stage::png, [&] { return io::write_rgba_png(path(png), img, png_level); }); !st)
+      return st;
     written.push_back(path(png));
     const std::string text = sheet_json(sheet, spec, meta, png);
     const std::string json = path(layer_name(meta.name, suffix, ".json"));
@@ -187,7 +189,9 @@ core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
   if (auto st = pair(sheet.rgba, ""); !st) return st.error();
   if (spec.indexed) {
     const std::string png = path(layer_name(meta.name, "_indexed", ".png"));
-    if (auto st = io::write_indexed_png(png, sheet.index, &sheet.coverage, sheet.palette, png_level); !st)
+    auto st = render::timed(render::Stage::png,
+                            [&] { return io::write_indexed_png(png, sheet.index, &sheet.coverage, sheet.palette, png_level); });
+    if (!st)
       return st.error();
     written.push_back(png);
   }

@@ -8,6 +8,7 @@
 #include "units/game_text.h"
 #include "units/pcx.h"
 #include "io/sha256.h"
+#include "render/stage_stats.h"
 
 namespace cvrsplat::units {
 namespace {
@@ -107,7 +108,7 @@ core::Result<std::shared_ptr<const core::Model>> ModelCache::get(const units::Ga
   }
   auto path = dir.require(file);
   if (!path) return path.error();
-  auto m = core::load_cvr(path.value());  // decoded outside the lock
+  auto m = render::timed(render::Stage::decode, [&] { return core::load_cvr(path.value()); });  // outside the lock
   if (!m) return m.error();
   std::lock_guard<std::mutex> lock(mu_);
   auto [it, inserted] = models_.emplace(key, std::make_shared<const core::Model>(std::move(m.value())));
