@@ -14,13 +14,20 @@ LodBoxes::LodBoxes(const Scene& scene) {
       for (const core::LodBlock& lod : o.lods) {
         const core::Voxels& v = lod.voxels;
         if (v.size() == 0 || boxes_.count(&lod)) continue;
-        Box b{{INT32_MAX, INT32_MAX, INT32_MAX}, {INT32_MIN, INT32_MIN, INT32_MIN}};
+        Box b{};
         const int16_t* axes[3] = {v.x.data(), v.y.data(), v.z.data()};
-        for (int a = 0; a < 3; ++a)
+        for (int a = 0; a < 3; ++a) {
+          // int16 accumulators in a plain loop: the compiler vectorises it
+          // (a unit sheet takes the boxes of every LOD of its parts).
+          int16_t lo = INT16_MAX, hi = INT16_MIN;
+          const int16_t* p = axes[a];
           for (size_t i = 0; i < v.size(); ++i) {
-            b.lo[a] = std::min<int32_t>(b.lo[a], axes[a][i]);
-            b.hi[a] = std::max<int32_t>(b.hi[a], axes[a][i]);
+            lo = std::min(lo, p[i]);
+            hi = std::max(hi, p[i]);
           }
+          b.lo[a] = lo;
+          b.hi[a] = hi;
+        }
         boxes_.emplace(&lod, b);
       }
   }
@@ -55,34 +62,41 @@ bool within_int32(const Range& r) {
 
 }  // namespace
 
+std::optional<PixelBox> object_extent_bound(const PreparedView& view, const PreparedObject& o,
+                                          const LodBoxes& boxes) {
+  const int64_t ox = int64_t(view.origin_x) * 256, oy = int64_t(view.origin_y) * 256;
+  if (detail::voxels_of(view, o) == 0) return PixelBox{};
+  const LodBoxes::Box* b = boxes.find(o.lod);
+  if (!b) return std::nullopt;
+  Range x{INT64_MAX, INT64_MIN}, y{INT64_MAX, INT64_MIN};
+  for (uint32_t c = 0; c < o.chain_count; ++c) {
+    const ChainStart& cs = view.chains[o.first_chain + c];
+    if (cs.count == 0) continue;
+    const Range cx = linear_range(int64_t(cs.x) + ox, o.mr + 0, cs.pos, *b);
+    const Range cy = linear_range(int64_t(cs.y) + oy, o.mr + 3, cs.pos, *b);
+    // The depth accumulator is 16.16 with Mr_z·Δ shifted by 8 (prepare.h):
+    // it must stay in [0, 0xFFFF·2^16) so that no depth wraps or equals the
+    // background, which would leave a voxel undrawn.
+    Range z = linear_range(0, o.mr + 6, cs.pos, *b);
+    z = {int64_t(cs.z) + z.lo * 256, int64_t(cs.z) + z.hi * 256};
+    if (!within_int32(cx) || !within_int32(cy) || z.lo < 0 || z.hi >= (int64_t(0xFFFF) << 16))
+      return std::nullopt;
+    x = {std::min(x.lo, cx.lo), std::max(x.hi, cx.hi)};
+    y = {std::min(y.lo, cy.lo), std::max(y.hi, cy.hi)};
+  }
+  // The footprints as view_extent takes them; a side at the clamp may have
+  // been cut, so such a bound is not used.
+  const PixelBox fb = footprint_box(view, o, x.lo, y.lo, x.hi, y.hi);
+  if (std::min(fb.x0, fb.y0) <= -kMaxExtent || std::max(fb.x1, fb.y1) >= kMaxExtent) return std::nullopt;
+  return fb;
+}
+
 std::optional<PixelBox> extent_bound(const PreparedView& view, const LodBoxes& boxes) {
   PixelBox box;
-  const int64_t ox = int64_t(view.origin_x) * 256, oy = int64_t(view.origin_y) * 256;
   for (const PreparedObject& o : view.objects) {
-    if (detail::voxels_of(view, o) == 0) continue;
-    const LodBoxes::Box* b = boxes.find(o.lod);
+    const auto b = object_extent_bound(view, o, boxes);
     if (!b) return std::nullopt;
-    Range x{INT64_MAX, INT64_MIN}, y{INT64_MAX, INT64_MIN};
-    for (uint32_t c = 0; c < o.chain_count; ++c) {
-      const ChainStart& cs = view.chains[o.first_chain + c];
-      if (cs.count == 0) continue;
-      const Range cx = linear_range(int64_t(cs.x) + ox, o.mr + 0, cs.pos, *b);
-      const Range cy = linear_range(int64_t(cs.y) + oy, o.mr + 3, cs.pos, *b);
-      // The depth accumulator is 16.16 with Mr_z·Δ shifted by 8 (prepare.h):
-      // it must stay in [0, 0xFFFF·2^16) so that no depth wraps or equals the
-      // background, which would leave a voxel undrawn.
-      Range z = linear_range(0, o.mr + 6, cs.pos, *b);
-      z = {int64_t(cs.z) + z.lo * 256, int64_t(cs.z) + z.hi * 256};
-      if (!within_int32(cx) || !within_int32(cy) || z.lo < 0 || z.hi >= (int64_t(0xFFFF) << 16))
-        return std::nullopt;
-      x = {std::min(x.lo, cx.lo), std::max(x.hi, cx.hi)};
-      y = {std::min(y.lo, cy.lo), std::max(y.hi, cy.hi)};
-    }
-    // The footprints as view_extent takes them; a side at the clamp may have
-    // been cut, so such a bound is not used.
-    const PixelBox fb = footprint_box(view, o, x.lo, y.lo, x.hi, y.hi);
-    if (std::min(fb.x0, fb.y0) <= -kMaxExtent || std::max(fb.x1, fb.y1) >= kMaxExtent) return std::nullopt;
-    box.add(fb);
+    box.add(*b);
   }
   return box;
 }

@@ -34,6 +34,10 @@ class LodBoxes {
 };
 
 std::optional<PixelBox> extent_bound(const PreparedView& view, const LodBoxes& boxes);
+// The same for one object of the view (an empty box when it plots nothing):
+// extent_bound is the union of these, and fails when one of them fails.
+std::optional<PixelBox> object_extent_bound(const PreparedView& view, const PreparedObject& object,
+                                            const LodBoxes& boxes);
 
 // The anchor-relative bounding box of the drawn pixels of F (empty if none).
 PixelBox coverage_box(const Frame& f);

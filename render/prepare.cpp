@@ -117,8 +117,38 @@ void retarget_view(PreparedView& view, const Canvas& canvas) {
   view.origin_y = canvas.ay - 128;
 }
 
+std::vector<uint32_t> first_slots(const Scene& scene) {
+  std::vector<uint32_t> first;
+  uint32_t n = 0;
+  for (const ScenePart& part : scene.parts) {
+    first.push_back(n);
+    if (part.model) n += uint32_t(part.model->objects.size());
+  }
+  first.push_back(n);  // the number of slots
+  return first;
+}
+
+std::optional<ObjectPose> object_pose(const ScenePart& part, size_t oi, const ViewSpec& spec) {
+  if (!part.model || part.model->objects[oi].lods.empty()) return std::nullopt;
+  const core::Model& anim_model = part.anim ? *part.anim : *part.model;
+  const int frame = wrap(part.frame >= 0 ? part.frame : spec.frame, int(anim_model.frames));
+  const core::Animation* anim = animation_of(part, oi);
+  ObjectPose pose{{1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, 0, 0}};
+  core::Vec3f& L = pose.location;
+  if (anim) {
+    if (size_t(frame) < anim->flags.size() && (anim->flags[frame] & 0x80)) return std::nullopt;
+    if (size_t(frame) < anim->location.size()) L = anim->location[frame];
+    if (size_t(frame) < anim->matrix.size()) pose.matrix = anim->matrix[frame];
+  }
+  // cvr-format §1.4: add_object adds the attachment offset to L (float32).
+  for (int a = 0; a < 3; ++a) L[a] = float(double(L[a]) + part.offset[a]);
+  if (spec.offset[0] != 0 || spec.offset[1] != 0 || spec.offset[2] != 0)
+    for (int a = 0; a < 3; ++a) L[a] = float(double(L[a]) + spec.offset[a]);
+  return pose;
+}
+
 void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas,
-                  PreparedView& out) {
+                  PreparedView& out, const std::vector<uint8_t>* only) {
   retarget_view(out, canvas);
   out.scale = view_scale(spec);
   out.splat = spec.splat;
@@ -153,30 +183,22 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
   }
 
   size_t level_tables = 0;
+  uint32_t slot = 0;
   for (size_t pi = 0; pi < parts; ++pi) {
     const ScenePart& part = scene.parts[pi];
     if (!part.model) continue;
-    const core::Model& anim_model = part.anim ? *part.anim : *part.model;
-    const int frame = wrap(part.frame >= 0 ? part.frame : spec.frame, int(anim_model.frames));
-    for (size_t oi = 0; oi < part.model->objects.size(); ++oi) {
+    for (size_t oi = 0; oi < part.model->objects.size(); ++oi, ++slot) {
+      if (only && !(*only)[slot]) continue;
+      const std::optional<ObjectPose> pose = object_pose(part, oi, spec);
+      if (!pose) continue;
       const core::Object& obj = part.model->objects[oi];
-      if (obj.lods.empty()) continue;
-      const core::Animation* anim = animation_of(part, oi);
-      core::Vec3f L{0, 0, 0};
-      core::Mat3f M{1, 0, 0, 0, 1, 0, 0, 0, 1};
-      if (anim) {
-        if (size_t(frame) < anim->flags.size() && (anim->flags[frame] & 0x80)) continue;
-        if (size_t(frame) < anim->location.size()) L = anim->location[frame];
-        if (size_t(frame) < anim->matrix.size()) M = anim->matrix[frame];
-      }
-      // cvr-format §1.4: add_object adds the attachment offset to L (float32).
-      for (int a = 0; a < 3; ++a) L[a] = float(double(L[a]) + part.offset[a]);
-      if (spec.offset[0] != 0 || spec.offset[1] != 0 || spec.offset[2] != 0)
-        for (int a = 0; a < 3; ++a) L[a] = float(double(L[a]) + spec.offset[a]);
+      const core::Mat3f& M = pose->matrix;
+      const core::Vec3f& L = pose->location;
 
       PreparedObject po;
       po.part = int(pi);
       po.object = int(oi);
+      po.slot = slot;
       po.lod_index = choose_lod(obj, out.scale, spec.lod);
       po.lod = &obj.lods[po.lod_index];
       const float upp = po.lod->units_per_voxel;

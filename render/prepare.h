@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "render/light_table.h"
@@ -28,6 +29,7 @@ struct ChainStart {
 struct PreparedObject {
   const core::LodBlock* lod = nullptr;
   int part = 0, object = 0, lod_index = 0;
+  uint32_t slot = 0;           // object_slot(part, object): its place in the scene's stream order
   core::Mat3f matrix{};        // the frame's object matrix M
   core::Vec3f location{};      // the frame's location L, part and view offsets added
   float P[9]{};                // unrounded projection (rows: x px, y px, depth)
@@ -65,10 +67,28 @@ struct PreparedView {
   std::vector<uint16_t> rgb555_tables; // 6144 (+pad) per part, material path
 };
 
+// An object's slot: its index among the objects of all parts with a model,
+// in scene order — the order the stream is drawn in. first_slots(scene)[P]
+// is the slot of part P's first object; its last entry is the slot count.
+std::vector<uint32_t> first_slots(const Scene& scene);
+
+// What a view draws an object with at the spec's frame: the frame's matrix
+// and location (part and view offsets added, float32 as prepare_view does),
+// or nothing when the frame hides it or it has no geometry. Everything else
+// prepare_view computes for the object follows from this and the spec's
+// facing, scale and light, so two frames with equal poses draw it alike.
+struct ObjectPose {
+  core::Mat3f matrix{};
+  core::Vec3f location{};
+  bool operator==(const ObjectPose&) const = default;
+};
+std::optional<ObjectPose> object_pose(const ScenePart& part, size_t object, const ViewSpec& spec);
+
 // Fills OUT for SCENE under SPEC on CANVAS (the caller resolves the canvas:
-// see resolve_canvas in render.h). Parts without a model are skipped.
+// see resolve_canvas in render.h). Parts without a model are skipped. With
+// ONLY (one flag per slot), only the objects whose flag is set are prepared.
 void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas,
-                  PreparedView& out);
+                  PreparedView& out, const std::vector<uint8_t>* only = nullptr);
 
 // Moves a prepared view (object or shadow pass) to another canvas. Only the
 // destination origin depends on the canvas (every position is prepared in

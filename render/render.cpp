@@ -139,21 +139,22 @@ uint8_t widen5(unsigned v) { return uint8_t((v << 3) | (v >> 2)); }
 
 }  // namespace
 
-void draw_prepared(const PreparedView& view, const PaletteRgb& palette, Frame& out,
-                   unsigned outputs, Kernel kernel) {
-  const StageTimer resolve(Stage::resolve);  // the clears and the colour pass; the kernel is timed apart
-  const Canvas& c = view.canvas;
+void clear_frame(const Canvas& c, bool rgb555, Frame& out) {
   out.canvas = c;
   out.clip = {};
   out.index.resize(c.width, c.height);
   out.index.fill(0);
   out.depth.resize(c.width, c.height);
   out.depth.fill(0xFFFF);  // engine-render §2: the z-buffer is cleared to 0xFFFF
-  const bool rgb = view.want_rgb555 || (outputs & kOutRgb555);
-  if (rgb) {
+  if (rgb555) {
     out.rgb555.resize(c.width, c.height);
     out.rgb555.fill(0);
   }
+}
+
+void splat_into(const PreparedView& view, Frame& out, Kernel kernel) {
+  const Canvas& c = out.canvas;
+  if (c.width <= 0 || c.height <= 0) return;
   SplatTarget t;
   t.index = out.index.data();
   t.index_stride = out.index.stride();
@@ -165,15 +166,20 @@ void draw_prepared(const PreparedView& view, const PaletteRgb& palette, Frame& o
   }
   t.width = c.width;
   t.height = c.height;
-  if (c.width > 0 && c.height > 0) {
-    const StageTimer splat(Stage::splat);
-    if (kernel == Kernel::scalar)
-      splat_view_scalar(view, t, out.clip);
-    else
-      splat_view(view, t, out.clip);
-    count_voxels(out.clip.voxels);
-  }
+  const StageTimer splat(Stage::splat);
+  ClipCounts clip;
+  if (kernel == Kernel::scalar)
+    splat_view_scalar(view, t, clip);
+  else
+    splat_view(view, t, clip);
+  out.clip.voxels += clip.voxels;
+  out.clip.clipped += clip.clipped;
+  count_voxels(clip.voxels);
+}
 
+void resolve_frame(const PaletteRgb& palette, bool material, Frame& out, unsigned outputs) {
+  const Canvas& c = out.canvas;
+  const bool rgb = material || (outputs & kOutRgb555);
   // A written depth is always below 0xFFFF (strict test), so depth is the coverage.
   out.coverage.resize(c.width, c.height);
   if (outputs & kOutRgba) out.rgba.resize(c.width, c.height);
@@ -186,11 +192,11 @@ void draw_prepared(const PreparedView& view, const PaletteRgb& palette, Frame& o
     for (int x = 0; x < c.width; ++x) {
       const bool on = d[x] != 0xFFFF;
       cv[x] = on;
-      if (r5 && !view.want_rgb555) r5[x] = on ? to555(palette[ix[x]]) : 0;
+      if (r5 && !material) r5[x] = on ? to555(palette[ix[x]]) : 0;
       if (!px) continue;
       if (!on) {
         px[x] = Rgba8{};
-      } else if (view.want_rgb555) {
+      } else if (material) {
         const unsigned v = r5[x];
         px[x] = Rgba8{widen5((v >> 10) & 31), widen5((v >> 5) & 31), widen5(v & 31), 255};
       } else {
@@ -199,6 +205,14 @@ void draw_prepared(const PreparedView& view, const PaletteRgb& palette, Frame& o
       }
     }
   }
+}
+
+void draw_prepared(const PreparedView& view, const PaletteRgb& palette, Frame& out,
+                   unsigned outputs, Kernel kernel) {
+  const StageTimer resolve(Stage::resolve);  // the clears and the colour pass; the kernel is timed apart
+  clear_frame(view.canvas, view.want_rgb555 || (outputs & kOutRgb555), out);
+  splat_into(view, out, kernel);
+  resolve_frame(palette, view.want_rgb555, out, outputs);
 }
 
 void render_view(const Scene& scene, const ViewSpec& spec, PreparedView& scratch, Frame& out,

@@ -79,4 +79,14 @@ enum class Kernel { best, scalar };
 void draw_prepared(const PreparedView& view, const PaletteRgb& palette, Frame& out,
                    unsigned outputs = kOutAll, Kernel kernel = Kernel::best);
 
+// draw_prepared in its three steps, for a frame composed of several draws
+// (sheets draw the objects that stay still once, render/sheet.cpp):
+// clear_frame sizes OUT to CANVAS and clears index, depth and, with RGB555,
+// rgb555; splat_into draws VIEW (on OUT's canvas) without clearing;
+// resolve_frame derives coverage and the asked outputs from depth, index and
+// (MATERIAL: the kernel wrote it) rgb555.
+void clear_frame(const Canvas& canvas, bool rgb555, Frame& out);
+void splat_into(const PreparedView& view, Frame& out, Kernel kernel = Kernel::best);
+void resolve_frame(const PaletteRgb& palette, bool material, Frame& out, unsigned outputs);
+
 }  // namespace cvrsplat::render

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "render/extent_bound.h"
+#include "sheet/sheet_compose.h"
 #include "render/shadow.h"
 #include "render/stage_stats.h"
 
@@ -84,20 +85,18 @@ SheetBuilder::SheetBuilder(const render::Scene& scene, const SheetSpec& spec)
   spec_.view.canvas.reset();
   spec_.view.fit = false;
   out_.resize(size_t(views()));
+  if (spec_.compose && frames_.size() > 1)
+    composer_ = render::timed(Stage::prepare, [&] {
+      return std::make_unique<FrameComposer>(scene_, spec_.view, spec_.facings, frames_, *boxes_, spec_.kernel);
+    });
 }
 
 SheetBuilder::~SheetBuilder() = default;
 
 int SheetBuilder::views() const { return int(spec_.facings.size() * frames_.size()); }
 
-void SheetBuilder::render(int view) {
-  auto out = std::make_unique<ViewOut>();
-  render::ViewSpec s = spec_.view;
-  s.facing = spec_.facings[size_t(view) / frames_.size()];
-  s.frame = frames_[size_t(view) % frames_.size()];
-  render::PreparedView& pv = scratch();
-  const render::Canvas cell = render::game_cell(s.zoom);
-
+void SheetBuilder::draw_alone(const render::ViewSpec& s, const render::Canvas& cell, render::PreparedView& pv,
+                              ViewOut& out) {
   std::optional<StageTimer> prepare(std::in_place, Stage::prepare);
   render::prepare_view(scene_, s, cell, pv);
   // One pass over the voxels when the extent can be bounded: on a canvas
@@ -109,14 +108,40 @@ void SheetBuilder::render(int view) {
   render::retarget_view(pv, render::tight_canvas(canvas_box));  // equals preparing again (prepare.h)
   prepare.reset();
   render::count_views(1, 0);
-  render::draw_prepared(pv, scene_.rgb(), out->unit, render::kOutIndex | render::kOutRgba, spec_.kernel);
-  out->box = bound ? render::coverage_box(out->unit) : canvas_box;
+  render::draw_prepared(pv, scene_.rgb(), out.unit, render::kOutIndex | render::kOutRgba, spec_.kernel);
+  out.box = bound ? render::coverage_box(out.unit) : canvas_box;
+}
+
+const SheetBuilder::ViewOut& SheetBuilder::view_out(size_t view) const {
+  if (out_[view]) return *out_[view];
+  const size_t columns = frames_.size(), column = view % columns;
+  return *out_[view - column + size_t(composer_->source(int(column)))];
+}
+
+void SheetBuilder::render(int view) {
+  const int row = int(size_t(view) / frames_.size()), column = int(size_t(view) % frames_.size());
+  if (composer_ && composer_->source(column) != column) {  // the same poses: finish() takes the source's
+    render::count_views(0, 1);
+    return;
+  }
+  auto out = std::make_unique<ViewOut>();
+  render::ViewSpec s = spec_.view;
+  s.facing = spec_.facings[size_t(row)];
+  s.frame = frames_[size_t(column)];
+  render::PreparedView& pv = scratch();
+  const render::Canvas cell = render::game_cell(s.zoom);
+
+  if (composer_ && composer_->active() &&
+      composer_->render(row, column, out->unit, render::kOutIndex | render::kOutRgba))
+    out->box = render::coverage_box(out->unit);  // the row's canvas clips nothing (sheet_compose.h)
+  else
+    draw_alone(s, cell, pv, *out);
   // Kept until finish(): only what the layers use.
   out->unit.depth = render::ImageU16{};
   out->unit.rgb555 = render::ImageU16{};
 
   if (spec_.shadow) {
-    prepare.emplace(Stage::prepare);
+    std::optional<StageTimer> prepare(std::in_place, Stage::prepare);
     render::prepare_shadow(scene_, s, cell, pv);
     out->shadow_box = render::view_extent(pv);
     render::retarget_view(pv, render::tight_canvas(out->shadow_box));
@@ -136,9 +161,9 @@ Sheet SheetBuilder::finish() {
   sheet.frames = frames_;
   sheet.palette = scene_.rgb();
   render::PixelBox all;
-  for (const auto& v : out_) {
-    all.add(v->box);
-    all.add(v->shadow_box);
+  for (size_t i = 0; i < out_.size(); ++i) {
+    all.add(view_out(i).box);
+    all.add(view_out(i).shadow_box);
   }
   sheet.cell = all.empty() ? render::Canvas{1, 1, 0, 0}
                            : render::Canvas{all.x1 - all.x0 + 1, all.y1 - all.y0 + 1, -all.x0, -all.y0};
@@ -147,7 +172,7 @@ Sheet SheetBuilder::finish() {
   // Trim boxes in cell coordinates: the pixels any layer draws.
   std::vector<render::PixelBox> trims(out_.size());
   for (size_t i = 0; i < out_.size(); ++i) {
-    const ViewOut& v = *out_[i];
+    const ViewOut& v = view_out(i);
     auto add = [&](const render::Frame& f) {
       each_in_cell(f, cell, [&](int cx, int cy, int x, int y) {
         if (f.coverage.at(x, y)) trims[i].add(cx, cy);
@@ -169,7 +194,7 @@ Sheet SheetBuilder::finish() {
   const render::Rgba8 shade{0, 0, 0, spec_.shadow_alpha};
 
   for (size_t i = 0; i < out_.size(); ++i) {
-    const ViewOut& v = *out_[i];
+    const ViewOut& v = view_out(i);
     const SheetCell& c = sheet.cells[i];
     // Cell pixel (cx, cy) goes to sheet (c.x + cx − trim_x, …) when inside the frame.
     auto dest = [&](int cx, int cy, int& dx, int& dy) {

@@ -36,6 +36,8 @@ class LodBoxes;  // render/extent_bound.h
 
 namespace cvrsplat::sheet {
 
+class FrameComposer;  // sheet/sheet_compose.h
+
 enum class SheetLayout { grid, packed };
 
 struct SheetSpec {
@@ -49,6 +51,9 @@ struct SheetSpec {
   bool indexed = false;       // keep palette indices and coverage
   uint8_t shadow_alpha = 60;  // shadow pixels: black at this alpha (INFERRED "darken by 60")
   render::Kernel kernel = render::Kernel::best;  // scalar: the unit drawn by the reference kernel (golden tests)
+  // Columns composed from what moves (sheet/sheet_compose.h); false draws
+  // every view alone, the reference the composed bytes are tested against.
+  bool compose = true;
 };
 
 // One frame of the sheet.
@@ -100,6 +105,10 @@ class SheetBuilder {
   std::vector<int> frames_;
   std::vector<std::unique_ptr<ViewOut>> out_;
   std::unique_ptr<const render::LodBoxes> boxes_;  // for extent_bound (render/extent_bound.h)
+  std::unique_ptr<FrameComposer> composer_;  // with spec.compose and more than one column
+  const ViewOut& view_out(size_t view) const;  // a copied column's is its source's
+  void draw_alone(const render::ViewSpec& spec, const render::Canvas& cell, render::PreparedView& pv,
+                  ViewOut& out);
 };
 
 // All views on the calling thread.

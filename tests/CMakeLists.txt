@@ -55,7 +55,7 @@ target_compile_definitions(test_units PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrspl
 add_dependencies(test_units cvrsplat)  # the CLI test runs the built binary
 cvrsplat_test(test_unit_batch SOURCES test_unit_batch.cpp LIBS cvrsplat::units LABELS batch)
 # Sheets and batch (issue 4); the batch tests also run under ThreadSanitizer (label batch).
-cvrsplat_test(test_sheet SOURCES test_sheet.cpp LIBS cvrsplat::units nlohmann_json::nlohmann_json)
+cvrsplat_test(test_sheet SOURCES test_sheet.cpp test_sheet_compose.cpp LIBS cvrsplat::units nlohmann_json::nlohmann_json)
 cvrsplat_test(test_batch SOURCES test_batch.cpp LIBS cvrsplat::units nlohmann_json::nlohmann_json
   LABELS batch)
 target_compile_definitions(test_batch PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
