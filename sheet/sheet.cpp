@@ -45,6 +45,28 @@ void each_in_cell(const render::Frame& f, const render::Canvas& cell, Fn&& fn) {
   }
 }
 
+// The box, in cell coordinates, of F's covered pixels that lie in the cell:
+// per row only the first and last covered pixel (a box per pixel through
+// PixelBox::add cost ~2 % of a units job).
+render::PixelBox covered_in_cell(const render::Frame& f, const render::Canvas& cell) {
+  render::PixelBox box;
+  const int dx = cell.ax - f.canvas.ax, dy = cell.ay - f.canvas.ay;  // cell = frame + (dx, dy)
+  const int x_lo = std::max(0, -dx), x_hi = std::min(f.canvas.width, cell.width - dx);
+  for (int y = 0; y < f.canvas.height && x_lo < x_hi; ++y) {
+    const int cy = y + dy;
+    if (cy < 0 || cy >= cell.height) continue;
+    const uint8_t* row = f.coverage.row(y);
+    int a = x_lo;
+    while (a < x_hi && !row[a]) ++a;
+    if (a == x_hi) continue;
+    int b = x_hi - 1;
+    while (!row[b]) --b;
+    box.add(a + dx, cy);
+    box.add(b + dx, cy);
+  }
+  return box;
+}
+
 // The clamped range first..last (empty when last < first).
 std::pair<int, int> frame_range(const render::Scene& scene, const SheetSpec& spec) {
   const int n = render::scene_frames(scene);
@@ -173,13 +195,8 @@ Sheet SheetBuilder::finish() {
   std::vector<render::PixelBox> trims(out_.size());
   for (size_t i = 0; i < out_.size(); ++i) {
     const ViewOut& v = view_out(i);
-    auto add = [&](const render::Frame& f) {
-      each_in_cell(f, cell, [&](int cx, int cy, int x, int y) {
-        if (f.coverage.at(x, y)) trims[i].add(cx, cy);
-      });
-    };
-    add(v.unit);
-    if (spec_.shadow) add(v.shadow);
+    trims[i].add(covered_in_cell(v.unit, cell));
+    if (spec_.shadow) trims[i].add(covered_in_cell(v.shadow, cell));
   }
   layout_sheet(spec_.layout, spec_.padding, cell, trims, sheet);
 
