@@ -136,6 +136,10 @@ def main(src, out_md, out_png):
         except (OSError, subprocess.CalledProcessError) as e:
             print(f"report: no plot ({e})", file=sys.stderr)
         os.remove(data)
+    # bench/startup --write keeps its own section (CLI start-up) in bench/startup.md.
+    startup = os.path.join(os.path.dirname(__file__), "startup.md")
+    if os.path.exists(startup):
+        lines.extend(open(startup).read().splitlines())
     notes = os.path.join(os.path.dirname(__file__), "NOTES.md")
     if os.path.exists(notes):
         lines.extend(open(notes).read().splitlines())

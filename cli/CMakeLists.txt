@@ -6,9 +6,16 @@ add_executable(cvrsplat
   view_options.cpp
   cmd_dump.cpp
   cmd_diff.cpp
+  diff_run.cpp
   cmd_unit.cpp
   cmd_convert.cpp
 )
 target_link_libraries(cvrsplat PRIVATE cvrsplat_flags cvrsplat::units cvrsplat::import CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(cvrsplat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 add_executable(cvrsplat::cvrsplat ALIAS cvrsplat)
+# `cvrsplat diff` of non-PNG formats (cli/cmd_diff.cpp runs it): the only
+# executable that links OpenImageIO, so the CLI starts without its libraries.
+add_executable(cvrsplat-diff diff_main.cpp diff_run.cpp)
+target_link_libraries(cvrsplat-diff PRIVATE cvrsplat_flags cvrsplat::io_oiio CLI11::CLI11)
+set_target_properties(cvrsplat-diff PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_dependencies(cvrsplat cvrsplat-diff)  # `cvrsplat diff` of an EXR needs it beside the CLI

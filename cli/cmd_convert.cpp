@@ -1,6 +1,6 @@
 // `cvrsplat convert IN OUT.cvr [--units-per-voxel X] [--lods N] [--material]
 // [--name NAME] [--rotate K] [--bridge N]`: MagicaVoxel .vox (or another .cvr, whose chains
-// are rebuilt) → .cvr, written atomically. Prints one line per LOD block with
+// are rebuilt) → .cvr, written atomically (io/atomic_file.h). Prints one line per LOD block with
 // its voxel and jump-group counts.
 #include <cctype>
 #include <cstdio>
@@ -11,6 +11,7 @@
 #include "core/cvr_read.h"
 #include "core/cvr_write.h"
 #include "import/vox_import.h"
+#include "io/atomic_file.h"
 
 namespace cvrsplat::cli {
 namespace {
@@ -47,6 +48,10 @@ Command add_convert(CLI::App& root) {
                   "(fewer jump groups; 0 = every voxel once, the default; 12 is a good value)")
       ->check(CLI::Range(0, 255));
   return {app, [args]() -> int {
+            if (auto st = io::check_not_input(args->out, args->in); !st) {
+              std::fprintf(stderr, "cvrsplat convert: %s\n", st.error().to_string().c_str());
+              return 1;
+            }
             core::Result<core::Model> model = core::Error{};
             const std::string name =
                 args->name.empty() ? std::filesystem::path(args->in).stem().string() : args->name;
@@ -69,7 +74,11 @@ Command add_convert(CLI::App& root) {
             core::WriteStats st;
             core::WriteOptions wo;
             wo.bridge_steps = args->bridge;
-            auto ok = core::save_cvr(*model, args->out, wo, &st);
+            // A fresh O_EXCL|O_NOFOLLOW temporary beside OUT, synced and
+            // renamed; removed on failure (io/atomic_file.h).
+            auto bytes = core::write_cvr(*model, wo, &st);
+            if (!bytes) bytes.error().file = args->out;
+            auto ok = bytes ? io::write_file_atomic(args->out, *bytes) : core::Status(bytes.error());
             if (!ok) {
               std::fprintf(stderr, "cvrsplat convert: %s\n", ok.error().to_string().c_str());
               return 1;

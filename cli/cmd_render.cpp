@@ -1,6 +1,6 @@
 // `cvrsplat render FILE -o out.png [options]`: one view the way the game
 // draws it (docs/render.md lists every option). Every flag maps to one field
-// of render::ViewSpec; RGBA PNGs go through OpenImageIO, --indexed writes an
+// of render::ViewSpec; RGBA PNGs go through libpng, --indexed writes an
 // 8-bit PNG with the model's palette (index 0 or the lowest unused index
 // transparent, io/png_io.h).
 #include <cstdio>

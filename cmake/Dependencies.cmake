@@ -5,6 +5,9 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(PNG REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
+# OpenImageIO: only for cvrsplat-diff (non-PNG `diff`) and the tests' independent PNG reader
+# (io/image_read_oiio.h); no library of the package uses it.
+if(CVRSPLAT_BUILD_CLI OR CVRSPLAT_BUILD_TESTS)
 find_package(OpenImageIO CONFIG REQUIRED)
 # Debian 12's OpenImageIO config lists /usr/include/opencv4 (an optional
 # dependency) even when OpenCV is not installed, and CMake refuses a missing
@@ -21,6 +24,7 @@ foreach(_prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES
     set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${_prop} "${_oiio_keep}")
   endif()
 endforeach()
+endif()
 if(CVRSPLAT_BUILD_CLI)
   find_package(CLI11 CONFIG REQUIRED)
 endif()

@@ -7,6 +7,9 @@ get_property(_libs GLOBAL PROPERTY CVRSPLAT_LIBRARIES)
 if(TARGET cvrsplat)
   list(APPEND _libs cvrsplat)  # exported as cvrsplat::cvrsplat for cvrsplat_add_sheets()
 endif()
+if(TARGET cvrsplat-diff)
+  install(TARGETS cvrsplat-diff RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})  # `cvrsplat diff` of non-PNG files
+endif()
 install(TARGETS ${_libs} EXPORT cvrsplatTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <unordered_map>
 
 #include "core/chunks.h"
@@ -654,23 +653,6 @@ Result<std::vector<uint8_t>> write_cvr(const Model& model, const WriteOptions& o
   s.end();
   if (stats) stats->bytes = s.b.size();
   return std::move(s.b);
-}
-
-Status save_cvr(const Model& model, const std::string& path, const WriteOptions& options,
-                WriteStats* stats) {
-  auto bytes = write_cvr(model, options, stats);
-  if (!bytes) { Error e = bytes.error(); e.file = path; return e; }
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    f.write(reinterpret_cast<const char*>(bytes->data()), std::streamsize(bytes->size()));
-    if (!f) return Error{path, {}, 0, "cannot write " + tmp};
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return Error{path, {}, 0, "cannot rename " + tmp + " onto the output"};
-  }
-  return Ok{};
 }
 
 LodBlock downsample_block(const LodBlock& block, float factor) {

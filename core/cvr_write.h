@@ -19,7 +19,9 @@
 //
 // OBJECT_COUNTER is the number of objects written. Chunks the decoder skipped
 // (Model::unknown_chunks) and the 0x04040202 allocation hint are not written:
-// their bytes are not kept. save_cvr writes PATH.tmp and renames it.
+// their bytes are not kept. Files are written by the caller
+// (io/atomic_file.h write_file_atomic: a fresh O_EXCL temporary, synced,
+// renamed), which keeps core free of file output.
 //
 // Errors (never exceptions): coordinates or chain starts outside int16,
 // normal codes > 2047, animation tracks shorter than the frame count, kept
@@ -61,9 +63,6 @@ struct WriteStats {
 
 Result<std::vector<uint8_t>> write_cvr(const Model& model, const WriteOptions& options = {},
                                        WriteStats* stats = nullptr);
-// Writes to PATH.tmp, then renames onto PATH.
-Status save_cvr(const Model& model, const std::string& path, const WriteOptions& options = {},
-                WriteStats* stats = nullptr);
 
 // An order of voxel indices split into walks: within a walk each voxel is a
 // 26-neighbour of the one before. Greedy path cover (Warnsdorff: extend to

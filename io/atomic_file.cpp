@@ -1,13 +1,16 @@
 #include "io/atomic_file.h"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <cstring>
-#include <exception>
 #include <filesystem>
+#include <mutex>
+#include <set>
 #include <utility>
 
 namespace cvrsplat::io {
@@ -15,84 +18,162 @@ namespace fs = std::filesystem;
 
 namespace {
 
-core::Error fail(const std::string& path, std::string what) { return {path, {}, 0, std::move(what)}; }
+// Every failure here is the file system's (kind io).
+core::Error fail(const std::string& path, std::string what) {
+  return core::make_error(core::ErrorKind::io, path, std::move(what));
+}
 
 std::string errno_text(const char* what) { return std::string(what) + ": " + std::strerror(errno); }
 
-// Creates a fresh, empty file next to PATH and returns its name. O_EXCL makes
-// the name ours even with other writers in the folder; the counter keeps
-// names distinct between threads of this process.
-core::Result<std::string> create_temp(const std::string& path) {
+std::string folder_of(const std::string& path) {
+  const std::string dir = fs::path(path).parent_path().string();
+  return dir.empty() ? "." : dir;
+}
+
+// True for ".NAME.tmp-PID-N" (our temporary names); PID is set.
+bool parse_temp_name(const std::string& name, long* pid) {
+  if (name.size() < 8 || name[0] != '.') return false;
+  const size_t at = name.rfind(".tmp-");
+  if (at == std::string::npos || at < 2) return false;
+  const size_t dash = name.find('-', at + 5);
+  if (dash == std::string::npos || dash == at + 5 || dash + 1 == name.size()) return false;
+  for (size_t i = at + 5; i < name.size(); ++i)
+    if (i != dash && (name[i] < '0' || name[i] > '9')) return false;
+  if (dash - (at + 5) > 9) return false;  // no PID has more digits; avoids overflow
+  *pid = std::stol(name.substr(at + 5, dash - (at + 5)));
+  return *pid > 0;
+}
+
+bool process_alive(long pid) { return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM; }
+
+// The first write of this process into DIR removes the temporaries of dead processes there.
+void clean_folder_once(const std::string& dir) {
+  static std::mutex mutex;
+  static std::set<std::string> done;
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!done.insert(dir).second) return;
+  }
+  remove_stale_temps(dir);
+}
+
+// Creates a fresh temporary next to PATH; returns its name and an open fd.
+// O_EXCL|O_NOFOLLOW make the name ours and never a planted link; the
+// counter keeps names distinct between threads of this process.
+core::Result<std::pair<std::string, int>> create_temp(const std::string& path) {
   static std::atomic<unsigned> counter{0};
   const fs::path target(path);
   const std::string name = target.filename().string();
   if (name.empty() || name == "." || name == "..")
     return fail(path, "output path does not name a file");
-  const fs::path dir = target.parent_path();
+  const std::string dir = folder_of(path);
+  clean_folder_once(dir);
   for (int attempt = 0; attempt < 16; ++attempt) {
-    const std::string temp_name = "." + name + ".tmp-" + std::to_string(::getpid()) + "-" +
-                                  std::to_string(counter.fetch_add(1));
-    const std::string temp = (dir / temp_name).string();
+    const std::string temp = (fs::path(dir) / ("." + name + ".tmp-" + std::to_string(::getpid()) +
+                                               "-" + std::to_string(counter.fetch_add(1))))
+                                 .string();
     // 0666 and the umask, as for any file the user creates (mkstemp would force 0600).
-    int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd >= 0) {
-      ::close(fd);
-      return temp;
-    }
+    int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd >= 0) return std::pair<std::string, int>(temp, fd);
     if (errno != EEXIST) return fail(path, errno_text("cannot create a temporary file in its folder"));
   }
   return fail(path, "cannot find a free temporary file name in its folder");
 }
 
-core::Status write_all(const std::string& temp, std::span<const uint8_t> bytes) {
-  int fd = ::open(temp.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
-  if (fd < 0) return fail(temp, errno_text("open"));
+// Writes all of BYTES to FD, then fsync and close, each checked; closes FD in every case.
+core::Status write_sync_close(int fd, const std::string& path, std::span<const uint8_t> bytes) {
   size_t done = 0;
   while (done < bytes.size()) {
     ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
-      core::Error e = fail(temp, errno_text("write"));
+      if (n == 0) errno = EIO;
+      core::Error e = fail(path, errno_text("write"));
       ::close(fd);
       return e;
     }
     done += static_cast<size_t>(n);
   }
-  if (::close(fd) != 0) return fail(temp, errno_text("close"));
+  // The data must be on disk before the rename makes it the file (ext4
+  // delayed allocation reports ENOSPC here, not in write).
+  if (::fsync(fd) != 0) {
+    core::Error e = fail(path, errno_text("fsync"));
+    ::close(fd);
+    return e;
+  }
+  if (::close(fd) != 0) return fail(path, errno_text("close"));
+  return core::Ok{};
+}
+
+// The rename itself is durable once the folder's entry is on disk.
+core::Status sync_folder(const std::string& dir, const std::string& path) {
+  int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return fail(path, errno_text("cannot open its folder to sync it"));
+  const int r = ::fsync(fd);
+  const int saved = errno;
+  ::close(fd);
+  errno = saved;
+  // Some filesystems cannot sync a directory (EINVAL); the rename is then as durable as they allow.
+  if (r != 0 && errno != EINVAL) return fail(path, errno_text("fsync of its folder"));
   return core::Ok{};
 }
 
 }  // namespace
 
-core::Status write_atomic(const std::string& path, const TempWriter& writer) {
+int remove_stale_temps(const std::string& dir) {
+  DIR* d = ::opendir(dir.c_str());
+  if (!d) return 0;
+  int removed = 0;
+  while (dirent* e = ::readdir(d)) {
+    long pid = 0;
+    const std::string name = e->d_name;
+    if (!parse_temp_name(name, &pid) || process_alive(pid)) continue;
+    // unlinkat never follows a link; a name that is a directory fails and is left alone.
+    if (::unlinkat(::dirfd(d), name.c_str(), 0) == 0) ++removed;
+  }
+  ::closedir(d);
+  return removed;
+}
+
+AtomicGroup::~AtomicGroup() {
+  for (const Pending& p : pending_) ::unlink(p.temp.c_str());
+}
+
+core::Status AtomicGroup::add(const std::string& path, std::span<const uint8_t> bytes) {
   auto temp = create_temp(path);
   if (!temp) return temp.error();
-  core::Status written = core::Ok{};
-  try {
-    written = writer(*temp);
-  } catch (const std::exception& ex) {
-    written = fail(path, std::string("writer threw: ") + ex.what());
-  } catch (...) {
-    written = fail(path, "writer threw");
+  auto [name, fd] = std::move(*temp);
+  if (auto st = write_sync_close(fd, path, bytes); !st) {
+    ::unlink(name.c_str());
+    return st;
   }
-  if (!written) {
-    ::unlink(temp->c_str());
-    core::Error e = written.error();
-    // Name the target, not the temporary file the writer saw.
-    if (!e.file.empty() && e.file != *temp && e.file != path) e.message = e.file + ": " + e.message;
-    e.file = path;
-    return e;
-  }
-  if (::rename(temp->c_str(), path.c_str()) != 0) {
-    core::Error e = fail(path, errno_text("cannot rename the temporary file into place"));
-    ::unlink(temp->c_str());
-    return e;
-  }
+  pending_.push_back({path, std::move(name)});
   return core::Ok{};
 }
 
+core::Status AtomicGroup::commit() {
+  std::set<std::string> folders;
+  core::Status result = core::Ok{};
+  size_t i = 0;
+  for (; i < pending_.size(); ++i) {
+    const Pending& p = pending_[i];
+    if (::rename(p.temp.c_str(), p.path.c_str()) != 0) {
+      result = fail(p.path, errno_text("cannot rename the temporary file into place"));
+      break;
+    }
+    folders.insert(folder_of(p.path));
+  }
+  pending_.erase(pending_.begin(), pending_.begin() + static_cast<std::ptrdiff_t>(i));
+  for (const std::string& dir : folders)
+    if (auto st = sync_folder(dir, dir); !st && result)
+      result = st;
+  return result;  // the destructor removes what was not renamed
+}
+
 core::Status write_file_atomic(const std::string& path, std::span<const uint8_t> bytes) {
-  return write_atomic(path, [bytes](const std::string& temp) { return write_all(temp, bytes); });
+  AtomicGroup group;
+  if (auto st = group.add(path, bytes); !st) return st;
+  return group.commit();
 }
 
 core::Status check_not_input(const std::string& output, const std::string& input) {

@@ -1,32 +1,62 @@
-// cvrsplat::io — output files that appear whole or not at all.
+// cvrsplat::io — output files that appear whole or not at all, and
+// survive a crash once reported written.
 //
 // Every output is first written to a new temporary file in the target's own
-// folder (".NAME.tmp-PID-N", created exclusively) and then renamed over the
-// target, so a reader never sees a half-written file and a failed write
-// leaves the previous file untouched. On any failure the temporary file is
-// removed and the Error names the target path. No fsync: the rename is for
-// atomicity against readers and crashes of this process, not power loss.
+// folder, ".NAME.tmp-PID-N", created with O_CREAT|O_EXCL|O_NOFOLLOW (never
+// an existing file, never through a symlink planted at that name, mode 0666
+// less the umask). Every write(2), the fsync(2) and the close(2) are
+// checked; only then is the temporary renamed over the target and the
+// folder fsynced, so a reader never sees a half-written file, a failed
+// write (full disk: ENOSPC, file size limit: EFBIG) leaves the previous
+// file untouched, and a file reported written survives a power loss. On any
+// failure the temporaries are removed and the Error names the target path
+// and the system's text for the errno (e.g. "No space left on device").
+//
+// Temporaries left by a process that was killed are removed by the next
+// process that writes into the same folder: the first write into a folder
+// removes every ".NAME.tmp-PID-N" there whose PID is not a live process.
 // Nothing here throws.
 #pragma once
 
 #include <cstdint>
-#include <functional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "core/result.h"
 
 namespace cvrsplat::io {
 
-// Writes BYTES to PATH atomically.
+// Writes BYTES to PATH atomically and durably.
 core::Status write_file_atomic(const std::string& path, std::span<const uint8_t> bytes);
 
-// Runs WRITER with the path of an empty temporary file next to PATH; WRITER
-// writes the whole output there (it may truncate or reopen it) and returns
-// its status. On success the temporary file is renamed to PATH. An exception
-// escaping WRITER is turned into an Error.
-using TempWriter = std::function<core::Status(const std::string& temp_path)>;
-core::Status write_atomic(const std::string& path, const TempWriter& writer);
+// Files committed together (a sheet's PNGs and JSONs, docs/sheets.md): add()
+// writes each to its own temporary at once; commit() renames them into place
+// in the order they were added, then fsyncs their folders. A crash or a
+// failed rename in commit() can leave the first files new and the rest old,
+// which is why a sheet's JSON, added last, names its PNGs' SHA-256. An
+// uncommitted group removes its temporaries when destroyed.
+class AtomicGroup {
+ public:
+  AtomicGroup() = default;
+  AtomicGroup(const AtomicGroup&) = delete;
+  AtomicGroup& operator=(const AtomicGroup&) = delete;
+  ~AtomicGroup();
+
+  core::Status add(const std::string& path, std::span<const uint8_t> bytes);
+  core::Status commit();
+
+ private:
+  struct Pending {
+    std::string path, temp;
+  };
+  std::vector<Pending> pending_;
+};
+
+// Removes the temporaries of dead processes in DIR (see above); returns how
+// many were removed. Run once per folder and process by the writers; exposed
+// for tests.
+int remove_stale_temps(const std::string& dir);
 
 // Error when OUTPUT names the same file as INPUT (same path after making both
 // absolute and normal, or the same existing inode), so a command never

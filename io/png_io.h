@@ -1,8 +1,9 @@
 // cvrsplat::io — PNG files in and out.
 //
-// RGBA images go through OpenImageIO (any PNG is read, expanded to 8-bit
-// straight-alpha RGBA); indexed images through libpng, so the raw palette
-// indices survive exactly. Writes are atomic (io/atomic_file.h): the
+// Both go through libpng (io/png_codec.h): RGBA images (any PNG is read,
+// expanded to 8-bit straight-alpha RGBA) and indexed images, whose raw
+// palette indices survive exactly. No OpenImageIO: the CLI that writes
+// these starts without its libraries (issue 16). Writes are atomic (io/atomic_file.h): the
 // target is replaced whole or left as it was, and errors name the path.
 // zlib_level is 0 (fastest) .. 9 (smallest); other values are clamped.
 // Nothing here throws; unreadable or malformed files return an Error.
@@ -23,6 +24,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/result.h"
 #include "render/image.h"
@@ -40,6 +42,12 @@ struct IndexedImage {
 };
 
 core::Status write_rgba_png(const std::string& path, const render::ImageRgba8& image, int zlib_level = 6);
+
+// The bytes write_rgba_png / write_indexed_png would write (for files that
+// are committed together, io/atomic_file.h AtomicGroup). Errors carry no path.
+core::Result<std::vector<uint8_t>> encode_rgba_png(const render::ImageRgba8& image, int zlib_level = 6);
+core::Result<std::vector<uint8_t>> encode_indexed_png(const render::ImageU8& indices, const render::ImageU8* coverage,
+                                                      const Palette& palette, int zlib_level = 6);
 
 // COVERAGE, when given, must have the size of INDICES.
 core::Status write_indexed_png(const std::string& path, const render::ImageU8& indices,

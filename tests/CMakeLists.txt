@@ -16,6 +16,10 @@ target_compile_definitions(cvrsplat_testutil PUBLIC
   CVRSPLAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CVRSPLAT_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
+# PNG reads checked against OpenImageIO (tests/png_check.h), for every test that reads a PNG.
+add_library(cvrsplat_png_check STATIC png_check.cpp)
+target_link_libraries(cvrsplat_png_check PUBLIC cvrsplat_flags cvrsplat::io_oiio GTest::gtest)
+
 # LABELS (optional) labels every discovered test, e.g. "batch" (.ci/test runs those under TSan).
 function(cvrsplat_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
@@ -34,15 +38,15 @@ cvrsplat_test(test_robust SOURCES test_robust.cpp)
 # the test's replacement operator delete.
 target_compile_options(test_robust PRIVATE -Wno-free-nonheap-object)
 cvrsplat_test(test_image SOURCES test_image.cpp test_image_diff.cpp test_image_refs.cpp
-  LIBS cvrsplat::units PNG::PNG nlohmann_json::nlohmann_json)
+  LIBS cvrsplat_png_check cvrsplat::units PNG::PNG nlohmann_json::nlohmann_json)
 target_compile_definitions(test_image PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_image cvrsplat)  # the CLI smoke tests run the built binary
-cvrsplat_test(test_render SOURCES test_render.cpp test_render_refs.cpp test_render_simd.cpp test_extent_bound.cpp LIBS cvrsplat::units nlohmann_json::nlohmann_json)
+cvrsplat_test(test_render SOURCES test_render.cpp test_render_refs.cpp test_render_simd.cpp test_extent_bound.cpp LIBS cvrsplat_png_check cvrsplat::units nlohmann_json::nlohmann_json)
 # Writer (issue 5): the synthetic golden inputs, their generator, the writer/import tests.
 add_library(cvrsplat_golden_inputs STATIC golden_inputs.cpp)
 target_link_libraries(cvrsplat_golden_inputs PUBLIC cvrsplat_flags cvrsplat::import)
 add_executable(make_golden_inputs make_golden_inputs.cpp)
-target_link_libraries(make_golden_inputs PRIVATE cvrsplat_golden_inputs)
+target_link_libraries(make_golden_inputs PRIVATE cvrsplat_golden_inputs cvrsplat::io)
 cvrsplat_test(test_writer SOURCES test_cvr_write.cpp test_vox_import.cpp LIBS cvrsplat_golden_inputs cvrsplat::units)
 target_compile_definitions(test_writer PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_writer cvrsplat)  # the convert CLI test runs the built binary
@@ -50,15 +54,16 @@ add_dependencies(test_writer cvrsplat)  # the convert CLI test runs the built bi
 cvrsplat_test(test_normal_code SOURCES test_normal_code_fast.cpp)
 # Game units (issue 9): game-file parsers, colour tables, the vehicle builder's part lists.
 cvrsplat_test(test_units SOURCES test_game_files.cpp test_units.cpp test_unit_refs.cpp test_unit_cli.cpp
-  LIBS cvrsplat::units nlohmann_json::nlohmann_json)
+  LIBS cvrsplat_png_check cvrsplat::units nlohmann_json::nlohmann_json)
 target_compile_definitions(test_units PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_units cvrsplat)  # the CLI test runs the built binary
 cvrsplat_test(test_unit_batch SOURCES test_unit_batch.cpp LIBS cvrsplat::units LABELS batch)
 # Sheets and batch (issue 4); the batch tests also run under ThreadSanitizer (label batch).
-cvrsplat_test(test_sheet SOURCES test_sheet.cpp LIBS cvrsplat::units nlohmann_json::nlohmann_json)
+cvrsplat_test(test_sheet SOURCES test_sheet.cpp LIBS cvrsplat_png_check cvrsplat::units nlohmann_json::nlohmann_json)
 cvrsplat_test(test_batch SOURCES test_batch.cpp LIBS cvrsplat::units nlohmann_json::nlohmann_json
   LABELS batch)
 target_compile_definitions(test_batch PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_batch cvrsplat)  # the interrupt test runs the built binary
 # Golden images (issue 6, docs/golden.md); CVRSPLAT_UPDATE_GOLDEN=1 rewrites them.
-cvrsplat_test(test_golden SOURCES test_golden.cpp golden_suite.cpp LIBS cvrsplat::units)
+cvrsplat_test(test_golden SOURCES test_golden.cpp golden_suite.cpp LIBS cvrsplat_png_check cvrsplat::units
+  nlohmann_json::nlohmann_json)

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "core/cvr_write.h"
+#include "io/atomic_file.h"
 #include "tests/golden_inputs.h"
 
 int main(int argc, char** argv) {
@@ -15,7 +16,8 @@ int main(int argc, char** argv) {
   for (const auto& g : cvrsplat::test::golden_inputs()) {
     cvrsplat::core::WriteStats st;
     const std::string path = std::string(argv[1]) + "/" + g.file;
-    auto ok = cvrsplat::core::save_cvr(g.model, path, {}, &st);
+    auto bytes = cvrsplat::core::write_cvr(g.model, {}, &st);
+    auto ok = bytes ? cvrsplat::io::write_file_atomic(path, *bytes) : cvrsplat::core::Status(bytes.error());
     if (!ok) {
       std::fprintf(stderr, "%s\n", ok.error().to_string().c_str());
       return 1;

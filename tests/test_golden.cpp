@@ -15,6 +15,7 @@
 #include "core/cvr_read.h"
 #include "io/sha256.h"
 #include "io/png_io.h"
+#include "tests/png_check.h"
 #include "sheet/sheet.h"
 #include "tests/golden_suite.h"
 #include "tests/testutil.h"
@@ -80,7 +81,7 @@ TEST(Golden, OnePixelChangedIsReported) {
   ASSERT_TRUE(test::check_golden(c, scalar, changes, tmp.string()).empty()) << "the copy must pass";
 
   // A drawn pixel in the middle of the first cell.
-  auto rgba = io::read_rgba_png((tmp / (c.name + ".png")).string());
+  auto rgba = test::read_png_rgba((tmp / (c.name + ".png")).string());
   ASSERT_TRUE(rgba.ok());
   int px = -1, py = -1;
   for (int y = rgba->height() / 16; y < rgba->height() && px < 0; ++y)
@@ -109,7 +110,7 @@ TEST(Golden, OnePixelChangedIsReported) {
 
   // Restore the RGBA, change one index.
   fs::copy_file(src / (c.name + ".png"), tmp / (c.name + ".png"), fs::copy_options::overwrite_existing);
-  auto indexed = io::read_indexed_png((tmp / (c.name + "_indexed.png")).string());
+  auto indexed = test::read_png_indexed((tmp / (c.name + "_indexed.png")).string());
   ASSERT_TRUE(indexed.ok());
   const uint8_t old_index = indexed->indices.at(px, py);
   indexed->indices.at(px, py) = uint8_t(old_index + 1);

@@ -2,18 +2,26 @@
 #include <gtest/gtest.h>
 #include <png.h>
 #include <zlib.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include "io/sha256.h"
+#include "io/image_read_oiio.h"
 #include "io/atomic_file.h"
 #include "render/image.h"
 #include "io/png_io.h"
+#include "tests/png_check.h"
 
 namespace fs = std::filesystem;
 using namespace cvrsplat;
@@ -135,7 +143,7 @@ TEST(Png, RgbaRoundTripKeepsStraightAlpha) {
   img.at(2, 3) = {201, 99, 13, 128};   // partial alpha: no premultiply round trip
   const std::string path = dir.file("rgba.png");
   ASSERT_TRUE(io::write_rgba_png(path, img, 9).ok());
-  auto back = io::read_rgba_png(path);
+  auto back = test::read_png_rgba(path);
   ASSERT_TRUE(back.ok()) << back.error().to_string();
   EXPECT_TRUE(*back == img);
 }
@@ -148,7 +156,7 @@ TEST(Png, CompressionLevelChangesSizeNotPixels) {
   ASSERT_TRUE(io::write_rgba_png(dir.file("l0.png"), img, 0).ok());
   ASSERT_TRUE(io::write_rgba_png(dir.file("l9.png"), img, 9).ok());
   EXPECT_LT(fs::file_size(dir.file("l9.png")), fs::file_size(dir.file("l0.png")));
-  EXPECT_TRUE(*io::read_rgba_png(dir.file("l0.png")) == img);
+  EXPECT_TRUE(*test::read_png_rgba(dir.file("l0.png")) == img);
 }
 
 TEST(Png, IndexedRoundTripKeepsIndicesPaletteAndTransparency) {
@@ -157,7 +165,7 @@ TEST(Png, IndexedRoundTripKeepsIndicesPaletteAndTransparency) {
   const ImageU8 idx = ramp_indices(37, 11);
   const std::string path = dir.file("idx.png");
   ASSERT_TRUE(io::write_indexed_png(path, idx, nullptr, pal, 6).ok());
-  auto back = io::read_indexed_png(path);
+  auto back = test::read_png_indexed(path);
   ASSERT_TRUE(back.ok()) << back.error().to_string();
   EXPECT_TRUE(back->indices == idx);
   EXPECT_EQ(back->palette, pal);
@@ -165,7 +173,7 @@ TEST(Png, IndexedRoundTripKeepsIndicesPaletteAndTransparency) {
   for (int i = 1; i < 256; ++i) ASSERT_EQ(back->alpha[i], 255) << i;
 
   // The same file through OIIO: index 0 is see-through, the rest opaque palette colours.
-  auto rgba = io::read_rgba_png(path);
+  auto rgba = test::read_png_rgba(path);
   ASSERT_TRUE(rgba.ok()) << rgba.error().to_string();
   EXPECT_EQ(rgba->at(0, 0).a, 0);
   const uint8_t i5 = idx.at(5, 2);
@@ -180,7 +188,7 @@ TEST(Png, CoverageMakesUndrawnTransparent) {
   idx.at(1, 0) = 12;
   const std::string path = dir.file("cov.png");
   ASSERT_TRUE(io::write_indexed_png(path, idx, &cov, pal, 6).ok());
-  auto back = io::read_indexed_png(path);
+  auto back = test::read_png_indexed(path);
   ASSERT_TRUE(back.ok());
   EXPECT_EQ(back->indices.at(1, 0), 12);
   EXPECT_EQ(back->indices.at(0, 0), 0);  // undrawn 77 becomes the background 0
@@ -197,14 +205,14 @@ TEST(Png, DrawnIndexZeroStaysVisible) {
   EXPECT_EQ(io::pick_transparent_index(idx, cov), 5);
   const std::string path = dir.file("zero.png");
   ASSERT_TRUE(io::write_indexed_png(path, idx, &cov, pal, 6).ok());
-  auto back = io::read_indexed_png(path);
+  auto back = test::read_png_indexed(path);
   ASSERT_TRUE(back.ok());
   for (int x = 0; x < 5; ++x) EXPECT_EQ(back->indices.at(x, 0), x);
   EXPECT_EQ(back->indices.at(5, 0), 5);
   EXPECT_EQ(back->alpha[0], 255);  // the drawn black stays opaque
   EXPECT_EQ(back->alpha[5], 0);    // the spare index is the background
   EXPECT_EQ(back->palette, pal);   // palette unchanged
-  auto rgba = io::read_rgba_png(path);
+  auto rgba = test::read_png_rgba(path);
   ASSERT_TRUE(rgba.ok());
   EXPECT_EQ(rgba->at(0, 0), (Rgba8{0, 0, 0, 255}));
   EXPECT_EQ(rgba->at(5, 0).a, 0);
@@ -221,7 +229,7 @@ TEST(Png, DrawnIndexZeroWithoutSpareIndexRemaps) {
   EXPECT_EQ(io::pick_transparent_index(idx, cov), -1);
   const std::string path = dir.file("full.png");
   ASSERT_TRUE(io::write_indexed_png(path, idx, &cov, pal, 6).ok());
-  auto back = io::read_indexed_png(path);
+  auto back = test::read_png_indexed(path);
   ASSERT_TRUE(back.ok());
   EXPECT_EQ(back->indices.at(0, 0), 200);
   EXPECT_EQ(back->indices.at(0, 1), 200);
@@ -274,9 +282,12 @@ TEST(Png, OversizedHeaderIsAnError) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().file, path);
   EXPECT_NE(r.error().message.find("IHDR"), std::string::npos) << r.error().message;
-  auto rgba = io::read_rgba_png(path);
+  auto rgba = io::read_rgba_png(path);  // the same libpng limit
   ASSERT_FALSE(rgba.ok());
-  EXPECT_NE(rgba.error().message.find("100000x1"), std::string::npos) << rgba.error().message;
+  EXPECT_NE(rgba.error().message.find("IHDR"), std::string::npos) << rgba.error().message;
+  auto oiio = io::read_image_oiio(path);  // cvrsplat-diff's reader has its own limit
+  ASSERT_FALSE(oiio.ok());
+  EXPECT_NE(oiio.error().message.find("100000x1"), std::string::npos) << oiio.error().message;
 }
 
 TEST(Png, LowBitDepthPaletteIsUnpacked) {
@@ -306,6 +317,50 @@ TEST(Png, LowBitDepthPaletteIsUnpacked) {
   EXPECT_EQ(r->alpha[1], 255);
 }
 
+// Every PNG layout a user may hand to `diff`, written by libpng's simplified
+// API, reads as the same RGBA through our reader and through OpenImageIO
+// (read_png_rgba checks each pixel): grey, grey + alpha, RGB, RGBA, and a
+// colour-mapped file with partial tRNS.
+TEST(Png, RgbaReadMatchesOpenImageIoForEveryLayout) {
+  TempDir dir;
+  const int w = 7, h = 5;
+  struct Layout { const char* name; png_uint_32 format; int channels; };
+  const Layout layouts[] = {{"grey", PNG_FORMAT_GRAY, 1}, {"grey_alpha", PNG_FORMAT_GA, 2},
+                            {"rgb", PNG_FORMAT_RGB, 3}, {"rgba", PNG_FORMAT_RGBA, 4}};
+  for (const Layout& l : layouts) {
+    std::vector<uint8_t> px(size_t(w) * h * l.channels);
+    for (size_t i = 0; i < px.size(); ++i) px[i] = uint8_t(i * 37 + 11);
+    png_image img{};
+    img.version = PNG_IMAGE_VERSION;
+    img.width = w;
+    img.height = h;
+    img.format = l.format;
+    const std::string path = dir.file(std::string(l.name) + ".png");
+    ASSERT_TRUE(png_image_write_to_file(&img, path.c_str(), 0, px.data(), 0, nullptr)) << l.name;
+    auto back = test::read_png_rgba(path);
+    ASSERT_TRUE(back.ok()) << l.name << ": " << back.error().to_string();
+    const uint8_t* p = px.data() + 3 * l.channels;  // pixel (3, 0)
+    const Rgba8 want = l.channels <= 2 ? Rgba8{p[0], p[0], p[0], l.channels == 2 ? p[1] : uint8_t(255)}
+                                       : Rgba8{p[0], p[1], p[2], l.channels == 4 ? p[3] : uint8_t(255)};
+    EXPECT_EQ(back->at(3, 0), want) << l.name;
+  }
+  // Colour-mapped with tRNS: palette expanded, alpha from tRNS.
+  png_image img{};
+  img.version = PNG_IMAGE_VERSION;
+  img.width = w;
+  img.height = h;
+  img.format = PNG_FORMAT_RGBA_COLORMAP;
+  img.colormap_entries = 4;
+  const uint8_t cmap[16] = {10, 20, 30, 0, 40, 50, 60, 128, 70, 80, 90, 255, 1, 2, 3, 255};
+  std::vector<uint8_t> idx(size_t(w) * h);
+  for (size_t i = 0; i < idx.size(); ++i) idx[i] = uint8_t(i % 4);
+  const std::string path = dir.file("cmap.png");
+  ASSERT_TRUE(png_image_write_to_file(&img, path.c_str(), 0, idx.data(), 0, cmap));
+  auto back = test::read_png_rgba(path);
+  ASSERT_TRUE(back.ok()) << back.error().to_string();
+  EXPECT_EQ(back->at(1, 0), (Rgba8{40, 50, 60, 128}));
+}
+
 TEST(Png, EmptyImageAndMismatchedCoverageAreErrors) {
   TempDir dir;
   EXPECT_FALSE(io::write_rgba_png(dir.file("e.png"), ImageRgba8{}, 6).ok());
@@ -326,34 +381,102 @@ TEST(AtomicFile, WritesBytesAndLeavesNoTemp) {
   EXPECT_EQ(dir.names(), std::vector<std::string>{"out.bin"});
 }
 
-TEST(AtomicFile, FailingWriterKeepsPreviousFileAndRemovesTemp) {
+// A write that fails part-way (here the file size limit, EFBIG, in a child
+// process so the limit binds nothing else) keeps the previous file, removes
+// the temporary and names the target and the errno text.
+TEST(AtomicFile, FailedWriteKeepsPreviousFileAndRemovesTemp) {
   TempDir dir;
   const std::string path = dir.file("keep.txt");
   std::ofstream(path) << "previous";
-  std::string seen_temp;
-  core::Status st = io::write_atomic(path, [&](const std::string& temp) -> core::Status {
-    seen_temp = temp;
-    std::ofstream(temp) << "half-writ";
-    return core::Error{temp, "", 0, "disk on fire"};
-  });
-  ASSERT_FALSE(st.ok());
-  EXPECT_EQ(st.error().file, path);  // names the target, not the temp
-  EXPECT_NE(st.error().message.find("disk on fire"), std::string::npos);
-  EXPECT_EQ(fs::path(seen_temp).parent_path(), fs::path(path).parent_path());
-  EXPECT_FALSE(fs::exists(seen_temp));
+  int pipefd[2];
+  ASSERT_EQ(::pipe(pipefd), 0);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);  // EFBIG from write(2) instead of the signal
+    rlimit lim{100, 100};
+    ::setrlimit(RLIMIT_FSIZE, &lim);
+    const std::vector<uint8_t> big(5000, 7);
+    core::Status st = io::write_file_atomic(path, big);
+    const std::string msg = st ? "ok" : st.error().file + "|" + st.error().message;
+    (void)!::write(pipefd[1], msg.data(), msg.size());
+    ::_exit(0);
+  }
+  ::close(pipefd[1]);
+  std::string msg;
+  char buf[512];
+  for (ssize_t n; (n = ::read(pipefd[0], buf, sizeof buf)) > 0;) msg.append(buf, size_t(n));
+  ::close(pipefd[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  EXPECT_EQ(msg.substr(0, msg.find('|')), path) << msg;  // names the target, not the temp
+  EXPECT_NE(msg.find(std::strerror(EFBIG)), std::string::npos) << msg;
   EXPECT_EQ(slurp(path), "previous");
   EXPECT_EQ(dir.names(), std::vector<std::string>{"keep.txt"});
 }
 
-TEST(AtomicFile, ThrowingWriterIsAnError) {
+// An uncommitted group touches no target and leaves no temporary; commit
+// puts every file in place.
+TEST(AtomicFile, GroupCommitsAllOrLeavesNoTrace) {
   TempDir dir;
-  const std::string path = dir.file("x");
-  core::Status st = io::write_atomic(path, [](const std::string&) -> core::Status {
-    throw std::runtime_error("boom");
-  });
-  ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.error().message.find("boom"), std::string::npos);
-  EXPECT_TRUE(dir.names().empty());
+  std::ofstream(dir.file("a")) << "old a";
+  const std::vector<uint8_t> x = {'n', 'e', 'w'};
+  {
+    io::AtomicGroup g;
+    ASSERT_TRUE(g.add(dir.file("a"), x).ok());
+    ASSERT_TRUE(g.add(dir.file("b"), x).ok());
+    EXPECT_EQ(dir.names().size(), 3u);  // a + two temporaries
+  }
+  EXPECT_EQ(dir.names(), std::vector<std::string>{"a"});
+  EXPECT_EQ(slurp(dir.file("a")), "old a");
+  io::AtomicGroup g;
+  ASSERT_TRUE(g.add(dir.file("a"), x).ok());
+  ASSERT_TRUE(g.add(dir.file("b"), x).ok());
+  ASSERT_TRUE(g.commit().ok());
+  auto names = dir.names();
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(slurp(dir.file("a")), "new");
+}
+
+// Class 9: temporaries of dead processes go on the next run into the folder;
+// those of live processes and other dot files stay.
+TEST(AtomicFile, StaleTempsOfDeadProcessesAreRemoved) {
+  TempDir dir;
+  const pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  ASSERT_GT(dead, 0);
+  ::waitpid(dead, nullptr, 0);
+  const std::string mine = std::to_string(::getpid());
+  const std::vector<std::string> stale = {".s.png.tmp-" + std::to_string(dead) + "-0",
+                                          ".s.json.tmp-" + std::to_string(dead) + "-17"};
+  const std::vector<std::string> kept = {".s.png.tmp-" + mine + "-3", ".notes.tmp-x-1", ".tmp-1-1x",
+                                         "s.png.tmp-" + std::to_string(dead) + "-0"};
+  for (const auto& n : stale) std::ofstream(dir.file(n)) << "x";
+  for (const auto& n : kept) std::ofstream(dir.file(n)) << "x";
+  EXPECT_EQ(io::remove_stale_temps(dir.file("")), 2);
+  for (const auto& n : stale) EXPECT_FALSE(fs::exists(dir.file(n))) << n;
+  for (const auto& n : kept) EXPECT_TRUE(fs::exists(dir.file(n))) << n;
+}
+
+// Class 10: a symlink planted at every temporary name this process can pick
+// next is never followed; the file it points to is untouched.
+TEST(AtomicFile, PlantedSymlinksAtTempNamesAreNotFollowed) {
+  TempDir dir;
+  const std::string victim = dir.file("../cvrsplat_victim_" + std::to_string(::getpid()));
+  std::ofstream(victim) << "precious";
+  const std::string mine = std::to_string(::getpid());
+  for (int k = 0; k < 4000; ++k)
+    fs::create_symlink(victim, dir.file(".out.bin.tmp-" + mine + "-" + std::to_string(k)));
+  const std::vector<uint8_t> bytes = {'e', 'v', 'i', 'l'};
+  core::Status st = io::write_file_atomic(dir.file("out.bin"), bytes);
+  EXPECT_FALSE(st.ok());  // every name it may take is taken: refused, not followed
+  EXPECT_EQ(slurp(victim), "precious");
+  for (int k = 0; k < 4000; ++k) fs::remove(dir.file(".out.bin.tmp-" + mine + "-" + std::to_string(k)));
+  ASSERT_TRUE(io::write_file_atomic(dir.file("out.bin"), bytes).ok());
+  EXPECT_EQ(slurp(victim), "precious");
+  EXPECT_EQ(slurp(dir.file("out.bin")), "evil");
+  fs::remove(victim);
 }
 
 TEST(AtomicFile, MissingFolderNamesThePath) {

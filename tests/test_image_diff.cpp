@@ -12,6 +12,7 @@
 
 #include "io/image_diff.h"
 #include "io/png_io.h"
+#include "tests/png_check.h"
 
 namespace fs = std::filesystem;
 using namespace cvrsplat;
@@ -149,7 +150,7 @@ TEST_F(DiffCli, ExitCodesAndReport) {
   EXPECT_NE(diff.out.find("Max error  = 5 @ (4, 3, G)"), std::string::npos) << diff.out;
   EXPECT_NE(diff.out.find("1 pixels (0.5%) over 0"), std::string::npos) << diff.out;
   EXPECT_NE(diff.out.find("FAILURE"), std::string::npos);
-  auto img = io::read_rgba_png(f("d.png"));
+  auto img = cvrsplat::test::read_png_rgba(f("d.png"));
   ASSERT_TRUE(img.ok());
   EXPECT_EQ(img->at(4, 3), (Rgba8{255, 0, 0, 255}));
 
@@ -168,5 +169,45 @@ TEST_F(DiffCli, ExitCodesAndReport) {
 
   auto self = run_cli("diff " + f("a.png") + " " + f("b.png") + " -o " + f("b.png"));
   EXPECT_EQ(self.code, 2) << self.out;
-  EXPECT_TRUE(io::read_rgba_png(f("b.png")).ok());  // input untouched
+  EXPECT_TRUE(cvrsplat::test::read_png_rgba(f("b.png")).ok());  // input untouched
+}
+
+// Issue 16: the CLI links no OpenImageIO. ld.so's own record (LD_DEBUG=files)
+// of every object it maps for `cvrsplat --version` and `diff` of two PNGs.
+TEST_F(DiffCli, CliLoadsNoOpenImageIo) {
+  for (const std::string& args : {std::string("--version"), "diff " + f("a.png") + " " + f("b.png")}) {
+    auto run = cvrsplat::test::run_command("LD_DEBUG=files " + std::string(CVRSPLAT_EXE) + " " + args);
+    EXPECT_NE(run.out.find("generating link map"), std::string::npos) << run.out;  // the probe works
+    EXPECT_EQ(run.out.find("libOpenImageIO"), std::string::npos) << args;
+  }
+}
+
+// A non-PNG input (binary PPM, which OpenImageIO reads) is compared by
+// cvrsplat-diff, run by `cvrsplat diff` with the same options; the report
+// and verdict are the same as for PNGs.
+TEST_F(DiffCli, OtherFormatsGoThroughCvrsplatDiff) {
+  const ImageRgba8 a = checker(20, 10);
+  std::string ppm = "P6\n20 10\n255\n";
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 20; ++x) {
+      const Rgba8 p = a.at(x, y);
+      ppm += char(p.r);
+      ppm += char(y == 3 && x == 4 ? p.g + 5 : p.g);
+      ppm += char(p.b);
+    }
+  FILE* out = std::fopen(f("b.ppm").c_str(), "wb");
+  ASSERT_NE(out, nullptr);
+  ASSERT_EQ(std::fwrite(ppm.data(), 1, ppm.size(), out), ppm.size());
+  ASSERT_EQ(std::fclose(out), 0);
+
+  auto diff = run_cli("diff " + f("a.png") + " " + f("b.ppm") + " -o " + f("d.png"));
+  EXPECT_EQ(diff.code, 1) << diff.out;
+  EXPECT_NE(diff.out.find("Max error  = 5 @ (4, 3, G)"), std::string::npos) << diff.out;
+  auto img = cvrsplat::test::read_png_rgba(f("d.png"));
+  ASSERT_TRUE(img.ok());
+  EXPECT_EQ(img->at(4, 3), (Rgba8{255, 0, 0, 255}));
+  EXPECT_EQ(run_cli("diff --fail 5 " + f("b.ppm") + " " + f("a.png")).code, 0);
+  EXPECT_EQ(run_cli("diff --fail-percent 0.5 " + f("a.png") + " " + f("b.ppm")).code, 0);
+  auto garbage = run_cli("diff " + f("a.png") + " " + f("a.png").substr(0, f("a.png").size() - 4));
+  EXPECT_EQ(garbage.code, 2) << garbage.out;  // missing: named by the PNG reader
 }

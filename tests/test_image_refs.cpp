@@ -10,6 +10,7 @@
 
 #include "io/sha256.h"
 #include "io/png_io.h"
+#include "tests/png_check.h"
 #include "testutil.h"
 
 namespace fs = std::filesystem;
@@ -54,7 +55,7 @@ TEST(ImageRefs, ReadsAndRewritesEveryReferenceExactly) {
 
     for (const render::ImageU8* cov : std::array<const render::ImageU8*, 2>{nullptr, &coverage}) {
       ASSERT_TRUE(io::write_indexed_png(out, img->indices, cov, img->palette, 6).ok());
-      auto back = io::read_indexed_png(out);
+      auto back = test::read_png_indexed(out);
       ASSERT_TRUE(back.ok()) << back.error().to_string();
       ASSERT_TRUE(back->indices == img->indices) << name;
       ASSERT_EQ(back->palette, img->palette) << name;

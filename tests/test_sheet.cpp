@@ -9,6 +9,7 @@
 
 #include "core/cvr_read.h"
 #include "io/png_io.h"
+#include "tests/png_check.h"
 #include "sheet/recipe.h"
 #include "render/render.h"
 #include "render/shadow.h"
@@ -61,7 +62,7 @@ TEST(Sheet, JsonAgreesWithPng) {
     meta.name = "turret";
     auto written = sheet::write_sheet_files(sheet, spec, meta, dir.string(), 1);
     ASSERT_TRUE(written.ok()) << written.error().to_string();
-    auto png = io::read_rgba_png((dir / "turret.png").string());
+    auto png = test::read_png_rgba((dir / "turret.png").string());
     ASSERT_TRUE(png.ok());
     std::ifstream in(dir / "turret.json");
     const nlohmann::json j = nlohmann::json::parse(in);

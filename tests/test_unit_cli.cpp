@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "io/png_io.h"
+#include "tests/png_check.h"
 #include "tests/testutil.h"
 
 namespace cvrsplat {
@@ -51,7 +52,7 @@ TEST(UnitCli, SpeederLaserMatchesTheGameAndListsItsParts) {
   ASSERT_EQ(ok.code, 0) << ok.output;
   const std::string name = "Speeder-Laser-Synthmetal_Armor-Fission_Plant-slot1";
   for (int f = 0; f < 8; ++f) {
-    auto mine = io::read_indexed_png((out / (name + "_f" + std::to_string(f) + ".png")).string());
+    auto mine = test::read_png_indexed((out / (name + "_f" + std::to_string(f) + ".png")).string());
     ASSERT_TRUE(mine) << mine.error().to_string();
     auto ref = io::read_indexed_png(refs + "/units/Speeder-Laser-Synthmetal_Armor-Fission_Reactor-slot1_f" +
                                         std::to_string(f) + ".png");

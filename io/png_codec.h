@@ -1,0 +1,59 @@
+// cvrsplat::io — PNG bytes in memory through libpng (private to the PNG
+// readers and writers, io/png_io.h).
+//
+// encode_png turns rows of 8-bit RGBA or palette indices into the bytes of
+// a PNG file; decode_png parses PNG bytes either keeping palette indices
+// (palette files only) or expanding any colour type, bit depth and tRNS to
+// 8-bit straight-alpha RGBA (16-bit samples scaled with rounding, no gamma
+// applied). Both return an Error with libpng's message; nothing throws and
+// no libpng longjmp crosses a C++ frame with a destructor. Sides above
+// kPngMaxSide are refused before any pixel memory is allocated.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/result.h"
+
+namespace cvrsplat::io {
+
+inline constexpr uint32_t kPngMaxSide = 1u << 15;  // 32768: a sheet is far smaller; caps memory
+
+struct PngEncodeInput {
+  uint32_t width = 0, height = 0;
+  bool palette = false;                 // false: 4 bytes per pixel RGBA
+  const uint8_t* const* rows = nullptr;  // height rows of width pixels
+  std::array<std::array<uint8_t, 3>, 256> plte{};  // palette only: all 256 entries written
+  std::array<uint8_t, 256> trns{};       // palette only: alpha of the first num_trns entries
+  int num_trns = 0;
+  int level = 6;                         // zlib 0..9, clamped
+};
+
+core::Result<std::vector<uint8_t>> encode_png(const PngEncodeInput& in);
+
+struct PngDecoded {
+  uint32_t width = 0, height = 0;
+  int channels = 0;               // 1: palette indices, 4: RGBA
+  std::vector<uint8_t> pixels;    // width * channels bytes per row, rows packed
+  std::array<std::array<uint8_t, 3>, 256> plte{};  // indices only; missing entries black
+  std::array<uint8_t, 256> trns{};                  // indices only; 255 where the file gives none
+};
+
+enum class PngDecodeMode { indices, rgba };
+
+// WHAT names the input in errors (a path).
+core::Result<PngDecoded> decode_png(std::span<const uint8_t> bytes, PngDecodeMode mode,
+                                    const std::string& what);
+
+// True when BYTES start with the 8-byte PNG signature.
+bool has_png_signature(std::span<const uint8_t> bytes);
+
+// What the first bytes of the file at PATH say: unreadable (missing, not a
+// regular file, or no permission), a PNG, or something else.
+enum class FileKind { unreadable, png, other };
+FileKind sniff_png_file(const std::string& path);
+
+}  // namespace cvrsplat::io
