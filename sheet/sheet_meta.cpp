@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "core/cvr_read.h"  // read_file_bytes
+#include "io/sha256.h"
 #include "io/atomic_file.h"
 #include "io/png_io.h"
 #include "render/shadow.h"
@@ -93,6 +95,11 @@ Json cvrsplat_block(const Sheet& s, const SheetSpec& spec, const SheetMeta& meta
   if (spec.shadow || spec.composite) layers["shadow"] = layer_name(meta.name, "_shadow", ".png");
   if (spec.composite) layers["composite"] = layer_name(meta.name, "_composite", ".png");
   b["layers"] = layers;
+  if (!meta.layer_sha256.empty()) {
+    Json hashes;
+    for (const auto& [role, hex] : meta.layer_sha256) hashes[role] = hex;
+    b["layers_sha256"] = hashes;
+  }
   if (spec.shadow || spec.composite)
     b["shadow"] = Json{{"vector", vec(render::shadow_vector(v))}, {"alpha", spec.shadow_alpha}};
   return b;
@@ -169,33 +176,76 @@ core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
                                                          const SheetSpec& spec,
                                                          const SheetMeta& meta,
                                                          const std::string& dir, int png_level) {
-  std::vector<std::string> written;
   auto path = [&](const std::string& file) { return (std::filesystem::path(dir) / file).string(); };
-  auto pair = [&](const render::ImageRgba8& img, const char* suffix) -> core::Status {
-    const std::string png = layer_name(meta.name, suffix, ".png");
-    if (auto st = io::write_rgba_png(path(png), img, png_level); !st) return st;
-    written.push_back(path(png));
-    const std::string text = sheet_json(sheet, spec, meta, png);
-    const std::string json = path(layer_name(meta.name, suffix, ".json"));
-    if (auto st = io::write_file_atomic(json, std::span(reinterpret_cast<const uint8_t*>(text.data()),
-                                                    text.size()));
-        !st)
-      return st;
-    written.push_back(json);
-    return core::Ok{};
+  // Every PNG encoded first, so each JSON can name every layer's hash.
+  struct Layer {
+    const char* role;
+    const char* suffix;
+    const render::ImageRgba8* rgba;  // null: the indexed layer
   };
-  if (auto st = pair(sheet.rgba, ""); !st) return st.error();
-  if (spec.indexed) {
-    const std::string png = path(layer_name(meta.name, "_indexed", ".png"));
-    if (auto st = io::write_indexed_png(png, sheet.index, &sheet.coverage, sheet.palette, png_level); !st)
-      return st.error();
+  std::vector<Layer> layers = {{"unit", "", &sheet.rgba}};
+  if (spec.indexed) layers.push_back({"indexed", "_indexed", nullptr});
+  if (spec.shadow || spec.composite) layers.push_back({"shadow", "_shadow", &sheet.shadow});
+  if (spec.composite) layers.push_back({"composite", "_composite", &sheet.composite});
+  SheetMeta hashed = meta;
+  hashed.layer_sha256.clear();
+  std::vector<std::vector<uint8_t>> pngs;
+  for (const Layer& l : layers) {
+    const std::string png = path(layer_name(meta.name, l.suffix, ".png"));
+    auto bytes = l.rgba ? io::encode_rgba_png(*l.rgba, png_level)
+                        : io::encode_indexed_png(sheet.index, &sheet.coverage, sheet.palette, png_level);
+    if (!bytes) {
+      bytes.error().file = png;
+      return bytes.error();
+    }
+    hashed.layer_sha256.emplace_back(l.role, io::sha256_hex(*bytes));
+    pngs.push_back(std::move(*bytes));
+  }
+  io::AtomicGroup group;
+  std::vector<std::string> written;
+  for (size_t i = 0; i < layers.size(); ++i) {
+    const std::string png = path(layer_name(meta.name, layers[i].suffix, ".png"));
+    if (auto st = group.add(png, pngs[i]); !st) return st.error();
     written.push_back(png);
   }
-  if (spec.shadow || spec.composite)
-    if (auto st = pair(sheet.shadow, "_shadow"); !st) return st.error();
-  if (spec.composite)
-    if (auto st = pair(sheet.composite, "_composite"); !st) return st.error();
+  for (const Layer& l : layers) {
+    if (!l.rgba) continue;  // the indexed layer has no JSON of its own
+    const std::string text = sheet_json(sheet, spec, hashed, layer_name(meta.name, l.suffix, ".png"));
+    const std::string json = path(layer_name(meta.name, l.suffix, ".json"));
+    if (auto st = group.add(json, std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
+        !st)
+      return st.error();
+    written.push_back(json);
+  }
+  if (auto st = group.commit(); !st) return st.error();
   return written;
+}
+
+core::Status verify_sheet_json(const std::string& json_path) {
+  auto bytes = core::read_file_bytes(json_path);
+  if (!bytes) return bytes.error();
+  const Json doc = Json::parse(bytes->begin(), bytes->end(), nullptr, false);
+  auto fail = [&](const std::string& what) { return core::Error{json_path, {}, 0, what}; };
+  if (doc.is_discarded() || !doc.is_object()) return fail("not a JSON object");
+  const auto meta = doc.find("meta");
+  if (meta == doc.end() || !meta->is_object() || !meta->contains("cvrsplat")) return fail("no meta.cvrsplat");
+  const Json& block = (*meta)["cvrsplat"];
+  if (!block.contains("layers") || !block["layers"].is_object()) return fail("no meta.cvrsplat.layers");
+  if (!block.contains("layers_sha256") || !block["layers_sha256"].is_object())
+    return fail("names no layer SHA-256 (meta.cvrsplat.layers_sha256)");
+  const Json& hashes = block["layers_sha256"];
+  const std::filesystem::path dir = std::filesystem::path(json_path).parent_path();
+  for (const auto& [role, file] : block["layers"].items()) {
+    if (!file.is_string() || !hashes.contains(role) || !hashes[role].is_string())
+      return fail("layer " + role + " has no SHA-256");
+    const std::string png = (dir / file.get<std::string>()).string();
+    auto got = io::sha256_file(png);
+    if (!got) return got.error();
+    if (*got != hashes[role].get<std::string>())
+      return fail(png + " does not match this JSON (SHA-256 " + *got + ", the JSON names " +
+                  hashes[role].get<std::string>() + "): the two are from different runs");
+  }
+  return core::Ok{};
 }
 
 }  // namespace cvrsplat::sheet

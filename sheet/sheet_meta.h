@@ -15,11 +15,16 @@
 //
 // write_sheet_files writes NAME.png (+ NAME_indexed.png, NAME_shadow.png,
 // NAME_composite.png as the spec asks) and, for each RGBA image, a JSON
-// beside it whose meta.image names it; every file atomically
-// (io/atomic_file.h), the JSON after its PNG.
+// beside it whose meta.image names it. The files are committed as one group
+// (io/atomic_file.h): every file is first written and synced as a
+// temporary, then the PNGs and after them the JSONs are renamed into place.
+// Every JSON names the SHA-256 of every layer PNG (meta.cvrsplat.
+// layers_sha256), so a reader can tell when a crash or a concurrent run
+// left a PNG of one run beside a JSON of another: verify_sheet_json.
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/result.h"
@@ -40,6 +45,10 @@ struct SheetMeta {
   std::vector<SheetSource> sources;
   MetaFormat format = MetaFormat::hash;
   std::string recipe;               // recipe file, when the scene came from one
+  // (layer role, SHA-256 of that PNG file's bytes) in the order of
+  // meta.cvrsplat.layers, written as meta.cvrsplat.layers_sha256; filled by
+  // write_sheet_files, left out of the JSON when empty.
+  std::vector<std::pair<std::string, std::string>> layer_sha256;
 };
 
 // `<name>_f<facing>_<frame:03>`: zero-padded, so names sort in sheet order.
@@ -55,10 +64,18 @@ std::string sheet_json(const Sheet& sheet, const SheetSpec& spec, const SheetMet
 // The output files for NAME in DIR, the JSON last of each pair.
 std::vector<std::string> sheet_file_names(const SheetSpec& spec, const std::string& name);
 
-// Writes every file; returns the paths written. Stops at the first error.
+// Writes every file; returns the paths written. On an error no file of the
+// sheet is replaced (a failure while renaming can leave some replaced: the
+// hashes tell).
 core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
                                                          const SheetSpec& spec,
                                                          const SheetMeta& meta,
                                                          const std::string& dir, int png_level);
+
+// Checks a sheet JSON against the PNGs beside it: every layer named in
+// meta.cvrsplat.layers must exist and hash to its meta.cvrsplat.layers_sha256
+// entry. An Error names the first file that does not match (or a JSON that
+// names no hashes, from before they were written).
+core::Status verify_sheet_json(const std::string& json_path);
 
 }  // namespace cvrsplat::sheet

@@ -67,3 +67,8 @@ add_dependencies(test_batch cvrsplat)  # the interrupt test runs the built binar
 # Golden images (issue 6, docs/golden.md); CVRSPLAT_UPDATE_GOLDEN=1 rewrites them.
 cvrsplat_test(test_golden SOURCES test_golden.cpp golden_suite.cpp LIBS cvrsplat_png_check cvrsplat::units
   nlohmann_json::nlohmann_json)
+# Full disk, kill -9 during sheets, planted symlinks (issue 15 classes 8-10) against the built CLI.
+cvrsplat_test(test_io_safety SOURCES test_io_safety.cpp LIBS cvrsplat_png_check cvrsplat::units
+  nlohmann_json::nlohmann_json)
+target_compile_definitions(test_io_safety PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
+add_dependencies(test_io_safety cvrsplat)

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <hwy/targets.h>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
@@ -14,6 +15,7 @@
 #include "io/png_io.h"
 #include "sheet/sheet.h"
 #include "sheet/sheet_meta.h"
+#include "tests/png_check.h"
 #include "tests/testutil.h"
 
 namespace cvrsplat::test {
@@ -44,16 +46,19 @@ std::string read_text(const fs::path& p) {
   return s.str();
 }
 
-// The JSON without the tool's version, which changes with every release and
-// is not part of what a sheet looks like.
+// The JSON without the tool's version, which changes with every release,
+// and without the PNG hashes (meta.cvrsplat.layers_sha256), which hash the
+// compressed bytes (checked against the files in load_golden): neither is
+// part of what a sheet looks like. Re-dumped as the writer dumps it.
 std::string comparable_json(const std::string& text) {
-  const std::string key = "\"tool_version\": \"";
-  const size_t at = text.find(key);
-  const size_t to = at == std::string::npos ? at : text.find('"', at + key.size());
-  if (to == std::string::npos) return text;
-  std::string out;
-  out.append(text, 0, at + key.size()).append(1, '*').append(text, to, std::string::npos);
-  return out;
+  auto doc = nlohmann::ordered_json::parse(text, nullptr, false);
+  if (doc.is_discarded() || !doc.is_object() || !doc.contains("meta") ||
+      !doc["meta"].contains("cvrsplat"))
+    return text;
+  auto& block = doc["meta"]["cvrsplat"];
+  if (block.contains("tool_version")) block["tool_version"] = "*";
+  block.erase("layers_sha256");
+  return doc.dump(1, '\t') + "\n";
 }
 
 // Line number (1-based) and both lines of the first difference; 0 when equal.
@@ -114,8 +119,8 @@ Golden load_golden(const fs::path& dir, const std::string& name) {
       g.error = p.string() + " is missing (run the test with CVRSPLAT_UPDATE_GOLDEN=1)";
       return g;
     }
-  auto rgba = io::read_rgba_png(png.string());
-  auto indexed = io::read_indexed_png(ipng.string());
+  auto rgba = test::read_png_rgba(png.string());
+  auto indexed = test::read_png_indexed(ipng.string());
   if (!rgba.ok() || !indexed.ok()) {
     g.error = !rgba.ok() ? rgba.error().to_string() : indexed.error().to_string();
     return g;
@@ -123,7 +128,15 @@ Golden load_golden(const fs::path& dir, const std::string& name) {
   g.rgba = std::move(*rgba);
   g.index = index_image(*indexed);
   g.palette = indexed->palette;
-  g.json = comparable_json(read_text(json));
+  const std::string text = read_text(json);
+  // Goldens written since the JSON names its PNGs' SHA-256 must match them
+  // (docs/sheets.md); older ones name none and are compared as they are.
+  if (text.find("\"layers_sha256\"") != std::string::npos)
+    if (auto st = sheet::verify_sheet_json(json.string()); !st) {
+      g.error = st.error().to_string();
+      return g;
+    }
+  g.json = comparable_json(text);
   return g;
 }
 
