@@ -55,3 +55,9 @@ if(CVRSPLAT_BUILD_BENCH)
   find_package(benchmark CONFIG REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# .ci/check-setup: list the files the imported targets reference (cmake/DumpImported.cmake).
+if(CVRSPLAT_DUMP_IMPORTED)
+  include(cmake/DumpImported.cmake)
+  cvrsplat_dump_imported("${CVRSPLAT_DUMP_IMPORTED}")
+endif()
