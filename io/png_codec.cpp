@@ -16,6 +16,8 @@
 #include <filesystem>
 #include <utility>
 
+#include "core/cvr_read.h"  // read_file_bytes
+
 namespace cvrsplat::io {
 namespace {
 
@@ -180,6 +182,12 @@ core::Result<std::vector<uint8_t>> encode_png(const PngEncodeInput& in) {
   png_set_write_fn(g.png, &st, on_write, on_flush);
   if (!encode(g.png, g.info, &in, plte)) return fail("", std::string("PNG encode: ") + st.message);
   return bytes;
+}
+
+core::Result<PngDecoded> decode_png_file(const std::string& path, PngDecodeMode mode) {
+  auto bytes = core::read_file_bytes(path);
+  if (!bytes) return bytes.error();
+  return decode_png(*bytes, mode, path);
 }
 
 core::Result<PngDecoded> decode_png(std::span<const uint8_t> bytes, PngDecodeMode mode,

@@ -48,6 +48,9 @@ enum class PngDecodeMode { indices, rgba };
 core::Result<PngDecoded> decode_png(std::span<const uint8_t> bytes, PngDecodeMode mode,
                                     const std::string& what);
 
+// decode_png of the whole file at PATH (errors name it).
+core::Result<PngDecoded> decode_png_file(const std::string& path, PngDecodeMode mode);
+
 // True when BYTES start with the 8-byte PNG signature.
 bool has_png_signature(std::span<const uint8_t> bytes);
 

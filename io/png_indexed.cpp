@@ -4,7 +4,6 @@
 #include <climits>
 #include <vector>
 
-#include "core/cvr_read.h"  // read_file_bytes
 #include "io/png_codec.h"
 #include "io/png_io.h"
 
@@ -83,9 +82,7 @@ core::Result<std::vector<uint8_t>> encode_indexed_png(const ImageU8& indices, co
 }
 
 core::Result<IndexedImage> read_indexed_png(const std::string& path) {
-  auto bytes = core::read_file_bytes(path);
-  if (!bytes) return bytes.error();
-  auto png = decode_png(*bytes, PngDecodeMode::indices, path);
+  auto png = decode_png_file(path, PngDecodeMode::indices);
   if (!png) return png.error();
   IndexedImage out;
   out.palette = png->plte;

@@ -4,7 +4,6 @@
 #include <cstring>
 #include <vector>
 
-#include "core/cvr_read.h"  // read_file_bytes
 #include "io/png_codec.h"
 #include "io/png_io.h"
 
@@ -26,9 +25,7 @@ core::Result<std::vector<uint8_t>> encode_rgba_png(const ImageRgba8& image, int 
 }
 
 core::Result<ImageRgba8> read_rgba_png(const std::string& path) {
-  auto bytes = core::read_file_bytes(path);
-  if (!bytes) return bytes.error();
-  auto png = decode_png(*bytes, PngDecodeMode::rgba, path);
+  auto png = decode_png_file(path, PngDecodeMode::rgba);
   if (!png) return png.error();
   ImageRgba8 img(static_cast<int>(png->width), static_cast<int>(png->height));
   const size_t row_bytes = size_t(png->width) * 4;
