@@ -139,6 +139,10 @@ def main(src, out_md, out_png):
     jobs = os.path.join(os.path.dirname(__file__), "JOBS.md")  # bench/jobs: the job-level table
     if os.path.exists(jobs):
         lines.extend(open(jobs).read().splitlines())
+    # bench/startup --write keeps its own section (CLI start-up) in bench/startup.md.
+    startup = os.path.join(os.path.dirname(__file__), "startup.md")
+    if os.path.exists(startup):
+        lines.extend(open(startup).read().splitlines())
     notes = os.path.join(os.path.dirname(__file__), "NOTES.md")
     if os.path.exists(notes):
         lines.extend(open(notes).read().splitlines())

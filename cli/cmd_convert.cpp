@@ -135,6 +135,10 @@ Command add_convert(CLI::App& root) {
                   "(fewer jump groups; 0 = every voxel once, the default; 12 is a good value)")
       ->check(CLI::Range(0, 255));
   return {app, [args]() -> int {
+            if (auto st = io::check_not_input(args->out, args->in); !st) {
+              std::fprintf(stderr, "cvrsplat convert: %s\n", st.error().to_string().c_str());
+              return 1;
+            }
             core::Result<core::Model> model = core::Error{};
             const std::string name =
                 args->name.empty() ? std::filesystem::path(args->in).stem().string() : args->name;
@@ -193,8 +197,12 @@ Command add_convert(CLI::App& root) {
             core::WriteStats st;
             core::WriteOptions wo;
             wo.bridge_steps = args->bridge;
+            // A fresh O_EXCL|O_NOFOLLOW temporary beside OUT, synced and
+            // renamed; removed on failure (io/atomic_file.h).
             wo.keep_chains = keep_chains;  // the rebuilt chains are the unit's own
-            auto ok = core::save_cvr(*model, args->out, wo, &st);
+            auto bytes = core::write_cvr(*model, wo, &st);
+            if (!bytes) bytes.error().file = args->out;
+            auto ok = bytes ? io::write_file_atomic(args->out, *bytes) : core::Status(bytes.error());
             if (!ok) return fail(ok.error());
             std::printf("%s: %zu objects, %zu bytes\n", args->out.c_str(), model->objects.size(), st.bytes);
             for (const auto& b : st.blocks) {
