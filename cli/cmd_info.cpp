@@ -8,6 +8,8 @@
 #include "cli/commands.h"
 #include "core/chunks.h"
 #include "core/cvr_read.h"
+#include "core/text.h"
+#include "io/json_text.h"
 #include "render/screen_size.h"
 
 namespace cvrsplat::cli {
@@ -66,18 +68,20 @@ json to_json(const std::string& file, const core::Model& m) {
   return j;
 }
 
+// Names, chunk strings and the file name come from outside: every one is
+// printed through core::printable (valid UTF-8, control characters escaped).
 void print_tree(const std::string& file, const std::vector<core::ChunkNode>& tree) {
   for (const auto& n : tree) {
     std::string line(size_t(4 * n.depth), ' ');
-    if (n.depth == 0) line = file + " ";
+    if (n.depth == 0) line = core::printable(file) + " ";
     line += "CVRCHUNK_" + std::string(core::tag_name(n.tag));
     if (core::tag_name(n.tag) == "UNKNOWN") {
       char t[16];
       std::snprintf(t, sizeof t, "(%08x)", n.tag);
       line += t;
     }
-    if (core::is_string_chunk(n.tag)) line += " \"" + n.text + "\" ";
-    else if (!n.text.empty()) line += " (" + n.text + ") ";
+    if (core::is_string_chunk(n.tag)) line += " \"" + core::printable(n.text) + "\" ";
+    else if (!n.text.empty()) line += " (" + core::printable(n.text) + ") ";
     char buf[40];
     std::snprintf(buf, sizeof buf, " %08llX %08x", static_cast<unsigned long long>(n.offset), n.size);
     std::printf("%s%s\n", line.c_str(), buf);
@@ -85,14 +89,15 @@ void print_tree(const std::string& file, const std::vector<core::ChunkNode>& tre
 }
 
 void print_summary(const core::Model& m) {
-  std::printf("version %.1f  db \"%s\"  palette \"%s\"  scene \"%s\"\n", m.version, m.db_name.c_str(),
-              m.palette_name.c_str(), m.scene_name.c_str());
+  std::printf("version %.1f  db \"%s\"  palette \"%s\"  scene \"%s\"\n", m.version,
+              core::printable(m.db_name).c_str(), core::printable(m.palette_name).c_str(),
+              core::printable(m.scene_name).c_str());
   std::printf("colours %u..%u  MATERIAL %s  objects %zu (declared %u)  frames %u\n", m.first_index,
               m.last_index, m.material ? "yes" : "no", m.objects.size(), m.declared_objects, m.frames);
   bool all_fill = true;
   for (size_t i = 0; i < m.objects.size(); ++i) {
     const auto& o = m.objects[i];
-    std::printf("  [%zu] %s%s\n", i, o.name.c_str(), o.lods.empty() ? "  (no geometry)" : "");
+    std::printf("  [%zu] %s%s\n", i, core::printable(o.name).c_str(), o.lods.empty() ? "  (no geometry)" : "");
     for (size_t k = 0; k < o.lods.size(); ++k) {
       const auto& b = o.lods[k];
       all_fill &= b.fills_bbox();
@@ -144,7 +149,7 @@ Command add_info(CLI::App& root) {
                 continue;
               }
               if (args->json) {
-                std::printf("%s\n", to_json(file, *model).dump(1).c_str());
+                std::printf("%s\n", io::json_text(to_json(file, *model), 1).c_str());
                 continue;
               }
               auto tree = core::chunk_tree(*bytes, file);

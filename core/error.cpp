@@ -1,6 +1,7 @@
 #include <cstdio>
 
 #include "core/result.h"
+#include "core/text.h"
 
 namespace cvrsplat::core {
 
@@ -27,7 +28,9 @@ std::string Error::to_string() const {
     s += buf;
   }
   s += message;
-  return s;
+  // Paths and names in messages come from outside: shown as valid UTF-8
+  // with control characters escaped (core/text.h), wherever it is printed.
+  return printable(s);
 }
 
 }  // namespace cvrsplat::core

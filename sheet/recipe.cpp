@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/cvr_read.h"
+#include "core/text.h"
 
 namespace cvrsplat::sheet {
 namespace {
@@ -30,6 +31,13 @@ bool parse_float(const std::string& s, float& out) {
   char* end = nullptr;
   out = std::strtof(s.c_str(), &end);
   return !s.empty() && !*end;
+}
+
+// The default sheet name, the file's stem, as valid UTF-8 (core/text.h): it
+// names the output files and is written into their JSON, which must agree,
+// so a Latin-1 file name gives U+FFFD in both.
+std::string sheet_name(const std::string& path) {
+  return core::valid_utf8(fs::path(path).stem().string());
 }
 
 }  // namespace
@@ -75,7 +83,7 @@ core::Result<SheetInput> read_recipe(const std::string& path) {
   SheetInput in;
   in.label = path;
   in.recipe = path;
-  in.name = fs::path(path).stem().string();
+  in.name = sheet_name(path);
   const fs::path dir = fs::path(path).parent_path();
   if (doc.contains("name")) {
     if (!doc["name"].is_string() || doc["name"].get<std::string>().empty())
@@ -120,7 +128,7 @@ core::Result<SheetInput> read_recipe(const std::string& path) {
 SheetInput file_input(const std::string& path, const std::string& anim) {
   SheetInput in;
   in.label = path;
-  in.name = fs::path(path).stem().string();
+  in.name = sheet_name(path);
   PartInput p;
   p.file = path;
   p.anim = anim;

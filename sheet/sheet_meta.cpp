@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_file.h"
+#include "io/json_text.h"
 #include "io/png_io.h"
 #include "render/shadow.h"
 
@@ -148,7 +149,7 @@ std::string sheet_json(const Sheet& s, const SheetSpec& spec, const SheetMeta& m
   m["frameTags"] = tags;
   m["cvrsplat"] = cvrsplat_block(s, spec, meta);
   doc["meta"] = m;
-  return doc.dump(1, '\t') + "\n";
+  return io::json_text(doc, 1, '\t') + "\n";
 }
 
 std::vector<std::string> sheet_file_names(const SheetSpec& spec, const std::string& name) {

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/json_text.h"
+
 namespace cvrsplat::units {
 namespace {
 
@@ -64,7 +66,7 @@ std::string unit_json(const Components& comp, const Unit& u, const std::string& 
   j["parts"] = parts_json(u.parts);
   j["overlay"] = parts_json(u.overlay);
   if (!images.empty()) j["images"] = images;
-  return j.dump(1) + "\n";
+  return io::json_text(j, 1) + "\n";
 }
 
 }  // namespace cvrsplat::units
