@@ -4,6 +4,8 @@
 #include <benchmark/benchmark.h>
 
 #include <atomic>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <thread>
@@ -19,17 +21,27 @@ namespace {
 
 using namespace cvrsplat;
 
+// A benchmark model over a sheet limit is a broken benchmark, not a result.
+[[noreturn]] void die(const core::Error& e) {
+  std::fprintf(stderr, "bench_sheet: %s\n", e.to_string().c_str());
+  std::exit(1);
+}
+
 sheet::Sheet render_sheet(const render::Scene& scene, const sheet::SheetSpec& spec, int threads) {
-  sheet::SheetBuilder builder(scene, spec);
+  auto made = sheet::SheetBuilder::make(scene, spec);
+  if (!made) die(made.error());
+  sheet::SheetBuilder& builder = **made;
   std::atomic<int> next{0};
   auto work = [&] {
-    for (int v; (v = next.fetch_add(1)) < builder.views();) builder.render(v);
+    for (int v; (v = next.fetch_add(1)) < builder.views();) (void)builder.render(v);
   };
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) pool.emplace_back(work);
   work();
   for (auto& t : pool) t.join();
-  return builder.finish();
+  auto sheet = builder.finish();
+  if (!sheet) die(sheet.error());
+  return std::move(sheet).value();
 }
 
 void register_sheet(const std::string& name) {

@@ -17,6 +17,7 @@
 #include "cli/commands.h"
 #include "core/cvr_read.h"
 #include "core/cvr_write.h"
+#include "core/text.h"
 #include "import/cvr_meta.h"
 #include "import/vox_export.h"
 #include "import/vox_import.h"
@@ -135,6 +136,19 @@ Command add_convert(CLI::App& root) {
                   "(fewer jump groups; 0 = every voxel once, the default; 12 is a good value)")
       ->check(CLI::Range(0, 255));
   return {app, [args]() -> int {
+            // The output is a .cvr (or a .vox exported from one): another
+            // extension (x.png) would put those bytes under a name that promises
+            // something else.
+            if (lower_ext(args->out) != ".cvr" && lower_ext(args->out) != ".vox") {
+              std::fprintf(stderr, "cvrsplat convert: the output %s must end in .cvr (or .vox)\n",
+                           core::printable(args->out).c_str());
+              return 2;
+            }
+            // Never rewrite the input, by name or through a link (same inode).
+            if (auto st = io::check_not_input(args->out, args->in); !st) {
+              std::fprintf(stderr, "cvrsplat convert: %s\n", st.error().to_string().c_str());
+              return 1;
+            }
             core::Result<core::Model> model = core::Error{};
             const std::string name =
                 args->name.empty() ? std::filesystem::path(args->in).stem().string() : args->name;
@@ -196,7 +210,7 @@ Command add_convert(CLI::App& root) {
             wo.keep_chains = keep_chains;  // the rebuilt chains are the unit's own
             auto ok = core::save_cvr(*model, args->out, wo, &st);
             if (!ok) return fail(ok.error());
-            std::printf("%s: %zu objects, %zu bytes\n", args->out.c_str(), model->objects.size(), st.bytes);
+            std::printf("%s: %zu objects, %zu bytes\n", core::printable(args->out).c_str(), model->objects.size(), st.bytes);
             for (const auto& b : st.blocks) {
               std::printf("  object %zu lod %zu: %zu voxels, %s", b.object, b.lod, b.voxels,
                           b.groups ? (std::to_string(b.groups) + " jump groups").c_str() : "one chain");

@@ -1,13 +1,15 @@
 // `cvrsplat diff A.png B.png [--fail N] [--fail-count N] [--fail-percent P] [-o diff.png]`:
 // compares two PNGs as RGBA (io/image_diff.h) and prints a report shaped
 // like OpenImageIO's idiff. Exit 0 PASS, 1 FAILURE (including different
-// sizes), 2 error (a file missing or unreadable, or -o naming an input).
+// sizes) or an input missing or unreadable (the README's 1 for inputs), 2
+// usage (-o naming an input).
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
 
 #include "cli/commands.h"
+#include "core/text.h"
 #include "io/atomic_file.h"
 #include "io/image_diff.h"
 #include "io/png_io.h"
@@ -30,7 +32,8 @@ std::string px(const render::Rgba8& p) {
 
 void print_report(const Args& args, const io::DiffStats& s) {
   static const char* channel = "RGBA";
-  std::printf("Comparing \"%s\" and \"%s\"\n", args.a.c_str(), args.b.c_str());
+  std::printf("Comparing \"%s\" and \"%s\"\n", core::printable(args.a).c_str(),
+              core::printable(args.b).c_str());
   std::printf("  Size       = %dx%d vs %dx%d\n", s.width_a, s.height_a, s.width_b, s.height_b);
   if (!s.same_size()) {
     std::printf("  the sizes differ: pixels not compared\n");
@@ -68,7 +71,7 @@ int run(const Args& args) {
   auto b = a ? io::read_rgba_png(args.b) : core::Result<render::ImageRgba8>(a.error());
   if (!b) {
     std::fprintf(stderr, "cvrsplat diff: %s\n", b.error().to_string().c_str());
-    return 2;
+    return 1;
   }
   const io::DiffStats s = io::compare_images(*a, *b, args.threshold);
   print_report(args, s);
@@ -77,7 +80,7 @@ int run(const Args& args) {
       auto st = io::write_rgba_png(args.out, io::make_diff_image(*a, *b, args.threshold), 6);
       if (!st) {
         std::fprintf(stderr, "cvrsplat diff: %s\n", st.error().to_string().c_str());
-        return 2;
+        return 1;
       }
       std::printf("  wrote %s (red: over %d, orange: within it)\n", args.out.c_str(), args.threshold);
     } else {

@@ -3,6 +3,8 @@
 // of render::ViewSpec; RGBA PNGs go through OpenImageIO, --indexed writes an
 // 8-bit PNG with the model's palette (index 0 or the lowest unused index
 // transparent, io/png_io.h).
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -22,6 +24,7 @@ struct RenderArgs {
   std::string input, output;
   std::vector<float> canvas;
   bool indexed = false;
+  int max_size = render::kDefaultMaxSize;
   ViewArgs view;  // the options shared with `sheet` (cli/view_options.h)
 };
 
@@ -29,8 +32,13 @@ int run_render(RenderArgs& a) {
   if (!finish_view_options(a.view, "render")) return 2;
   render::ViewSpec& spec = a.view.spec;
   if (!a.canvas.empty()) {
-    if (a.canvas.size() != 4 || a.canvas[0] < 1 || a.canvas[1] < 1) {
-      std::fprintf(stderr, "render: --canvas takes W,H,AX,AY with W, H >= 1\n");
+    // Held to ±1e9 so that the int conversion is defined; the size limit
+    // (--max-size) is checked with the other canvases below.
+    const bool in_range = a.canvas.size() == 4 && std::all_of(a.canvas.begin(), a.canvas.end(), [](float v) {
+      return std::isfinite(v) && std::fabs(v) <= 1e9f;
+    });
+    if (!in_range || a.canvas[0] < 1 || a.canvas[1] < 1) {
+      std::fprintf(stderr, "render: --canvas takes W,H,AX,AY with W, H >= 1 (each at most 1e9 in size)\n");
       return 2;
     }
     spec.canvas = render::Canvas{int(a.canvas[0]), int(a.canvas[1]), int(a.canvas[2]), int(a.canvas[3])};
@@ -53,8 +61,18 @@ int run_render(RenderArgs& a) {
     }
   }
   const render::Scene scene = render::Scene::of(*model, a.view.anim.empty() ? nullptr : &anim.value());
-  const render::Frame frame =
-      render::render_view(scene, spec, a.indexed ? render::kOutIndex : render::kOutRgba);
+  // The canvas (explicit, the cell, or --fit's) is sized and checked before
+  // any pixel is allocated; rendering then takes it as given.
+  render::PreparedView scratch;
+  const auto canvas = render::resolve_canvas_within(scene, spec, a.max_size, scratch);
+  if (!canvas) {
+    std::fprintf(stderr, "render: %s\n", canvas.error().to_string().c_str());
+    return 1;
+  }
+  spec.canvas = *canvas;
+  spec.fit = false;
+  render::Frame frame;
+  render::render_view(scene, spec, scratch, frame, a.indexed ? render::kOutIndex : render::kOutRgba);
   if (frame.clip.clipped > 0)
     std::fprintf(stderr, "render: %llu of %llu voxels clipped by the %dx%d canvas (--fit grows it)\n",
                  static_cast<unsigned long long>(frame.clip.clipped),
@@ -84,6 +102,7 @@ Command add_render(CLI::App& root) {
   app->add_flag("--indexed", a->indexed, "write an 8-bit PNG with the model's palette");
   app->add_flag("--fit", a->view.spec.fit, "grow the canvas to the extent over all facings and frames");
   app->add_option("--canvas", a->canvas, "W,H,AX,AY: explicit canvas and anchor")->delimiter(',')->expected(4);
+  add_max_size_option(*app, a->max_size);
   return Command{app, [a] { return run_render(*a); }};
 }
 

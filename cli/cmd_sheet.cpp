@@ -1,6 +1,6 @@
 // `cvrsplat sheet FILE... -o OUTDIR [options]`: one sprite sheet (PNG +
 // JSON) per input, rows = facings, columns = frames, on all cores
-// (docs/sheets.md). The work is render::SheetJob over sheet::run_batch; this
+// (docs/sheets.md). The work is sheet::SheetJob over sheet::run_batch; this
 // file only turns arguments into jobs.
 #include <algorithm>
 #include <atomic>
@@ -16,6 +16,7 @@
 
 #include "cli/commands.h"
 #include "cli/view_options.h"
+#include "core/text.h"
 #include "io/atomic_file.h"
 #include "sheet/batch.h"
 #include "sheet/recipe.h"
@@ -41,6 +42,8 @@ struct SheetArgs {
   int shadow_alpha = 60;
 };
 
+// "all" or distinct digits 0..7: a facing twice would draw a row that the
+// JSON cannot name apart from the first (frame names are NAME_fK_FRAME).
 bool parse_facings(const std::string& s, std::vector<int>& out) {
   out.clear();
   if (s == "all") {
@@ -52,6 +55,7 @@ bool parse_facings(const std::string& s, std::vector<int>& out) {
     const size_t comma = std::min(s.find(',', pos), s.size());
     const std::string item = s.substr(pos, comma - pos);
     if (item.size() != 1 || item[0] < '0' || item[0] > '7') return false;
+    if (std::find(out.begin(), out.end(), item[0] - '0') != out.end()) return false;
     out.push_back(item[0] - '0');
     pos = comma + 1;
   }
@@ -142,7 +146,7 @@ int run_sheet(SheetArgs& a) {
   spec.view = a.view.spec;
   spec.shadow_alpha = uint8_t(a.shadow_alpha);
   if (!parse_facings(a.facings, spec.facings)) {
-    std::fprintf(stderr, "sheet: --facings takes all or a list of 0..7, e.g. 0,2,4\n");
+    std::fprintf(stderr, "sheet: --facings takes all or a list of distinct 0..7, e.g. 0,2,4\n");
     return 2;
   }
   if (!parse_frames(a.frames, spec.first_frame, spec.last_frame)) {
@@ -194,7 +198,8 @@ int run_sheet(SheetArgs& a) {
       assembly.parts.push_back(std::move(*part));
       assembly.label += (assembly.label.empty() ? "--part " : " --part ") + p;
     }
-    assembly.name = a.name.empty() ? fs::path(assembly.parts[0].file).stem().string() : a.name;
+    // Valid UTF-8 like every sheet name (render/recipe.cpp): files and JSON agree.
+    assembly.name = core::valid_utf8(a.name.empty() ? fs::path(assembly.parts[0].file).stem().string() : a.name);
     inputs.push_back(std::move(assembly));
   }
   refusals.resize(inputs.size());
@@ -214,7 +219,7 @@ int run_sheet(SheetArgs& a) {
   }
   for (const std::string& d : empty_dirs) std::fprintf(stderr, "sheet: no .cvr files in %s\n", d.c_str());
 
-  sheet::BatchOptions bo = batch_options(a.batch);
+  sheet::BatchOptions bo = batch_options(a.batch, "sheet");
   bo.cancel = &g_cancel;
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -262,6 +267,7 @@ Command add_sheet(CLI::App& root) {
   app->add_option("--recipe", a->recipes, "unit.json listing the parts (docs/sheets.md)");
   add_batch_options(*app, a->batch, "file");
   app->add_option("--depfile", a->depfile, "also write a Make-style depfile: the outputs and every file read");
+  add_max_size_option(*app, a->job.spec.max_size);
   app->add_option("--png-level", a->job.png_level, "zlib level 0..9 (default 1: fast; 9 for archival)")
       ->capture_default_str()->check(CLI::Range(0, 9));
   return Command{app, [a] { return run_sheet(*a); }};

@@ -7,6 +7,7 @@
 // (units/unit_catalogue.h), or the filtered subset, on all cores, a
 // failing unit never stopping the others, plus index.json listing every
 // sheet. Component names are alpha.txt's, case-insensitive, full or short.
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -19,6 +20,7 @@
 
 #include "cli/commands.h"
 #include "cli/view_options.h"
+#include "io/json_text.h"
 #include "io/atomic_file.h"
 #include "io/png_io.h"
 #include "render/render.h"
@@ -41,7 +43,7 @@ struct UnitCommon {
   int faction = 1, counter = 0;
   std::vector<int> facings{0, 1, 2, 3, 4, 5, 6, 7};
   bool animate = false, indexed = false, shadow = false, composite = false;
-  int padding = 1, png_level = 1;
+  int padding = 1, png_level = 1, max_size = render::kDefaultMaxSize;
   std::string layout = "grid", meta = "hash";
   ViewArgs view;
   BatchArgs batch;
@@ -63,6 +65,19 @@ struct UnitsArgs {
 int fail(const char* cmd, const std::string& what, int code = 1) {
   std::fprintf(stderr, "%s: %s\n", cmd, what.c_str());
   return code;
+}
+
+// The common options' checks beyond CLI11's: the view options, and facings
+// given once each (a facing twice would give a sheet row the JSON cannot name).
+bool finish_common(UnitCommon& c, const char* cmd) {
+  if (!finish_view_options(c.view, cmd)) return false;
+  std::vector<int> sorted = c.facings;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+    std::fprintf(stderr, "%s: --facings takes distinct facings 0..7\n", cmd);
+    return false;
+  }
+  return true;
 }
 
 void add_common(CLI::App& app, UnitCommon& c) {
@@ -87,6 +102,7 @@ void add_common(CLI::App& app, UnitCommon& c) {
   app.add_option("--padding", c.padding, "transparent pixels between and around cells")->check(CLI::Range(0, 64));
   app.add_option("--png-level", c.png_level, "zlib level 0..9")->check(CLI::Range(0, 9));
   add_batch_options(app, c.batch, "sheet");
+  add_max_size_option(app, c.max_size);
 }
 
 sheet::SheetJobOptions sheet_options(const UnitCommon& c) {
@@ -95,6 +111,7 @@ sheet::SheetJobOptions sheet_options(const UnitCommon& c) {
   o.spec.facings = c.facings;
   o.spec.indexed = c.indexed, o.spec.shadow = c.shadow, o.spec.composite = c.composite;
   o.spec.padding = c.padding;
+  o.spec.max_size = c.max_size;
   o.spec.layout = c.layout == "packed" ? sheet::SheetLayout::packed : sheet::SheetLayout::grid;
   o.format = c.meta == "array" ? sheet::MetaFormat::array : sheet::MetaFormat::hash;
   o.out_dir = c.out;
@@ -115,7 +132,7 @@ core::Result<units::UnitData> prepare(const char* cmd, const UnitCommon& c) {
 
 sheet::BatchReport run_jobs(std::vector<std::unique_ptr<sheet::BatchJob>>& jobs, const UnitCommon& c,
                              const char* what) {
-  sheet::BatchOptions bo = batch_options(c.batch);
+  sheet::BatchOptions bo = batch_options(c.batch, what);
   bo.what = what;
   bo.cancel = &g_unit_cancel;
   std::signal(SIGINT, on_unit_signal);
@@ -192,7 +209,7 @@ int write_views(const units::UnitData& data, const units::Unit& unit, const Unit
 }
 
 int run_unit(UnitArgs& a) {
-  if (!finish_view_options(a.c.view, "unit")) return 2;
+  if (!finish_common(a.c, "unit")) return 2;
   auto data = prepare("unit", a.c);
   if (!data) return fail("unit", data.error().to_string());
   auto spec = parse_spec(data->components, a);
@@ -226,7 +243,7 @@ core::Result<std::vector<int>> ids_of(const std::vector<std::string>& names, Fin
 }
 
 int run_units(UnitsArgs& a) {
-  if (!finish_view_options(a.c.view, "units")) return 2;
+  if (!finish_common(a.c, "units")) return 2;
   auto data = prepare("units", a.c);
   if (!data) return fail("units", data.error().to_string());
   const units::Components& comp = data->components;
@@ -270,7 +287,7 @@ int run_units(UnitsArgs& a) {
   index["units"] = std::move(units);
   index["ok"] = report.ok;
   index["failed"] = report.failed;
-  const std::string json = index.dump(1) + "\n";
+  const std::string json = io::json_text(index, 1) + "\n";
   if (auto st = io::write_file_atomic(a.c.out + "/index.json",
                                           {reinterpret_cast<const uint8_t*>(json.data()), json.size()});
       !st)

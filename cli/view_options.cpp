@@ -53,12 +53,23 @@ void add_batch_options(CLI::App& app, BatchArgs& a, const std::string& what) {
   app.add_flag("--no-progress", a.no_progress, "no progress bar, even on a terminal");
 }
 
-sheet::BatchOptions batch_options(const BatchArgs& a) {
+sheet::BatchOptions batch_options(const BatchArgs& a, const char* cmd) {
   sheet::BatchOptions bo;
   bo.jobs = a.jobs;
+  const int cores = sheet::batch_threads(0);
+  if (bo.jobs > cores) {
+    std::fprintf(stderr, "%s: -j %d: using the %d core%s\n", cmd, bo.jobs, cores, cores == 1 ? "" : "s");
+    bo.jobs = cores;
+  }
   bo.progress = a.progress ? sheet::Progress::lines
                            : a.no_progress ? sheet::Progress::none : sheet::Progress::automatic;
   return bo;
+}
+
+void add_max_size_option(CLI::App& app, int& max_size) {
+  app.add_option("--max-size", max_size, "largest canvas or sheet side in pixels (a larger one is an error)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 32768));  // 32768² RGBA pixels: 4 GiB, int-indexable
 }
 
 void add_shadow_options(CLI::App& app, bool& shadow, bool& composite) {

@@ -42,7 +42,13 @@ struct BatchArgs {
 void add_batch_options(CLI::App& app, BatchArgs& a, const std::string& what);
 
 // jobs and progress of sheet::BatchOptions; the rest left at their defaults.
-sheet::BatchOptions batch_options(const BatchArgs& a);
+// More jobs than cores are clamped to the cores, with a note on stderr
+// ("CMD: -j N: using the C cores"): threads beyond them only cost memory.
+sheet::BatchOptions batch_options(const BatchArgs& a, const char* cmd);
+
+// --max-size N: the largest canvas or sheet side in pixels (render.h's
+// kDefaultMaxSize, 16384); above it the job fails before allocating.
+void add_max_size_option(CLI::App& app, int& max_size);
 
 // --shadow and --composite (the extra NAME_shadow / NAME_composite sheets).
 void add_shadow_options(CLI::App& app, bool& shadow, bool& composite);

@@ -15,10 +15,12 @@ constexpr size_t kPad = 4;  // 32-bit gathers may read 3 bytes past a table
 constexpr size_t kLevelTable = 2048 + kPad;
 constexpr size_t kColourTable = size_t(core::kLevels) * core::kColours + kPad;
 
-int wrap(int f, int n) {
-  if (n <= 0) return 0;
-  const int r = f % n;
-  return r < 0 ? r + n : r;
+// F mod N in [0, N), N the file's FRAME_COUNTER at its full 32-bit width
+// (a count above INT_MAX is no longer read as negative).
+int64_t wrap(int64_t f, uint32_t n) {
+  if (n == 0) return 0;
+  const int64_t r = f % int64_t(n);
+  return r < 0 ? r + int64_t(n) : r;
 }
 
 // engine-render §4 (0x644aa0): the coarsest LOD whose voxel is <= √2 px.
@@ -157,7 +159,7 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
     const ScenePart& part = scene.parts[pi];
     if (!part.model) continue;
     const core::Model& anim_model = part.anim ? *part.anim : *part.model;
-    const int frame = wrap(part.frame >= 0 ? part.frame : spec.frame, int(anim_model.frames));
+    const int64_t frame = wrap(part.frame >= 0 ? part.frame : spec.frame, anim_model.frames);
     for (size_t oi = 0; oi < part.model->objects.size(); ++oi) {
       const core::Object& obj = part.model->objects[oi];
       if (obj.lods.empty()) continue;

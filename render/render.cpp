@@ -50,12 +50,12 @@ PixelBox view_extent(const PreparedView& view) {
   return box;
 }
 
-int scene_frames(const Scene& scene) {
-  int f = 1;
+int64_t scene_frames(const Scene& scene) {
+  int64_t f = 1;
   for (const ScenePart& p : scene.parts) {
     if (!p.model || p.frame >= 0) continue;
     const core::Model& a = p.anim ? *p.anim : *p.model;
-    f = std::max(f, int(a.frames));
+    f = std::max<int64_t>(f, a.frames);  // FRAME_COUNTER at its full uint32 width
   }
   return f;
 }
@@ -92,15 +92,17 @@ Canvas fit_canvas(const Canvas& cell, const PixelBox& e) {
 
 namespace {
 
-// Frames of the extent pass that can differ. A part's pose at frame f is its
-// tracks' entry f mod F (F its frame count; prepare.cpp), and at or past the
-// end of its tracks it is the untransformed pose. So when no part with
-// tracks wraps before the scene's last frame, every frame from the longest
-// track's end on repeats the one at that end: a FRAME_COUNTER of 67 M with
-// no tracks (a fuzz finding) no longer means 67 M passes.
-int distinct_frames(const Scene& scene) {
-  const int n = scene_frames(scene);
-  size_t longest = 0;
+// Frames 0..D−1 of the extent pass reach every pose. A part's pose at frame
+// f is its tracks' entry f mod F (F its frame count; prepare.cpp), and at or
+// past the end of its tracks (length T) the untransformed pose: frames
+// 0..min(F, T+1)−1 show each of its poses. A view's extent is the union of
+// its objects' boxes, each set by its own part's pose alone, so the union
+// over all frames is the union over frames 0..D−1, D the largest of those
+// counts: a FRAME_COUNTER of 67 M or 4 G (a fuzz finding) with short tracks
+// no longer means that many passes, whichever parts wrap.
+int64_t distinct_frames(const Scene& scene) {
+  const int64_t n = scene_frames(scene);
+  int64_t d = 1;
   for (const ScenePart& p : scene.parts) {
     if (!p.model || p.frame >= 0) continue;
     size_t t = 0;
@@ -109,23 +111,38 @@ int distinct_frames(const Scene& scene) {
         for (const core::Object& o : m->objects)
           t = std::max({t, o.anim.flags.size(), o.anim.location.size(), o.anim.matrix.size()});
     const core::Model& a = p.anim ? *p.anim : *p.model;
-    if (t > 0 && int64_t(a.frames) < n) return n;  // it wraps: its poses come round again
-    longest = std::max(longest, t);
+    d = std::max(d, std::min<int64_t>(a.frames, int64_t(t) + 1));
   }
-  return int(std::min<int64_t>(n, int64_t(longest) + 1));
+  return std::min(n, d);
 }
 
 }  // namespace
+
+core::Status check_image_size(const char* what, int64_t w, int64_t h, int max_size) {
+  if (w <= max_size && h <= max_size) return core::Ok{};
+  core::Error e;
+  e.message = std::string(what) + " would be " + std::to_string(w) + "x" + std::to_string(h) +
+              " px, over the limit of " + std::to_string(max_size) +
+              " px a side (--max-size raises it)";
+  return e;
+}
 
 Canvas resolve_canvas(const Scene& scene, const ViewSpec& spec, PreparedView& scratch) {
   if (spec.canvas) return *spec.canvas;
   const Canvas cell = game_cell(spec.zoom);
   if (!spec.fit) return cell;
   const int facings[8] = {0, 1, 2, 3, 4, 5, 6, 7};
-  const int n = distinct_frames(scene);
+  const int n = int(distinct_frames(scene));  // at most a track's length + 1, which fits
   PixelBox box;
   for (int f = 0; f < n; ++f) box.add(scene_extent(scene, spec, facings, std::span(&f, 1), scratch));
   return fit_canvas(cell, box);
+}
+
+core::Result<Canvas> resolve_canvas_within(const Scene& scene, const ViewSpec& spec, int max_size,
+                                           PreparedView& scratch) {
+  const Canvas c = resolve_canvas(scene, spec, scratch);
+  if (auto st = check_image_size("the canvas", c.width, c.height, max_size); !st) return st.error();
+  return c;
 }
 
 namespace {

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <span>
 
+#include "core/result.h"
 #include "render/image.h"
 #include "render/prepare.h"
 #include "render/splat.h"
@@ -56,14 +57,26 @@ PixelBox footprint_box(const PreparedView& view, const PreparedObject& object, i
 PixelBox scene_extent(const Scene& scene, const ViewSpec& spec, std::span<const int> facings,
                       std::span<const int> frames, PreparedView& scratch);
 
+// The largest image side accepted by default (`--max-size`): the common GPU
+// texture limit. Far-apart objects make extents and canvases of any size; a
+// canvas or sheet over the limit is an error before anything is allocated.
+inline constexpr int kDefaultMaxSize = 16384;
+// An Error naming WHAT, its size and `--max-size` when a side of W×H is above MAX_SIZE.
+core::Status check_image_size(const char* what, int64_t w, int64_t h, int max_size);
+
 // Frames 0..F−1 of the scene, F the largest frame count of the parts that
-// follow the spec's frame (at least 1).
-int scene_frames(const Scene& scene);
+// follow the spec's frame (at least 1), at FRAME_COUNTER's full uint32 width.
+int64_t scene_frames(const Scene& scene);
 
 // The destination of a view: spec.canvas if set; else the game cell of the
 // zoom, grown with spec.fit to the extent over all 8 facings and all frames
 // (plus one column and row so the edge rule clips nothing).
 Canvas resolve_canvas(const Scene& scene, const ViewSpec& spec, PreparedView& scratch);
+// resolve_canvas, or check_image_size's Error when it is over MAX_SIZE a
+// side; no pixel is allocated either way (render_view with the result as
+// spec.canvas then draws exactly what it would have drawn).
+core::Result<Canvas> resolve_canvas_within(const Scene& scene, const ViewSpec& spec, int max_size,
+                                           PreparedView& scratch);
 Canvas fit_canvas(const Canvas& cell, const PixelBox& extent);
 // The smallest canvas that holds every pixel of BOX (anchor-relative) plus one
 // column and row, so that the edge rule clips nothing; 1×1 for an empty box.

@@ -8,8 +8,12 @@
 #include <deque>
 #include <exception>
 #include <mutex>
+#include <system_error>
 #include <nlohmann/json.hpp>
 #include <thread>
+
+#include "core/text.h"
+#include "io/json_text.h"
 
 namespace cvrsplat::sheet {
 
@@ -48,7 +52,12 @@ class Runner {
   BatchReport run() {
     const int n = batch_threads(opt_.jobs);
     std::vector<std::thread> workers;
-    for (int i = 1; i < n; ++i) workers.emplace_back([this] { work(); });
+    // A thread the system refuses (`-j 100000`) is not an abort: the batch
+    // runs on the workers it got (at least this one).
+    try {
+      for (int i = 1; i < n; ++i) workers.emplace_back([this] { work(); });
+    } catch (const std::system_error&) {
+    }
     work();
     for (auto& t : workers) t.join();
     report_.seconds = std::chrono::duration<double>(Clock::now() - start_).count();
@@ -148,15 +157,18 @@ class Runner {
     ++report_.base.failed;
     clear_bar();
     // Errors that already name the input are not prefixed with it twice.
-    const std::string label = jobs_[job]->label();
-    const bool named = message.rfind(label + ":", 0) == 0;
+    // Both come from outside (file names, exception texts): shown printable
+    // (core/text.h), as Error::to_string already is.
+    const std::string label = core::printable(jobs_[job]->label());
+    const std::string shown = core::printable(message);
+    const bool named = shown.rfind(label + ":", 0) == 0;
     if (opt_.errors_out)
       std::fprintf(opt_.errors_out, "cvrsplat: %s%s%s\n", named ? "" : label.c_str(),
-                   named ? "" : ": ", message.c_str());
-    report_.failures.push_back({job, BatchFailure{jobs_[job]->label(), message}});
+                   named ? "" : ": ", shown.c_str());
+    report_.failures.push_back({job, BatchFailure{jobs_[job]->label(), shown}});
     if (mode_ == Progress::lines && opt_.lines_out) {
-      nlohmann::ordered_json line{{"file", jobs_[job]->label()}, {"ok", false}, {"error", message}};
-      std::fprintf(opt_.lines_out, "%s\n", line.dump().c_str());
+      nlohmann::ordered_json line{{"file", jobs_[job]->label()}, {"ok", false}, {"error", shown}};
+      std::fprintf(opt_.lines_out, "%s\n", io::json_text(line).c_str());
       std::fflush(opt_.lines_out);
     }
   }
@@ -171,7 +183,7 @@ class Runner {
       nlohmann::ordered_json line{{"file", jobs_[job]->label()}, {"ok", true}, {"views", js.steps},
                                   {"seconds", double(int64_t(s * 1000 + 0.5)) / 1000},
                                   {"outputs", written}};
-      std::fprintf(opt_.lines_out, "%s\n", line.dump().c_str());
+      std::fprintf(opt_.lines_out, "%s\n", io::json_text(line).c_str());
       std::fflush(opt_.lines_out);
     }
     report_.written[job] = std::move(written);

@@ -1,6 +1,8 @@
 #include "sheet/sheet.h"
 
 #include <algorithm>
+#include <climits>
+#include <mutex>
 #include <utility>
 
 #include "render/extent_bound.h"
@@ -16,6 +18,16 @@ struct SheetBuilder::ViewOut {
   render::PixelBox box, shadow_box;  // anchor-relative extents
   render::Frame unit;
   render::Frame shadow;
+};
+
+// What the exact extents of the views drawn so far prove about the sheet
+// (guarded: views run concurrently). Grid: the cell holds their union.
+// Packed: every trimmed cell holds its view's box, so the packed area is at
+// least the sum of the boxes' areas (each with its padding).
+struct SheetBuilder::Admitted {
+  std::mutex mu;
+  render::PixelBox cell;
+  int64_t area = 0;
 };
 
 namespace {
@@ -39,9 +51,10 @@ void each_in_cell(const render::Frame& f, const render::Canvas& cell, Fn&& fn) {
   }
 }
 
-// The clamped range first..last (empty when last < first).
+// The clamped range first..last (empty when last < first). A view's frame
+// is an int: frames past INT_MAX of a 32-bit FRAME_COUNTER are not columns.
 std::pair<int, int> frame_range(const render::Scene& scene, const SheetSpec& spec) {
-  const int n = render::scene_frames(scene);
+  const int n = int(std::min<int64_t>(render::scene_frames(scene), INT_MAX));
   const int first = std::max(spec.first_frame, 0);
   const int last = spec.last_frame < 0 ? n - 1 : std::min(spec.last_frame, n - 1);
   return {first, last};
@@ -53,16 +66,26 @@ int sheet_frame_count(const render::Scene& scene, const SheetSpec& spec) {
   return last < first ? 0 : last - first + 1;
 }
 
+core::Error error(std::string message) {
+  core::Error e;
+  e.message = std::move(message);
+  return e;
+}
+
+// The grid sheet of COLS × ROWS cells of W × H (layout_sheet's formula),
+// in 64 bits: far-apart objects make cells of any size.
+std::pair<int64_t, int64_t> grid_size(int64_t cols, int64_t rows, int64_t w, int64_t h, int pad) {
+  return {pad + cols * (w + pad), pad + rows * (h + pad)};
+}
+
 }  // namespace
 
 core::Status check_sheet_frames(const render::Scene& scene, const SheetSpec& spec) {
   const int n = sheet_frame_count(scene, spec);
   if (n <= kMaxSheetFrames) return core::Ok{};
-  core::Error e;
-  e.message = "the sheet would have " + std::to_string(n) + " frame columns (the scene declares " +
-              std::to_string(render::scene_frames(scene)) + " frames); at most " +
-              std::to_string(kMaxSheetFrames) + ": choose a range with --frames A-B";
-  return e;
+  return error("the sheet would have " + std::to_string(n) + " frame columns (the scene declares " +
+               std::to_string(render::scene_frames(scene)) + " frames); at most " +
+               std::to_string(kMaxSheetFrames) + ": choose a range with --frames A-B");
 }
 
 std::vector<int> sheet_frames(const render::Scene& scene, const SheetSpec& spec) {
@@ -72,9 +95,29 @@ std::vector<int> sheet_frames(const render::Scene& scene, const SheetSpec& spec)
   return out;
 }
 
+core::Result<std::unique_ptr<SheetBuilder>> SheetBuilder::make(const render::Scene& scene,
+                                                               const SheetSpec& spec) {
+  if (auto st = check_sheet_frames(scene, spec); !st) return st.error();
+  // A facing twice would draw a row the metadata cannot name apart (frame
+  // names are NAME_FACING_FRAME): the PNG and its JSON would disagree.
+  bool seen[8] = {};
+  for (int f : spec.facings) {
+    if (f < 0 || f > 7) return error("facing " + std::to_string(f) + " is outside 0..7");
+    if (seen[f]) return error("facing " + std::to_string(f) + " is given twice");
+    seen[f] = true;
+  }
+  // Even 1×1 cells must fit (a grid of frames × facings; packed cells take
+  // at least as much area).
+  const int pad = std::max(spec.padding, 0);
+  const auto [w, h] = grid_size(sheet_frame_count(scene, spec), int64_t(spec.facings.size()), 1, 1, pad);
+  if (spec.layout == SheetLayout::grid)
+    if (auto st = render::check_image_size("the sheet", w, h, spec.max_size); !st) return st.error();
+  return std::unique_ptr<SheetBuilder>(new SheetBuilder(scene, spec));
+}
+
 SheetBuilder::SheetBuilder(const render::Scene& scene, const SheetSpec& spec)
     : scene_(scene), spec_(spec), frames_(sheet_frames(scene, spec)),
-      boxes_(std::make_unique<const render::LodBoxes>(scene)) {
+      boxes_(std::make_unique<const render::LodBoxes>(scene)), admitted_(std::make_unique<Admitted>()) {
   if (spec_.composite) spec_.shadow = true;
   spec_.view.canvas.reset();
   spec_.view.fit = false;
@@ -85,7 +128,39 @@ SheetBuilder::~SheetBuilder() = default;
 
 int SheetBuilder::views() const { return int(spec_.facings.size() * frames_.size()); }
 
-void SheetBuilder::render(int view) {
+// Whether the sheet can still fit with a view of exact extent BOX beside the
+// views recorded so far; RECORD: BOX is a drawn view's whole extent (unit and
+// shadow), added to what the next views are judged against.
+core::Status SheetBuilder::admit(const render::PixelBox& box, bool record) {
+  const int pad = std::max(spec_.padding, 0);
+  const int64_t bw = box.empty() ? 1 : int64_t(box.x1) - box.x0 + 1;
+  const int64_t bh = box.empty() ? 1 : int64_t(box.y1) - box.y0 + 1;
+  std::lock_guard<std::mutex> lock(admitted_->mu);
+  if (spec_.layout == SheetLayout::grid) {
+    render::PixelBox cell = admitted_->cell;
+    cell.add(box);
+    const int64_t cw = cell.empty() ? 1 : cell.x1 - int64_t(cell.x0) + 1;
+    const int64_t ch = cell.empty() ? 1 : cell.y1 - int64_t(cell.y0) + 1;
+    const auto [w, h] = grid_size(int64_t(frames_.size()), int64_t(spec_.facings.size()), cw, ch, pad);
+    if (auto st = render::check_image_size("the sheet", w, h, spec_.max_size); !st) return st;
+    if (record) admitted_->cell = cell;
+    return core::Ok{};
+  }
+  // Packed: the sheet is pad + the strip, the strip at least as wide and
+  // tall as each cell plus its padding, and of at least their total area.
+  if (auto st = render::check_image_size("a packed sheet cell", 2 * pad + bw, 2 * pad + bh, spec_.max_size); !st)
+    return st;
+  const int64_t sum = admitted_->area + (bw + pad) * (bh + pad);
+  const int64_t side = std::max<int64_t>(spec_.max_size - pad, 0);
+  if (sum > side * side)
+    return error("the packed sheet would need at least " + std::to_string(sum) +
+                 " px of cells, over the limit of " + std::to_string(spec_.max_size) +
+                 " px a side (--max-size raises it)");
+  if (record) admitted_->area = sum;
+  return core::Ok{};
+}
+
+core::Status SheetBuilder::render(int view) {
   auto out = std::make_unique<ViewOut>();
   render::ViewSpec s = spec_.view;
   s.facing = spec_.facings[size_t(view) / frames_.size()];
@@ -98,8 +173,15 @@ void SheetBuilder::render(int view) {
   // that provably clips nothing the drawn pixels' box is the extent
   // (extent_bound.h), and the cell places frames by their anchors, so a
   // larger canvas changes no pixel. Otherwise the extent walk sizes it.
-  const auto bound = render::extent_bound(pv, *boxes_);
-  const render::PixelBox canvas_box = bound ? *bound : render::view_extent(pv);
+  auto bound = render::extent_bound(pv, *boxes_);
+  render::PixelBox canvas_box = bound ? *bound : render::view_extent(pv);
+  // Before drawing: a view that proves the sheet too large is refused. The
+  // bound may exceed the extent, so only the exact extent can refuse.
+  if (!admit(canvas_box, false).ok()) {
+    bound.reset();
+    canvas_box = render::view_extent(pv);
+    if (auto st = admit(canvas_box, false); !st) return st;
+  }
   render::retarget_view(pv, render::tight_canvas(canvas_box));  // equals preparing again (prepare.h)
   render::draw_prepared(pv, scene_.rgb(), out->unit, render::kOutIndex | render::kOutRgba, spec_.kernel);
   out->box = bound ? render::coverage_box(out->unit) : canvas_box;
@@ -110,15 +192,23 @@ void SheetBuilder::render(int view) {
   if (spec_.shadow) {
     render::prepare_shadow(scene_, s, cell, pv);
     out->shadow_box = render::view_extent(pv);
+    if (auto st = admit(out->shadow_box, false); !st) return st;
     render::retarget_view(pv, render::tight_canvas(out->shadow_box));
     render::draw_shadow(pv, out->shadow);
     out->shadow.index = render::ImageU8{};
     out->shadow.depth = render::ImageU16{};
   }
+  // The packed area counts the view once: its trimmed cell holds both boxes.
+  render::PixelBox both = out->box;
+  both.add(out->shadow_box);
+  if (auto st = admit(both, true); !st) return st;
   out_[size_t(view)] = std::move(out);
+  return core::Ok{};
 }
 
-Sheet SheetBuilder::finish() {
+core::Result<Sheet> SheetBuilder::finish() {
+  for (size_t i = 0; i < out_.size(); ++i)
+    if (!out_[i]) return error("view " + std::to_string(i) + " of the sheet was not rendered");
   Sheet sheet;
   sheet.facings = spec_.facings;
   sheet.frames = frames_;
@@ -145,6 +235,8 @@ Sheet SheetBuilder::finish() {
     if (spec_.shadow) add(v.shadow);
   }
   layout_sheet(spec_.layout, spec_.padding, cell, trims, sheet);
+  if (auto st = render::check_image_size("the sheet", sheet.width, sheet.height, spec_.max_size); !st)
+    return st.error();
 
   const int W = sheet.width, H = sheet.height;
   sheet.rgba = render::ImageRgba8(W, H);
@@ -190,10 +282,12 @@ Sheet SheetBuilder::finish() {
   return sheet;
 }
 
-Sheet make_sheet(const render::Scene& scene, const SheetSpec& spec) {
-  SheetBuilder b(scene, spec);
-  for (int i = 0; i < b.views(); ++i) b.render(i);
-  return b.finish();
+core::Result<Sheet> make_sheet(const render::Scene& scene, const SheetSpec& spec) {
+  auto b = SheetBuilder::make(scene, spec);
+  if (!b) return b.error();
+  for (int i = 0; i < (*b)->views(); ++i)
+    if (auto st = (*b)->render(i); !st) return st.error();
+  return (*b)->finish();
 }
 
 }  // namespace cvrsplat::sheet

@@ -19,6 +19,13 @@
 // run concurrently on any threads, finish() then lays out and composes.
 // The bytes of a sheet never depend on the order or the threads the views
 // were rendered on. Nothing here throws; the Scene must outlive the builder.
+//
+// Limits, enforced before anything is allocated for what they refuse: at most
+// kMaxSheetFrames columns, distinct facings, and a sheet of at most
+// spec.max_size pixels a side. Two objects far apart make every cell (and so
+// the sheet) huge: make() refuses what cannot fit even with 1×1 cells,
+// render(i) refuses a view whose extent alone proves the sheet too large
+// (before drawing it), finish() the laid-out size (before allocating it).
 #pragma once
 
 #include <cstdint>
@@ -49,6 +56,7 @@ struct SheetSpec {
   bool indexed = false;       // keep palette indices and coverage
   uint8_t shadow_alpha = 60;  // shadow pixels: black at this alpha (INFERRED "darken by 60")
   render::Kernel kernel = render::Kernel::best;  // scalar: the unit drawn by the reference kernel (golden tests)
+  int max_size = render::kDefaultMaxSize;  // largest sheet side in pixels (`--max-size`)
 };
 
 // One frame of the sheet.
@@ -84,26 +92,37 @@ core::Status check_sheet_frames(const render::Scene& scene, const SheetSpec& spe
 
 class SheetBuilder {
  public:
-  SheetBuilder(const render::Scene& scene, const SheetSpec& spec);
+  // An Error, with nothing allocated, when the spec breaks a limit above
+  // (too many frame columns, a facing twice, a sheet over max_size at any
+  // cell size) or a facing is outside 0..7.
+  static core::Result<std::unique_ptr<SheetBuilder>> make(const render::Scene& scene, const SheetSpec& spec);
   ~SheetBuilder();
   SheetBuilder(const SheetBuilder&) = delete;
   SheetBuilder& operator=(const SheetBuilder&) = delete;
 
-  int views() const;       // facings × frames; 0 when the frame range is empty
-  void render(int view);   // 0 <= view < views(); distinct views may run concurrently
-  Sheet finish();          // after every view was rendered once
+  int views() const;  // facings × frames; 0 when the frame range is empty
+  // 0 <= view < views(); distinct views may run concurrently. An Error when
+  // the view's extent makes the sheet larger than max_size (nothing drawn).
+  core::Status render(int view);
+  // After every view was rendered once; an Error when one was not (or
+  // failed), or when the laid-out sheet is larger than max_size.
+  core::Result<Sheet> finish();
 
  private:
   struct ViewOut;
+  struct Admitted;
+  SheetBuilder(const render::Scene& scene, const SheetSpec& spec);
+  core::Status admit(const render::PixelBox& box, bool record);
   const render::Scene& scene_;
   SheetSpec spec_;
   std::vector<int> frames_;
   std::vector<std::unique_ptr<ViewOut>> out_;
   std::unique_ptr<const render::LodBoxes> boxes_;  // for extent_bound (render/extent_bound.h)
+  std::unique_ptr<Admitted> admitted_;     // what the views drawn so far prove of the sheet
 };
 
-// All views on the calling thread.
-Sheet make_sheet(const render::Scene& scene, const SheetSpec& spec);
+// All views on the calling thread; the errors of SheetBuilder.
+core::Result<Sheet> make_sheet(const render::Scene& scene, const SheetSpec& spec);
 
 // The cells' placement for the given cell size and trimmed boxes (in cell
 // coordinates, one per cell; empty boxes allowed): grid or packed.

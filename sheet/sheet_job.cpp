@@ -53,8 +53,9 @@ class SheetJob final : public SheetBuilderJob {
       part.frame = p.frame;
       scene_.parts.push_back(part);
     }
-    if (auto st = check_sheet_frames(scene_, opt_.spec); !st) return st.error();
-    builder_ = std::make_unique<SheetBuilder>(scene_, opt_.spec);
+    auto builder = SheetBuilder::make(scene_, opt_.spec);
+    if (!builder) return builder.error();
+    builder_ = std::move(*builder);
     if (builder_->views() == 0)
       return error("frames " + std::to_string(opt_.spec.first_frame) + "-" +
                    std::to_string(opt_.spec.last_frame) + " are outside the scene's " +
@@ -96,17 +97,15 @@ class SheetJob final : public SheetBuilderJob {
 
 }  // namespace
 
-core::Status SheetBuilderJob::step(int i) {
-  builder_->render(i);
-  return core::Ok{};
-}
+core::Status SheetBuilderJob::step(int i) { return builder_->render(i); }
 
 core::Result<std::vector<std::string>> SheetBuilderJob::write_sheet(const SheetSpec& spec,
                                                                     const SheetMeta& meta,
                                                                     const SheetJobOptions& o) {
-  const Sheet sheet = builder_->finish();
+  const auto sheet = builder_->finish();
   builder_.reset();
-  return write_sheet_files(sheet, spec, meta, o.out_dir, o.png_level);
+  if (!sheet) return sheet.error();
+  return write_sheet_files(*sheet, spec, meta, o.out_dir, o.png_level);
 }
 
 std::unique_ptr<BatchJob> make_sheet_job(SheetInput input, const SheetJobOptions& options,

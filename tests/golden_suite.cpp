@@ -246,9 +246,10 @@ sheet::Sheet make_sheet_with(const render::Scene& scene, sheet::SheetSpec spec,
                               const KernelVariant& variant) {
   spec.kernel = variant.kernel;
   if (variant.target) hwy::SetSupportedTargetsForTest(variant.target);
-  sheet::Sheet s = sheet::make_sheet(scene, spec);
+  auto s = sheet::make_sheet(scene, spec);
   if (variant.target) hwy::SetSupportedTargetsForTest(0);
-  return s;
+  EXPECT_TRUE(s.ok()) << s.error().to_string();
+  return s.ok() ? std::move(s).value() : sheet::Sheet{};
 }
 
 bool update_mode() {

@@ -163,7 +163,7 @@ TEST_F(DiffCli, ExitCodesAndReport) {
   EXPECT_NE(size.out.find("20x10 vs 20x9"), std::string::npos) << size.out;
 
   auto missing = run_cli("diff " + f("a.png") + " " + f("nope.png"));
-  EXPECT_EQ(missing.code, 2);
+  EXPECT_EQ(missing.code, 1);  // the file is the problem, not the usage
   EXPECT_NE(missing.out.find(f("nope.png")), std::string::npos) << missing.out;
 
   auto self = run_cli("diff " + f("a.png") + " " + f("b.png") + " -o " + f("b.png"));

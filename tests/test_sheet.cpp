@@ -27,6 +27,13 @@ std::string golden(const std::string& name) {
   return test::source_dir() + "/golden/inputs/" + name;
 }
 
+// make_sheet of a spec within every limit (a test failure otherwise).
+Sheet made_sheet(const render::Scene& scene, const SheetSpec& spec) {
+  auto s = sheet::make_sheet(scene, spec);
+  EXPECT_TRUE(s.ok()) << s.error().to_string();
+  return s.ok() ? std::move(s).value() : Sheet{};
+}
+
 core::Model load(const std::string& name) {
   auto m = core::load_cvr(golden(name));
   EXPECT_TRUE(m.ok()) << (m.ok() ? "" : m.error().to_string());
@@ -54,7 +61,7 @@ TEST(Sheet, JsonAgreesWithPng) {
     SheetSpec spec;
     spec.layout = layout;
     spec.shadow = true;
-    const Sheet sheet = sheet::make_sheet(scene, spec);
+    const Sheet sheet = made_sheet(scene, spec);
     ASSERT_EQ(sheet.cells.size(), 8u * model.frames);
     const fs::path dir = temp_dir(layout == sheet::SheetLayout::grid ? "json_grid" : "json_packed");
     sheet::SheetMeta meta;
@@ -122,7 +129,7 @@ TEST(Sheet, CellsAreDirectRendersAtTheAnchor) {
   SheetSpec spec;
   spec.padding = 0;
   spec.view.zoom = 8;
-  const Sheet sheet = sheet::make_sheet(scene, spec);
+  const Sheet sheet = made_sheet(scene, spec);
   for (const sheet::SheetCell& c : sheet.cells) {
     render::ViewSpec v = spec.view;
     v.facing = c.facing;
@@ -142,9 +149,9 @@ TEST(Sheet, PackedEqualsGridCellForCell) {
   const render::Scene scene = render::Scene::of(model);
   SheetSpec spec;
   spec.composite = true;
-  const Sheet grid = sheet::make_sheet(scene, spec);
+  const Sheet grid = made_sheet(scene, spec);
   spec.layout = sheet::SheetLayout::packed;
-  const Sheet packed = sheet::make_sheet(scene, spec);
+  const Sheet packed = made_sheet(scene, spec);
   ASSERT_EQ(grid.cell, packed.cell);
   EXPECT_LT(int64_t(packed.width) * packed.height, int64_t(grid.width) * grid.height);
   for (size_t i = 0; i < grid.cells.size(); ++i) {
@@ -164,7 +171,7 @@ TEST(Sheet, ShadowFallsBelowLeft) {
     SheetSpec spec;
     spec.composite = true;
     spec.view.zoom = 16;
-    const Sheet sheet = sheet::make_sheet(render::Scene::of(model), spec);
+    const Sheet sheet = made_sheet(render::Scene::of(model), spec);
     for (const sheet::SheetCell& c : sheet.cells) {
       double ux = 0, uy = 0, sx = 0, sy = 0;
       int un = 0, sn = 0, shadow_under_unit = 0;
@@ -212,8 +219,8 @@ TEST(Sheet, AssemblyIsTheUnionOfItsParts) {
   spec.padding = 0;
   spec.indexed = true;  // the scene's palette is the first part's: compare indices
   spec.facings = {0, 3};
-  const Sheet s = sheet::make_sheet(both, spec), sa = sheet::make_sheet(only_a, spec),
-              sb = sheet::make_sheet(only_b, spec);
+  const Sheet s = made_sheet(both, spec), sa = made_sheet(only_a, spec),
+              sb = made_sheet(only_b, spec);
   int from_a = 0, from_b = 0;
   for (size_t i = 0; i < s.cells.size(); ++i)
     for (int y = 0; y < s.cell.height; ++y)
@@ -242,7 +249,7 @@ TEST(Sheet, FrameRangeAndFacings) {
   spec.facings = {0, 2, 4};
   spec.first_frame = 2;
   spec.last_frame = 5;
-  const Sheet s = sheet::make_sheet(scene, spec);
+  const Sheet s = made_sheet(scene, spec);
   ASSERT_EQ(s.cells.size(), 12u);
   EXPECT_EQ(s.cells[0].frame, 2);
   EXPECT_EQ(s.cells[5].facing, 2);
@@ -250,14 +257,16 @@ TEST(Sheet, FrameRangeAndFacings) {
   EXPECT_EQ(sheet::frame_name("turret", 4, 7), "turret_f4_007");
   spec.first_frame = 99;
   spec.last_frame = -1;
-  EXPECT_EQ(sheet::SheetBuilder(scene, spec).views(), 0);
+  auto empty = sheet::SheetBuilder::make(scene, spec);
+  ASSERT_TRUE(empty.ok()) << empty.error().to_string();
+  EXPECT_EQ((*empty)->views(), 0);
 }
 
 TEST(Sheet, ArrayMetaListsTheSameFrames) {
   const core::Model model = load("cube.cvr");
   SheetSpec spec;
   spec.last_frame = 0;
-  const Sheet s = sheet::make_sheet(render::Scene::of(model), spec);
+  const Sheet s = made_sheet(render::Scene::of(model), spec);
   sheet::SheetMeta meta;
   meta.name = "cube";
   const auto hash = nlohmann::json::parse(sheet::sheet_json(s, spec, meta, "cube.png"));

@@ -39,19 +39,18 @@ class UnitSheetJob final : public sheet::BatchJob {
       if (!hash) return hash.error();
       meta_.sources.push_back(sheet::SheetSource{"part " + std::to_string(i), path, hash.value()});
     }
-    if (auto st = sheet::check_sheet_frames(scene_->scene, sheet_spec_); !st) return st.error();
-    builder_ = std::make_unique<sheet::SheetBuilder>(scene_->scene, sheet_spec_);
+    auto builder = sheet::SheetBuilder::make(scene_->scene, sheet_spec_);
+    if (!builder) return builder.error();
+    builder_ = std::move(*builder);
     return builder_->views();
   }
 
-  core::Status step(int i) override {
-    builder_->render(i);
-    return core::Ok{};
-  }
+  core::Status step(int i) override { return builder_->render(i); }
 
   core::Result<std::vector<std::string>> close() override {
-    const sheet::Sheet sheet = builder_->finish();
-    auto written = sheet::write_sheet_files(sheet, sheet_spec_, meta_, opt_.out_dir, opt_.png_level);
+    const auto sheet = builder_->finish();
+    if (!sheet) return sheet.error();
+    auto written = sheet::write_sheet_files(*sheet, sheet_spec_, meta_, opt_.out_dir, opt_.png_level);
     if (!written) return written.error();
     std::vector<std::string> images;
     for (const auto& p : written.value()) images.push_back(std::filesystem::path(p).filename().string());
