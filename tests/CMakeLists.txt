@@ -78,3 +78,10 @@ add_test(NAME vox_check.real COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE
 # Label "independent": the Python reader is the same in every build, so the sanitizer stages skip it
 # (test_vox_export runs the exporter itself under ASan).
 set_tests_properties(vox_check.golden vox_check.real PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800 LABELS independent)
+# Limits and input safety of the whole tool (issue 15 classes 3, 4, 12-14): in-process
+# allocation counts for the library limits, the built CLI for the commands.
+cvrsplat_test(test_limits SOURCES test_limits.cpp
+  LIBS cvrsplat::sheet cvrsplat_golden_inputs nlohmann_json::nlohmann_json)
+target_compile_options(test_limits PRIVATE -Wno-free-nonheap-object -Wno-mismatched-new-delete)  # as test_robust
+target_compile_definitions(test_limits PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
+add_dependencies(test_limits cvrsplat)  # the CLI tests run the built binary

@@ -7,6 +7,7 @@
 #include <hwy/targets.h>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/cvr_read.h"
 #include "io/sha256.h"
@@ -248,8 +249,9 @@ sheet::Sheet make_sheet_with(const render::Scene& scene, sheet::SheetSpec spec,
   if (variant.target) hwy::SetSupportedTargetsForTest(variant.target);
   auto s = sheet::make_sheet(scene, spec);
   if (variant.target) hwy::SetSupportedTargetsForTest(0);
-  EXPECT_TRUE(s.ok()) << s.error().to_string();
-  return s.ok() ? std::move(s).value() : sheet::Sheet{};
+  // The golden inputs are within every sheet limit: an error here is a bug.
+  if (!s) throw std::runtime_error(s.error().to_string());
+  return std::move(s).value();
 }
 
 bool update_mode() {
