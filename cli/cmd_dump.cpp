@@ -5,6 +5,7 @@
 
 #include "cli/commands.h"
 #include "core/cvr_read.h"
+#include "core/text.h"
 
 namespace cvrsplat::cli {
 
@@ -27,13 +28,13 @@ Command add_dump(CLI::App& root) {
             }
             if (args->object >= m->objects.size()) {
               std::fprintf(stderr, "cvrsplat dump: %s has %zu objects, --object %zu is out of range\n",
-                           args->file.c_str(), m->objects.size(), args->object);
+                           core::printable(args->file).c_str(), m->objects.size(), args->object);
               return 2;
             }
             const auto& obj = m->objects[args->object];
             if (args->lod >= obj.lods.size()) {
               std::fprintf(stderr, "cvrsplat dump: object %zu (%s) has %zu LOD blocks, --lod %zu is out of range\n",
-                           args->object, obj.name.c_str(), obj.lods.size(), args->lod);
+                           args->object, core::printable(obj.name).c_str(), obj.lods.size(), args->lod);
               return 2;
             }
             const auto& v = obj.lods[args->lod].voxels;

@@ -165,7 +165,7 @@ int run_sheet(SheetArgs& a) {
   std::error_code ec;
   fs::create_directories(a.out_dir, ec);
   if (!fs::is_directory(a.out_dir)) {
-    std::fprintf(stderr, "sheet: cannot create the output folder %s: %s\n", a.out_dir.c_str(),
+    std::fprintf(stderr, "sheet: cannot create the output folder %s: %s\n", core::printable(a.out_dir).c_str(),
                  ec ? ec.message().c_str() : "a file of that name exists");
     return 1;
   }
@@ -217,7 +217,7 @@ int run_sheet(SheetArgs& a) {
     }
     jobs.push_back(sheet::make_sheet_job(std::move(inputs[i]), a.job, refuse));
   }
-  for (const std::string& d : empty_dirs) std::fprintf(stderr, "sheet: no .cvr files in %s\n", d.c_str());
+  for (const std::string& d : empty_dirs) std::fprintf(stderr, "sheet: no .cvr files in %s\n", core::printable(d).c_str());
 
   sheet::BatchOptions bo = batch_options(a.batch, "sheet");
   bo.cancel = &g_cancel;
@@ -226,7 +226,7 @@ int run_sheet(SheetArgs& a) {
   const sheet::BatchReport report = sheet::run_batch(jobs, bo);
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  if (report.ok > 0) std::fprintf(stderr, "sheet: wrote to %s\n", a.out_dir.c_str());
+  if (report.ok > 0) std::fprintf(stderr, "sheet: wrote to %s\n", core::printable(a.out_dir).c_str());
   if (report.exit_code() != 0) return report.exit_code();
   if (!a.depfile.empty()) {
     const auto* bytes = reinterpret_cast<const uint8_t*>(depfile.data());

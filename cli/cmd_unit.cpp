@@ -20,6 +20,7 @@
 
 #include "cli/commands.h"
 #include "cli/view_options.h"
+#include "core/text.h"
 #include "io/json_text.h"
 #include "io/atomic_file.h"
 #include "io/png_io.h"
@@ -123,7 +124,7 @@ sheet::SheetJobOptions sheet_options(const UnitCommon& c) {
 core::Result<units::UnitData> prepare(const char* cmd, const UnitCommon& c) {
   auto data = units::load_unit_data(c.smac);
   if (!data) return data.error();
-  for (const auto& w : data->warnings) std::fprintf(stderr, "%s: warning: %s\n", cmd, w.c_str());
+  for (const auto& w : data->warnings) std::fprintf(stderr, "%s: warning: %s\n", cmd, core::printable(w).c_str());
   std::error_code ec;
   fs::create_directories(c.out, ec);
   if (!fs::is_directory(c.out)) return core::Error{c.out, {}, 0, "cannot create the output folder"};

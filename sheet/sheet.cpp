@@ -148,6 +148,9 @@ core::Status SheetBuilder::admit(const render::PixelBox& box, bool record) {
   }
   // Packed: the sheet is pad + the strip, the strip at least as wide and
   // tall as each cell plus its padding, and of at least their total area.
+  // A trimmed cell is the drawn pixels' box, which is the extent except where
+  // depth overflow hides voxels (extent_bound.h): only such a hostile file
+  // can be judged on a box larger than its trim.
   if (auto st = render::check_image_size("a packed sheet cell", 2 * pad + bw, 2 * pad + bh, spec_.max_size); !st)
     return st;
   const int64_t sum = admitted_->area + (bw + pad) * (bh + pad);

@@ -23,22 +23,12 @@
 #include "sheet/batch.h"
 #include "render/render.h"
 #include "sheet/sheet.h"
+#include "tests/alloc_counter.h"
 #include "tests/golden_inputs.h"
 #include "tests/testutil.h"
 
-// ---- allocation counter (this test binary only) ----------------------------
-namespace {
-std::atomic<uint64_t> g_allocated{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  g_allocated.fetch_add(n, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-
 using namespace cvrsplat;
+using test::g_allocated;
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -369,6 +359,13 @@ class LimitsCli : public ::testing::Test {
   static test::CommandRun cli(const std::string& args) {
     return test::run_command(std::string(CVRSPLAT_EXE) + " " + args);
   }
+  // `sheet ARGS c.cvr -o out` of the cube: exit CODE, the output saying SAID.
+  void sheet_of_cube(const std::string& args, int code, const std::string& said) {
+    save(cube(), "c.cvr");
+    const auto r = cli("sheet " + args + " " + q("c.cvr") + " -o " + q("out"));
+    EXPECT_EQ(r.code, code) << r.out;
+    EXPECT_NE(r.out.find(said), std::string::npos) << r.out;
+  }
   fs::path dir_;
 };
 
@@ -452,19 +449,13 @@ TEST_F(LimitsCli, RenderRefusesACanvasOverTheLimit) {
 
 // Class 12: -j 100000 aborted creating threads; it is clamped to the cores, said so.
 TEST_F(LimitsCli, JobsAreClampedToTheCores) {
-  save(cube(), "c.cvr");
-  const auto r = cli("sheet -j 100000 " + q("c.cvr") + " -o " + q("out"));
-  EXPECT_EQ(r.code, 0) << r.out;
-  EXPECT_TRUE(has(r.out, "-j 100000: using the")) << r.out;
+  sheet_of_cube("-j 100000", 0, "-j 100000: using the");
   EXPECT_TRUE(fs::exists(f("out/c.json")));
 }
 
 // Class 13: the PNG had a row per facing given, the JSON one per distinct facing.
 TEST_F(LimitsCli, DuplicateFacingsAreAUsageError) {
-  save(cube(), "c.cvr");
-  const auto r = cli("sheet --facings 0,0,1 " + q("c.cvr") + " -o " + q("out"));
-  EXPECT_EQ(r.code, 2) << r.out;
-  EXPECT_TRUE(has(r.out, "distinct")) << r.out;
+  sheet_of_cube("--facings 0,0,1", 2, "distinct");
   EXPECT_FALSE(fs::exists(f("out/c.png")));
 }
 

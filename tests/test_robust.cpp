@@ -13,21 +13,11 @@
 
 #include "core/chunks.h"
 #include "core/cvr_read.h"
+#include "tests/alloc_counter.h"
 #include "tests/testutil.h"
 
-// ---- allocation counter (this test binary only) ----------------------------
-namespace {
-std::atomic<uint64_t> g_allocated{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  g_allocated.fetch_add(n, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-
 using namespace cvrsplat;
+using test::g_allocated;
 namespace fs = std::filesystem;
 
 namespace {

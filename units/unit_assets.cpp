@@ -158,8 +158,9 @@ core::Result<std::vector<ResolvedPart>> resolve_parts(const UnitData& data, cons
       return m.error();
     }
     ResolvedPart r{p, m.value(), 0, nullptr};
-    const int frames = static_cast<int>(r.model->frames);
-    r.frame = frames > 0 ? p.frame % frames : 0;  // engine-details §3.2: frame % frameCount
+    // engine-details §3.2: frame % frameCount, with FRAME_COUNTER at its uint32 width.
+    const int64_t frames = r.model->frames;
+    r.frame = frames > 0 ? static_cast<int>(p.frame % frames) : 0;
     switch (p.table) {
       case PartTable::kOwn: break;
       case PartTable::kFaction: r.table = &data.colours.faction[static_cast<size_t>(unit.spec.faction)]; break;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "core/text.h"
 #include "units/unit_tables.h"
 
 namespace cvrsplat::units {
@@ -130,7 +131,8 @@ void add_reactor(Builder& b, uint32_t abilities) {
 std::string safe(std::string s) {
   std::replace(s.begin(), s.end(), ' ', '_');
   s.erase(std::remove_if(s.begin(), s.end(), [](char ch) { return ch == '\'' || ch == '/' || ch == '\\'; }), s.end());
-  return s;
+  // alpha.txt may be Latin-1: the name becomes file names and JSON, which must agree.
+  return core::valid_utf8(s);
 }
 
 core::Error bad(const std::string& what) { return core::Error{{}, {}, 0, what}; }

@@ -1,6 +1,8 @@
 #include "units/unit_scene.h"
 
 #include <algorithm>
+#include <climits>
+#include <cstdint>
 
 namespace cvrsplat::units {
 namespace {
@@ -22,7 +24,9 @@ int counter_frames(const std::vector<ResolvedPart>& parts) {
   int n = 1;
   for (const auto& p : parts) {
     if (p.part.frame_rule == FrameRule::kCounterMod15) return 15;
-    if (p.part.frame_rule == FrameRule::kCounter) n = std::max(n, static_cast<int>(p.model->frames));
+    // FRAME_COUNTER is a uint32: held to INT_MAX here, the sheet's frame limit refuses it by name.
+    if (p.part.frame_rule == FrameRule::kCounter)
+      n = static_cast<int>(std::max<int64_t>(n, std::min<int64_t>(p.model->frames, INT_MAX)));
   }
   return n;
 }
