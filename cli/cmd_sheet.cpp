@@ -198,7 +198,7 @@ int run_sheet(SheetArgs& a) {
       assembly.parts.push_back(std::move(*part));
       assembly.label += (assembly.label.empty() ? "--part " : " --part ") + p;
     }
-    // Valid UTF-8 like every sheet name (render/recipe.cpp): files and JSON agree.
+    // Valid UTF-8 like every sheet name (sheet/recipe.cpp): files and JSON agree.
     assembly.name = core::valid_utf8(a.name.empty() ? fs::path(assembly.parts[0].file).stem().string() : a.name);
     inputs.push_back(std::move(assembly));
   }

@@ -13,7 +13,9 @@ int main(int argc, char** argv) {
   cvrsplat::sheet::SheetSpec spec;
   spec.indexed = true;
   const auto scene = cvrsplat::render::Scene::of(*model);
-  const cvrsplat::sheet::Sheet sheet = cvrsplat::sheet::make_sheet(scene, spec);
+  auto made = cvrsplat::sheet::make_sheet(scene, spec);  // Result: the limits refuse by name
+  if (!made) return std::fprintf(stderr, "%s\n", made.error().to_string().c_str()), 1;
+  const cvrsplat::sheet::Sheet& sheet = *made;
   const auto& c = sheet.cells.at(0);
   int x = -1, y = -1;
   for (int j = 0; j < c.h && x < 0; ++j)
