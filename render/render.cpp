@@ -120,11 +120,10 @@ int64_t distinct_frames(const Scene& scene) {
 
 core::Status check_image_size(const char* what, int64_t w, int64_t h, int max_size) {
   if (w <= max_size && h <= max_size) return core::Ok{};
-  core::Error e;
-  e.message = std::string(what) + " would be " + std::to_string(w) + "x" + std::to_string(h) +
-              " px, over the limit of " + std::to_string(max_size) +
-              " px a side (--max-size raises it)";
-  return e;
+  return core::make_error(core::ErrorKind::limit, {},
+                          std::string(what) + " would be " + std::to_string(w) + "x" + std::to_string(h) +
+                              " px, over the limit of " + std::to_string(max_size) +
+                              " px a side (--max-size raises it)");
 }
 
 Canvas resolve_canvas(const Scene& scene, const ViewSpec& spec, PreparedView& scratch) {

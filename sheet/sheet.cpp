@@ -66,12 +66,6 @@ int sheet_frame_count(const render::Scene& scene, const SheetSpec& spec) {
   return last < first ? 0 : last - first + 1;
 }
 
-core::Error error(std::string message) {
-  core::Error e;
-  e.message = std::move(message);
-  return e;
-}
-
 // The grid sheet of COLS × ROWS cells of W × H (layout_sheet's formula),
 // in 64 bits: far-apart objects make cells of any size.
 std::pair<int64_t, int64_t> grid_size(int64_t cols, int64_t rows, int64_t w, int64_t h, int pad) {
@@ -83,9 +77,10 @@ std::pair<int64_t, int64_t> grid_size(int64_t cols, int64_t rows, int64_t w, int
 core::Status check_sheet_frames(const render::Scene& scene, const SheetSpec& spec) {
   const int n = sheet_frame_count(scene, spec);
   if (n <= kMaxSheetFrames) return core::Ok{};
-  return error("the sheet would have " + std::to_string(n) + " frame columns (the scene declares " +
-               std::to_string(render::scene_frames(scene)) + " frames); at most " +
-               std::to_string(kMaxSheetFrames) + ": choose a range with --frames A-B");
+  return core::make_error(core::ErrorKind::limit, {},
+                          "the sheet would have " + std::to_string(n) + " frame columns (the scene declares " +
+                              std::to_string(render::scene_frames(scene)) + " frames); at most " +
+                              std::to_string(kMaxSheetFrames) + ": choose a range with --frames A-B");
 }
 
 std::vector<int> sheet_frames(const render::Scene& scene, const SheetSpec& spec) {
@@ -102,8 +97,9 @@ core::Result<std::unique_ptr<SheetBuilder>> SheetBuilder::make(const render::Sce
   // names are NAME_FACING_FRAME): the PNG and its JSON would disagree.
   bool seen[8] = {};
   for (int f : spec.facings) {
-    if (f < 0 || f > 7) return error("facing " + std::to_string(f) + " is outside 0..7");
-    if (seen[f]) return error("facing " + std::to_string(f) + " is given twice");
+    const std::string facing = "facing " + std::to_string(f);
+    if (f < 0 || f > 7) return core::make_error(core::ErrorKind::usage, {}, facing + " is outside 0..7");
+    if (seen[f]) return core::make_error(core::ErrorKind::usage, {}, facing + " is given twice");
     seen[f] = true;
   }
   // Even 1×1 cells must fit (a grid of frames × facings; packed cells take
@@ -156,9 +152,10 @@ core::Status SheetBuilder::admit(const render::PixelBox& box, bool record) {
   const int64_t sum = admitted_->area + (bw + pad) * (bh + pad);
   const int64_t side = std::max<int64_t>(spec_.max_size - pad, 0);
   if (sum > side * side)
-    return error("the packed sheet would need at least " + std::to_string(sum) +
-                 " px of cells, over the limit of " + std::to_string(spec_.max_size) +
-                 " px a side (--max-size raises it)");
+    return core::make_error(core::ErrorKind::limit, {},
+                            "the packed sheet would need at least " + std::to_string(sum) +
+                                " px of cells, over the limit of " + std::to_string(spec_.max_size) +
+                                " px a side (--max-size raises it)");
   if (record) admitted_->area = sum;
   return core::Ok{};
 }
@@ -211,7 +208,8 @@ core::Status SheetBuilder::render(int view) {
 
 core::Result<Sheet> SheetBuilder::finish() {
   for (size_t i = 0; i < out_.size(); ++i)
-    if (!out_[i]) return error("view " + std::to_string(i) + " of the sheet was not rendered");
+    if (!out_[i])
+      return core::make_error(core::ErrorKind::usage, {}, "view " + std::to_string(i) + " was not rendered");
   Sheet sheet;
   sheet.facings = spec_.facings;
   sheet.frames = frames_;

@@ -94,6 +94,7 @@ TEST(Limits, FarApartObjectsFailTheGridSheetBeforeAllocating) {
   const uint64_t used = allocated_by([&] { s = sheet::make_sheet(scene, spec); });
   ASSERT_FALSE(s.ok());
   const std::string e = s.error().to_string();
+  EXPECT_EQ(s.error().kind, core::ErrorKind::limit);
   EXPECT_TRUE(has(e, "--max-size") && has(e, "16384")) << e;
   EXPECT_LT(used, 8 * kMiB) << e;
 }
@@ -114,6 +115,7 @@ TEST(Limits, FarApartObjectsFailThePackedSheetWithinTheLimitsArea) {
     const uint64_t used = allocated_by([&] { s = sheet::make_sheet(scene, spec); });
     ASSERT_FALSE(s.ok()) << max_size;
     const std::string e = s.error().to_string();
+    EXPECT_EQ(s.error().kind, core::ErrorKind::limit);
     std::printf("%d: %s (%.1f MiB allocated)\n", max_size, e.c_str(), double(used) / kMiB);
     EXPECT_TRUE(has(e, "--max-size") && has(e, std::to_string(max_size))) << e;
     // A drawn view keeps index, coverage and RGBA (6 B/px) and drew with
@@ -145,6 +147,7 @@ TEST(Limits, TheSheetLimitIsExact) {
     spec.max_size = side - 1;
     auto over = sheet::make_sheet(scene, spec);
     ASSERT_FALSE(over.ok());
+    EXPECT_EQ(over.error().kind, core::ErrorKind::limit);
     EXPECT_TRUE(has(over.error().message, std::to_string(side - 1))) << over.error().message;
   }
 }
@@ -160,6 +163,7 @@ TEST(Limits, CanvasOverTheLimitIsRefusedBeforeAllocating) {
   core::Result<render::Canvas> c = core::Error{};
   uint64_t used = allocated_by([&] { c = render::resolve_canvas_within(scene, spec, 16384, scratch); });
   ASSERT_FALSE(c.ok());
+  EXPECT_EQ(c.error().kind, core::ErrorKind::limit);
   EXPECT_TRUE(has(c.error().message, "100000x100000") && has(c.error().message, "--max-size"))
       << c.error().message;
   EXPECT_LT(used, 1 * kMiB);
@@ -189,6 +193,7 @@ TEST(Limits, FrameCounterKeepsItsWidthAndSheetsRefuseItBeforeAllocating) {
   core::Result<std::unique_ptr<sheet::SheetBuilder>> b = core::Error{};
   const uint64_t used = allocated_by([&] { b = sheet::SheetBuilder::make(scene, spec); });
   ASSERT_FALSE(b.ok());
+  EXPECT_EQ(b.error().kind, core::ErrorKind::limit);
   EXPECT_TRUE(has(b.error().message, "4294967280 frames")) << b.error().message;
   EXPECT_LT(used, 64 * 1024);
   // A frame range within the limit is a sheet as usual.
@@ -229,6 +234,7 @@ TEST(Limits, DuplicateFacingsAreRefused) {
   spec.facings = {0, 0, 1};
   auto b = sheet::SheetBuilder::make(render::Scene::of(m), spec);
   ASSERT_FALSE(b.ok());
+  EXPECT_EQ(b.error().kind, core::ErrorKind::usage);
   EXPECT_TRUE(has(b.error().message, "facing 0 is given twice")) << b.error().message;
   spec.facings = {0, 9};
   EXPECT_FALSE(sheet::SheetBuilder::make(render::Scene::of(m), spec).ok());
