@@ -71,23 +71,25 @@ std::vector<std::string> diff_argv(const DiffArgs& args) {
 }
 
 int run_diff(const DiffArgs& args, const ImageReader& read, const char* program) {
-  auto error = [program](const core::Error& e) {
+  // Exit 2 for usage (-o naming an input), 1 for an input that is missing
+  // or unreadable (the README's 1 for inputs).
+  auto error = [program](const core::Error& e, int code) {
     std::fprintf(stderr, "%s: %s\n", program, e.to_string().c_str());
-    return 2;
+    return code;
   };
   if (!args.out.empty())
     for (const std::string* in : {&args.a, &args.b})
-      if (auto st = io::check_not_input(args.out, *in); !st) return error(st.error());
+      if (auto st = io::check_not_input(args.out, *in); !st) return error(st.error(), 2);
   auto a = read(args.a);
-  if (!a) return error(a.error());
+  if (!a) return error(a.error(), 1);
   auto b = read(args.b);
-  if (!b) return error(b.error());
+  if (!b) return error(b.error(), 1);
   const io::DiffStats s = io::compare_images(*a, *b, args.threshold);
   print_report(args, s);
   if (!args.out.empty()) {
     if (s.same_size() && s.differing) {
       auto st = io::write_rgba_png(args.out, io::make_diff_image(*a, *b, args.threshold), 6);
-      if (!st) return error(st.error());
+      if (!st) return error(st.error(), 1);
       std::printf("  wrote %s (red: over %d, orange: within it)\n", args.out.c_str(), args.threshold);
     } else {
       std::printf("  no difference image written: %s\n",

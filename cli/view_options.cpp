@@ -86,10 +86,15 @@ void add_batch_options(CLI::App& app, BatchArgs& a, const std::string& what) {
   app.add_flag("--stats", a.stats, "print where the time went: decode, prepare, splat, resolve, layout, PNG, I/O");
 }
 
-sheet::BatchOptions batch_options(const BatchArgs& a) {
+sheet::BatchOptions batch_options(const BatchArgs& a, const char* cmd) {
   sheet::BatchOptions bo;
   bo.jobs = a.jobs;
   render::enable_stage_stats(a.stats);
+  const int cores = sheet::batch_threads(0);
+  if (bo.jobs > cores) {
+    std::fprintf(stderr, "%s: -j %d: using the %d core%s\n", cmd, bo.jobs, cores, cores == 1 ? "" : "s");
+    bo.jobs = cores;
+  }
   bo.progress = a.progress ? sheet::Progress::lines
                            : a.no_progress ? sheet::Progress::none : sheet::Progress::automatic;
   return bo;
@@ -116,6 +121,12 @@ void print_stats(const BatchArgs& a, const sheet::BatchReport& report, const cha
                cmd, report.seconds, cpu, report.views, double(report.views) / wall, double(t.voxels) * 1e-9,
                double(t.voxels) * 1e-9 / wall, double(bytes) * 1e-6, double(bytes) * 1e-6 / wall);
   std::fprintf(stderr, "%s: stats: %s\n", cmd, render::format_stage_stats(t).c_str());
+}
+
+void add_max_size_option(CLI::App& app, int& max_size) {
+  app.add_option("--max-size", max_size, "largest canvas or sheet side in pixels (a larger one is an error)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 32768));  // 32768² RGBA pixels: 4 GiB, int-indexable
 }
 
 void add_shadow_options(CLI::App& app, bool& shadow, bool& composite) {

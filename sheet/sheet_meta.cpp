@@ -9,6 +9,7 @@
 #include "core/cvr_read.h"  // read_file_bytes
 #include "io/sha256.h"
 #include "io/atomic_file.h"
+#include "io/json_text.h"
 #include "io/png_io.h"
 #include "render/shadow.h"
 #include "render/stage_stats.h"
@@ -157,7 +158,7 @@ std::string sheet_json(const Sheet& s, const SheetSpec& spec, const SheetMeta& m
   m["frameTags"] = tags;
   m["cvrsplat"] = cvrsplat_block(s, spec, meta);
   doc["meta"] = m;
-  return doc.dump(1, '\t') + "\n";
+  return io::json_text(doc, 1, '\t') + "\n";
 }
 
 std::vector<std::string> sheet_file_names(const SheetSpec& spec, const std::string& name) {

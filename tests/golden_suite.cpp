@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "core/cvr_read.h"
 #include "io/sha256.h"
@@ -259,9 +260,11 @@ sheet::Sheet make_sheet_with(const render::Scene& scene, sheet::SheetSpec spec,
                               const KernelVariant& variant) {
   spec.kernel = variant.kernel;
   if (variant.target) hwy::SetSupportedTargetsForTest(variant.target);
-  sheet::Sheet s = sheet::make_sheet(scene, spec);
+  auto s = sheet::make_sheet(scene, spec);
   if (variant.target) hwy::SetSupportedTargetsForTest(0);
-  return s;
+  // The golden inputs are within every sheet limit: an error here is a bug.
+  if (!s) throw std::runtime_error(s.error().to_string());
+  return std::move(s).value();
 }
 
 bool update_mode() {

@@ -33,10 +33,13 @@ void expect_same_sheet(const sheet::Sheet& a, const sheet::Sheet& b, const std::
 void check(const render::Scene& scene, sheet::SheetSpec spec, const std::string& what) {
   spec.compose = true;
   spec.kernel = render::Kernel::best;
-  const sheet::Sheet composed = sheet::make_sheet(scene, spec);
+  const auto composed = sheet::make_sheet(scene, spec);
+  ASSERT_TRUE(composed.ok()) << what << ": " << composed.error().to_string();
   spec.compose = false;
   spec.kernel = render::Kernel::scalar;
-  expect_same_sheet(composed, sheet::make_sheet(scene, spec), what);
+  const auto alone = sheet::make_sheet(scene, spec);
+  ASSERT_TRUE(alone.ok()) << what << ": " << alone.error().to_string();
+  expect_same_sheet(*composed, *alone, what);
 }
 
 sheet::SheetSpec all_layers() {
