@@ -8,6 +8,7 @@ add_executable(cvrsplat
   cmd_diff.cpp
   cmd_unit.cpp
   cmd_convert.cpp
+  cmd_gallery.cpp
 )
 target_link_libraries(cvrsplat PRIVATE cvrsplat_flags cvrsplat::units cvrsplat::import CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(cvrsplat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -39,6 +39,7 @@ struct SheetArgs {
   BatchArgs batch;
   sheet::SheetJobOptions job;
   int shadow_alpha = 60;
+  bool html = false;
 };
 
 bool parse_facings(const std::string& s, std::vector<int>& out) {
@@ -222,6 +223,7 @@ int run_sheet(SheetArgs& a) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   if (report.ok > 0) std::fprintf(stderr, "sheet: wrote to %s\n", a.out_dir.c_str());
+  if (a.html && report.ok > 0 && write_gallery_page("sheet", a.out_dir) != 0) return 1;
   if (report.exit_code() != 0) return report.exit_code();
   if (!a.depfile.empty()) {
     const auto* bytes = reinterpret_cast<const uint8_t*>(depfile.data());
@@ -245,8 +247,11 @@ Command add_sheet(CLI::App& root) {
   add_view_options(*app, a->view);
   app->add_flag("--indexed", a->job.spec.indexed, "also NAME_indexed.png: 8-bit, the model's palette");
   const std::map<std::string, sheet::MetaFormat> metas = {{"hash", sheet::MetaFormat::hash},
-                                                           {"array", sheet::MetaFormat::array}};
-  app->add_option("--meta", a->job.format, "hash (TexturePacker JSON Hash) | array (JSON Array)")
+                                                           {"array", sheet::MetaFormat::array},
+                                                           {"aseprite", sheet::MetaFormat::aseprite}};
+  app->add_option("--meta", a->job.format,
+                  "hash (TexturePacker JSON Hash) | array (JSON Array) | aseprite (frames named 0..N-1 with "
+                  "durations, for Phaser's load.aseprite)")
       ->transform(CLI::CheckedTransformer(metas, CLI::ignore_case));
   const std::map<std::string, sheet::SheetLayout> layouts = {{"grid", sheet::SheetLayout::grid},
                                                               {"packed", sheet::SheetLayout::packed}};
@@ -262,6 +267,7 @@ Command add_sheet(CLI::App& root) {
   app->add_option("--recipe", a->recipes, "unit.json listing the parts (docs/sheets.md)");
   add_batch_options(*app, a->batch, "file");
   app->add_option("--depfile", a->depfile, "also write a Make-style depfile: the outputs and every file read");
+  app->add_flag("--html", a->html, "also OUTDIR/index.html, the gallery of every sheet in OUTDIR");
   app->add_option("--png-level", a->job.png_level, "zlib level 0..9 (default 1: fast; 9 for archival)")
       ->capture_default_str()->check(CLI::Range(0, 9));
   return Command{app, [a] { return run_sheet(*a); }};

@@ -40,7 +40,7 @@ struct UnitCommon {
   std::string smac, out;
   int faction = 1, counter = 0;
   std::vector<int> facings{0, 1, 2, 3, 4, 5, 6, 7};
-  bool animate = false, indexed = false, shadow = false, composite = false;
+  bool animate = false, indexed = false, shadow = false, composite = false, html = false;
   int padding = 1, png_level = 1;
   std::string layout = "grid", meta = "hash";
   ViewArgs view;
@@ -82,11 +82,18 @@ void add_common(CLI::App& app, UnitCommon& c) {
   app.add_flag("--indexed", c.indexed, "also NAME_indexed.png: 8-bit, the game palette");
   add_shadow_options(app, c.shadow, c.composite);
   app.add_option("--layout", c.layout, "grid | packed")->check(CLI::IsMember({"grid", "packed"}, CLI::ignore_case));
-  app.add_option("--meta", c.meta, "hash | array (TexturePacker JSON Hash / Array)")
-      ->check(CLI::IsMember({"hash", "array"}, CLI::ignore_case));
+  app.add_option("--meta", c.meta, "hash | array | aseprite (TexturePacker JSON Hash / Array, Aseprite's array)")
+      ->check(CLI::IsMember({"hash", "array", "aseprite"}, CLI::ignore_case));
   app.add_option("--padding", c.padding, "transparent pixels between and around cells")->check(CLI::Range(0, 64));
   app.add_option("--png-level", c.png_level, "zlib level 0..9")->check(CLI::Range(0, 9));
   add_batch_options(app, c.batch, "sheet");
+  app.add_flag("--html", c.html, "also OUTDIR/index.html, the gallery of every sheet in OUTDIR");
+}
+
+// The batch's exit code, after the gallery when --html asked for it.
+int with_gallery(const char* cmd, const UnitCommon& c, const sheet::BatchReport& report) {
+  if (c.html && report.ok > 0 && write_gallery_page(cmd, c.out) != 0) return 1;
+  return report.exit_code();
 }
 
 sheet::SheetJobOptions sheet_options(const UnitCommon& c) {
@@ -96,7 +103,9 @@ sheet::SheetJobOptions sheet_options(const UnitCommon& c) {
   o.spec.indexed = c.indexed, o.spec.shadow = c.shadow, o.spec.composite = c.composite;
   o.spec.padding = c.padding;
   o.spec.layout = c.layout == "packed" ? sheet::SheetLayout::packed : sheet::SheetLayout::grid;
-  o.format = c.meta == "array" ? sheet::MetaFormat::array : sheet::MetaFormat::hash;
+  o.format = c.meta == "array"      ? sheet::MetaFormat::array
+             : c.meta == "aseprite" ? sheet::MetaFormat::aseprite
+                                    : sheet::MetaFormat::hash;
   o.out_dir = c.out;
   o.png_level = c.png_level;
   return o;
@@ -209,7 +218,7 @@ int run_unit(UnitArgs& a) {
   std::vector<std::unique_ptr<sheet::BatchJob>> jobs;
   jobs.push_back(units::make_unit_sheet_job(data.value(), std::make_shared<units::ModelCache>(), spec.value(),
                                              sheet_options(a.c), a.c.animate));
-  return run_jobs(jobs, a.c, "unit").exit_code();
+  return with_gallery("unit", a.c, run_jobs(jobs, a.c, "unit"));
 }
 
 // ---- units ----
@@ -275,7 +284,7 @@ int run_units(UnitsArgs& a) {
                                           {reinterpret_cast<const uint8_t*>(json.data()), json.size()});
       !st)
     return fail("units", st.error().to_string());
-  return report.exit_code();
+  return with_gallery("units", a.c, report);
 }
 
 void add_design_help(CLI::App& app, std::string& chassis, std::string& weapon, std::string& armour,

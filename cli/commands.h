@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
 
 namespace cvrsplat::cli {
 
@@ -23,5 +24,9 @@ Command add_diff(CLI::App& root);
 Command add_unit(CLI::App& root);
 Command add_units(CLI::App& root);
 Command add_convert(CLI::App& root);
+Command add_gallery(CLI::App& root);
+
+// Writes DIR/index.html (the gallery) and reports on stderr as CMD; the exit code.
+int write_gallery_page(const char* cmd, const std::string& dir);
 
 }  // namespace cvrsplat::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
       add_unit(root),
       add_units(root),
       add_convert(root),
+      add_gallery(root),
   };
   try {
     root.parse(argc, argv);

@@ -114,25 +114,30 @@ const char* facing_compass(int facing) {
 }
 
 std::string sheet_json(const Sheet& s, const SheetSpec& spec, const SheetMeta& meta,
-                       const std::string& image) {
+                       const std::string& image, const char* pixel_format) {
   Json doc;
-  Json frames = meta.format == MetaFormat::array ? Json::array() : Json::object();
-  for (const SheetCell& c : s.cells) {
+  Json frames = meta.format == MetaFormat::hash ? Json::object() : Json::array();
+  for (size_t i = 0; i < s.cells.size(); ++i) {
+    const SheetCell& c = s.cells[i];
     const std::string n = frame_name(meta.name, c.facing, c.frame);
-    if (meta.format == MetaFormat::array) {
-      Json f{{"filename", n}};
-      f.update(frame_json(s, c));
-      frames.push_back(f);
-    } else {
+    if (meta.format == MetaFormat::hash) {
       frames[n] = frame_json(s, c);
+      continue;
     }
+    // Phaser's createFromAseprite takes frame i of a tag as the texture frame
+    // named i.toString() and reads its `duration` (AnimationManager.js).
+    const bool ase = meta.format == MetaFormat::aseprite;
+    Json f{{"filename", ase ? std::to_string(i) : n}};
+    f.update(frame_json(s, c));
+    if (ase) f["duration"] = kAsepriteFrameMs;
+    frames.push_back(f);
   }
   doc["frames"] = frames;
   Json m;
   m["app"] = "cvrsplat";
   m["version"] = "1.0";
   m["image"] = image;
-  m["format"] = "RGBA8888";
+  m["format"] = pixel_format;
   m["size"] = Json{{"w", s.width}, {"h", s.height}};
   m["scale"] = "1";
   Json tags = Json::array();
@@ -153,7 +158,10 @@ std::string sheet_json(const Sheet& s, const SheetSpec& spec, const SheetMeta& m
 
 std::vector<std::string> sheet_file_names(const SheetSpec& spec, const std::string& name) {
   std::vector<std::string> out = {name + ".png", name + ".json"};
-  if (spec.indexed) out.push_back(name + "_indexed.png");
+  if (spec.indexed) {
+    out.push_back(name + "_indexed.png");
+    out.push_back(name + "_indexed.json");
+  }
   if (spec.shadow || spec.composite) {
     out.push_back(name + "_shadow.png");
     out.push_back(name + "_shadow.json");
@@ -171,11 +179,10 @@ core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
                                                          const std::string& dir, int png_level) {
   std::vector<std::string> written;
   auto path = [&](const std::string& file) { return (std::filesystem::path(dir) / file).string(); };
-  auto pair = [&](const render::ImageRgba8& img, const char* suffix) -> core::Status {
+  // The JSON of the layer whose PNG is already written, after it.
+  auto json_of = [&](const char* suffix, const char* pixel_format) -> core::Status {
     const std::string png = layer_name(meta.name, suffix, ".png");
-    if (auto st = io::write_rgba_png(path(png), img, png_level); !st) return st;
-    written.push_back(path(png));
-    const std::string text = sheet_json(sheet, spec, meta, png);
+    const std::string text = sheet_json(sheet, spec, meta, png, pixel_format);
     const std::string json = path(layer_name(meta.name, suffix, ".json"));
     if (auto st = io::write_file_atomic(json, std::span(reinterpret_cast<const uint8_t*>(text.data()),
                                                     text.size()));
@@ -184,12 +191,20 @@ core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
     written.push_back(json);
     return core::Ok{};
   };
+  auto pair = [&](const render::ImageRgba8& img, const char* suffix) -> core::Status {
+    const std::string png = path(layer_name(meta.name, suffix, ".png"));
+    if (auto st = io::write_rgba_png(png, img, png_level); !st) return st;
+    written.push_back(png);
+    return json_of(suffix, "RGBA8888");
+  };
   if (auto st = pair(sheet.rgba, ""); !st) return st.error();
   if (spec.indexed) {
     const std::string png = path(layer_name(meta.name, "_indexed", ".png"));
     if (auto st = io::write_indexed_png(png, sheet.index, &sheet.coverage, sheet.palette, png_level); !st)
       return st.error();
     written.push_back(png);
+    // TexturePacker's name for a palette image; the PNG itself is 8-bit with tRNS.
+    if (auto st = json_of("_indexed", "INDEXED"); !st) return st.error();
   }
   if (spec.shadow || spec.composite)
     if (auto st = pair(sheet.shadow, "_shadow"); !st) return st.error();

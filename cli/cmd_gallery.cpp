@@ -1,0 +1,32 @@
+// `cvrsplat gallery OUTDIR`: OUTDIR/index.html showing every sheet in the
+// folder (sheet/gallery.h, docs/sheets.md#the-gallery); `--html` on sheet,
+// unit and units runs the same after writing their sheets.
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "cli/commands.h"
+#include "sheet/gallery.h"
+
+namespace cvrsplat::cli {
+
+int write_gallery_page(const char* cmd, const std::string& dir) {
+  auto g = sheet::write_gallery(dir);
+  if (!g) {
+    std::fprintf(stderr, "%s: gallery: %s\n", cmd, g.error().to_string().c_str());
+    return 1;
+  }
+  for (const std::string& s : g->skipped) std::fprintf(stderr, "%s: gallery: skipped %s\n", cmd, s.c_str());
+  std::fprintf(stderr, "%s: gallery of %d sheets: %s/index.html\n", cmd, g->sheets, dir.c_str());
+  return 0;
+}
+
+Command add_gallery(CLI::App& root) {
+  auto dir = std::make_shared<std::string>();
+  CLI::App* app = root.add_subcommand(
+      "gallery", "OUTDIR/index.html: every sheet in OUTDIR animated, with a filter; opens from file://");
+  app->add_option("OUTDIR", *dir, "a folder written by sheet, unit or units")->required();
+  return Command{app, [dir] { return write_gallery_page("gallery", *dir); }};
+}
+
+}  // namespace cvrsplat::cli
