@@ -55,10 +55,27 @@ target_compile_definitions(test_units PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrspl
 add_dependencies(test_units cvrsplat)  # the CLI test runs the built binary
 cvrsplat_test(test_unit_batch SOURCES test_unit_batch.cpp LIBS cvrsplat::units LABELS batch)
 # Sheets and batch (issue 4); the batch tests also run under ThreadSanitizer (label batch).
-cvrsplat_test(test_sheet SOURCES test_sheet.cpp LIBS cvrsplat::units nlohmann_json::nlohmann_json)
+cvrsplat_test(test_sheet SOURCES test_sheet.cpp test_gallery.cpp LIBS cvrsplat::units nlohmann_json::nlohmann_json)
 cvrsplat_test(test_batch SOURCES test_batch.cpp LIBS cvrsplat::units nlohmann_json::nlohmann_json
   LABELS batch)
 target_compile_definitions(test_batch PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_batch cvrsplat)  # the interrupt test runs the built binary
 # Golden images (issue 6, docs/golden.md); CVRSPLAT_UPDATE_GOLDEN=1 rewrites them.
 cvrsplat_test(test_golden SOURCES test_golden.cpp golden_suite.cpp LIBS cvrsplat::units)
+# Browser tests (issue 17): the gallery and Phaser's Aseprite loader in headless Chromium,
+# driven by node over the DevTools pipe (tests/browser/). They skip (77) with a message when
+# chromium or Phaser is missing, unless CI is set (.ci/setup installs both).
+find_program(CVRSPLAT_NODE node)
+if(CVRSPLAT_NODE)
+  add_test(NAME browser.gallery COMMAND ${CVRSPLAT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/gallery_test.mjs
+    --exe $<TARGET_FILE:cvrsplat> --golden ${PROJECT_SOURCE_DIR}/golden/expected --smac ${CVRSPLAT_SMAC_DIR}
+    --work ${CMAKE_CURRENT_BINARY_DIR}/browser_gallery)
+  add_test(NAME browser.phaser_aseprite COMMAND ${CVRSPLAT_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/phaser_test.mjs
+    --exe $<TARGET_FILE:cvrsplat> --model ${PROJECT_SOURCE_DIR}/golden/inputs/turret.cvr
+    --work ${CMAKE_CURRENT_BINARY_DIR}/browser_phaser)
+  # RUN_SERIAL: two Chromiums at once on a 2-core CI machine only slow each other down.
+  set_tests_properties(browser.gallery browser.phaser_aseprite PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    RUN_SERIAL ON LABELS browser)
+else()
+  message(WARNING "node not found: the browser tests (tests/browser) are not registered")
+endif()

@@ -294,7 +294,8 @@ std::vector<std::string> check_golden(const GoldenCase& c, const std::vector<Ker
 std::vector<std::string> stale_goldens(const std::string& group) {
   std::set<std::string> made;
   for (const GoldenCase& c : golden_cases(group))
-    for (const char* suffix : {".png", ".json", "_indexed.png"}) made.insert(c.name + suffix);
+    // _indexed.json: write_sheet_files writes it when a golden is remade; it is not kept.
+    for (const char* suffix : {".png", ".json", "_indexed.png", "_indexed.json"}) made.insert(c.name + suffix);
   std::vector<std::string> stale;
   const std::string folder = expected_folder(group);
   const fs::path dir = fs::path(source_dir()) / folder;

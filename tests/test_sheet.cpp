@@ -274,6 +274,66 @@ TEST(Sheet, ArrayMetaListsTheSameFrames) {
   EXPECT_EQ(array["meta"]["frameTags"][1]["direction"], "forward");
 }
 
+// --meta aseprite: Aseprite's array export as Phaser's createFromAseprite
+// reads it (tests/browser/phaser_test.mjs loads it in Phaser itself): frame i
+// named "i" with a duration, the tags' from/to covering each row in order.
+TEST(Sheet, AsepriteMetaNamesFramesByIndex) {
+  const core::Model model = load("turret.cvr");
+  SheetSpec spec;
+  spec.facings = {3, 0};
+  const Sheet s = sheet::make_sheet(render::Scene::of(model), spec);
+  sheet::SheetMeta meta;
+  meta.name = "turret";
+  meta.format = sheet::MetaFormat::array;
+  const auto array = nlohmann::json::parse(sheet::sheet_json(s, spec, meta, "turret.png"));
+  meta.format = sheet::MetaFormat::aseprite;
+  const auto ase = nlohmann::json::parse(sheet::sheet_json(s, spec, meta, "turret.png"));
+  ASSERT_TRUE(ase["frames"].is_array());
+  ASSERT_EQ(ase["frames"].size(), 16u);
+  for (size_t i = 0; i < ase["frames"].size(); ++i) {
+    nlohmann::json f = ase["frames"][i], g = array["frames"][i];
+    EXPECT_EQ(f["filename"], std::to_string(i));
+    EXPECT_EQ(f["duration"], sheet::kAsepriteFrameMs);
+    f.erase("filename"), f.erase("duration"), g.erase("filename");
+    EXPECT_EQ(f, g) << i;
+  }
+  const auto& tags = ase["meta"]["frameTags"];
+  ASSERT_EQ(tags.size(), 2u);
+  EXPECT_EQ(tags[0]["name"], "turret_f3");
+  EXPECT_EQ(tags[1]["name"], "turret_f0");
+  EXPECT_EQ(tags[1]["from"], 8);
+  EXPECT_EQ(tags[1]["to"], 15);
+  EXPECT_EQ(ase["meta"], array["meta"]);
+}
+
+// The indexed PNG loads as an atlas too: NAME_indexed.json beside it, the
+// same frames, its own image, TexturePacker's pixel format INDEXED.
+TEST(Sheet, IndexedPngHasItsOwnJson) {
+  const core::Model model = load("cube.cvr");
+  SheetSpec spec;
+  spec.indexed = true;
+  const Sheet s = sheet::make_sheet(render::Scene::of(model), spec);
+  sheet::SheetMeta meta;
+  meta.name = "cube";
+  const fs::path dir = temp_dir("indexed_json");
+  auto written = sheet::write_sheet_files(s, spec, meta, dir.string(), 1);
+  ASSERT_TRUE(written.ok()) << written.error().to_string();
+  std::vector<std::string> names;
+  for (const auto& p : *written) names.push_back(fs::path(p).filename().string());
+  EXPECT_EQ(names, sheet::sheet_file_names(spec, "cube"));
+  EXPECT_EQ(names.back(), "cube_indexed.json");
+  const auto main = nlohmann::json::parse(std::ifstream(dir / "cube.json"));
+  const auto idx = nlohmann::json::parse(std::ifstream(dir / "cube_indexed.json"));
+  EXPECT_EQ(idx["meta"]["image"], "cube_indexed.png");
+  EXPECT_EQ(idx["meta"]["format"], "INDEXED");
+  EXPECT_EQ(main["meta"]["format"], "RGBA8888");
+  EXPECT_EQ(idx["frames"], main["frames"]);
+  EXPECT_EQ(idx["meta"]["cvrsplat"]["layers"]["indexed"], "cube_indexed.png");
+  auto png = io::read_indexed_png((dir / "cube_indexed.png").string());
+  ASSERT_TRUE(png.ok());
+  EXPECT_EQ(idx["meta"]["size"]["w"], png->indices.width());
+}
+
 TEST(Recipe, PartSyntax) {
   auto p = sheet::parse_part("a/VB.cvr,anim=AVB.cvr,offset=1.5:-2:3,frame=4");
   ASSERT_TRUE(p.ok()) << p.error().to_string();
