@@ -1,5 +1,8 @@
-// `cvrsplat info [--json] FILE...`: the chunk tree (as in the seed text's
-// appendix) and a summary of the decoded model, or one JSON document per file.
+// `cvrsplat info [--json|--jsonl] FILE...`: the chunk tree (as in the seed
+// text's appendix) and a summary of the decoded model; or as JSON: one
+// object for one file, one array for several (a file that fails is
+// {"file", "error"} in it), or with --jsonl one object per line.
+#include <charconv>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -16,6 +19,14 @@ using nlohmann::json;
 
 json vec(const core::Vec3s& v) { return json::array({v[0], v[1], v[2]}); }
 
+// A float32 as the number that prints in its shortest round-trip form
+// (10.1, not the double 10.100000381469727).
+json shortest(float v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return json::parse(std::string_view(buf, size_t(r.ptr - buf)));
+}
+
 std::vector<size_t> hidden_frames(const core::Object& o) {
   std::vector<size_t> out;
   for (size_t f = 0; f < o.anim.flags.size(); ++f)
@@ -26,7 +37,7 @@ std::vector<size_t> hidden_frames(const core::Object& o) {
 json to_json(const std::string& file, const core::Model& m) {
   json j;
   j["file"] = file;
-  j["version"] = m.version;
+  j["version"] = shortest(m.version);
   j["db_name"] = m.db_name;
   j["palette_name"] = m.palette_name;
   j["scene_name"] = m.scene_name;
@@ -42,7 +53,7 @@ json to_json(const std::string& file, const core::Model& m) {
     json lods = json::array();
     for (const auto& b : o.lods) {
       lods.push_back({{"flags", b.flags},
-                      {"units_per_voxel", b.units_per_voxel},
+                      {"units_per_voxel", shortest(b.units_per_voxel)},
                       {"bbox_min", vec(b.bbox_min)},
                       {"bbox_extent", vec(b.bbox_extent)},
                       {"start", vec(b.start)},
@@ -123,29 +134,40 @@ Command add_info(CLI::App& root) {
   auto* app = root.add_subcommand("info", "Print the chunk tree and a summary of .cvr files");
   struct Args {
     std::vector<std::string> files;
-    bool json = false;
+    bool json = false, jsonl = false;
   };
   auto args = std::make_shared<Args>();
   app->add_option("files", args->files, ".cvr files")->required();
-  app->add_flag("--json", args->json, "one JSON document per file");
+  auto* as_json = app->add_flag("--json", args->json, "JSON: one object, or one array for several files");
+  app->add_flag("--jsonl", args->jsonl, "JSON Lines: one object per file and line")->excludes(as_json);
   return {app, [args]() -> int {
             int status = 0;
+            const bool array = args->json && args->files.size() > 1;
+            json all = json::array();
             for (const auto& file : args->files) {
               auto bytes = core::read_file_bytes(file);
               auto model = bytes ? core::read_cvr(*bytes, file) : core::Result<core::Model>(bytes.error());
               if (!model) {
                 std::fprintf(stderr, "cvrsplat info: %s\n", model.error().to_string().c_str());
+                if (array || args->jsonl) {
+                  const json failed{{"file", file}, {"error", model.error().to_string()}};
+                  if (array) all.push_back(failed);
+                  else std::printf("%s\n", failed.dump(-1, ' ', false, json::error_handler_t::replace).c_str());
+                }
                 status = 1;
                 continue;
               }
-              if (args->json) {
-                std::printf("%s\n", to_json(file, *model).dump(1).c_str());
+              if (args->json || args->jsonl) {
+                json j = to_json(file, *model);
+                if (array) all.push_back(std::move(j));
+                else std::printf("%s\n", j.dump(args->jsonl ? -1 : 1, ' ', false, json::error_handler_t::replace).c_str());
                 continue;
               }
               auto tree = core::chunk_tree(*bytes, file);
               if (tree) print_tree(file, *tree);
               print_summary(*model);
             }
+            if (array) std::printf("%s\n", all.dump(1, ' ', false, json::error_handler_t::replace).c_str());
             return status;
           }};
 }

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/rows_columns.h"
 #include "cli/view_options.h"
 #include "io/atomic_file.h"
 #include "sheet/batch.h"
@@ -39,55 +40,19 @@ struct SheetArgs {
   BatchArgs batch;
   sheet::SheetJobOptions job;
   int shadow_alpha = 60;
-  bool html = false;
+  bool html = false, recursive = false;
 };
 
-bool parse_facings(const std::string& s, std::vector<int>& out) {
-  out.clear();
-  if (s == "all") {
-    for (int k = 0; k < 8; ++k) out.push_back(k);
-    return true;
-  }
-  size_t pos = 0;
-  while (pos <= s.size()) {
-    const size_t comma = std::min(s.find(',', pos), s.size());
-    const std::string item = s.substr(pos, comma - pos);
-    if (item.size() != 1 || item[0] < '0' || item[0] > '7') return false;
-    out.push_back(item[0] - '0');
-    pos = comma + 1;
-  }
-  return !out.empty();
-}
-
-bool parse_frames(const std::string& s, int& first, int& last) {
-  if (s == "all") {
-    first = 0;
-    last = -1;
-    return true;
-  }
-  int a = 0, b = 0;
-  char dash = 0, extra = 0;
-  const int n = std::sscanf(s.c_str(), "%d%c%d%c", &a, &dash, &b, &extra);
-  if (n == 1 && a >= 0) {
-    first = last = a;
-    return true;
-  }
-  if (n == 3 && dash == '-' && a >= 0 && b >= a) {
-    first = a;
-    last = b;
-    return true;
-  }
-  return false;
-}
-
-bool is_cvr(const fs::path& p) {
+bool has_ext(const fs::path& p, const char* want) {
   std::string ext = p.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return ext == ".cvr";
+  return ext == want;
 }
 
-// Files as given; folders expand to their .cvr files (any case), sorted.
-std::vector<std::string> expand(const std::vector<std::string>& inputs, std::vector<std::string>& empty_dirs) {
+// Files as given; folders expand to their .cvr files (any case), sorted;
+// with RECURSIVE those of every folder below too.
+std::vector<std::string> expand(const std::vector<std::string>& inputs, bool recursive,
+                                std::vector<std::string>& empty_dirs) {
   std::vector<std::string> out;
   for (const std::string& in : inputs) {
     std::error_code ec;
@@ -96,8 +61,14 @@ std::vector<std::string> expand(const std::vector<std::string>& inputs, std::vec
       continue;
     }
     std::vector<std::string> found;
-    for (const auto& e : fs::directory_iterator(in, ec))
-      if (e.is_regular_file(ec) && is_cvr(e.path())) found.push_back(e.path().string());
+    auto take = [&](const fs::directory_entry& e) {
+      if (e.is_regular_file(ec) && has_ext(e.path(), ".cvr")) found.push_back(e.path().string());
+    };
+    if (recursive)
+      for (const auto& e : fs::recursive_directory_iterator(in, fs::directory_options::skip_permission_denied, ec))
+        take(e);
+    else
+      for (const auto& e : fs::directory_iterator(in, ec)) take(e);
     std::sort(found.begin(), found.end());
     if (found.empty()) empty_dirs.push_back(in);
     out.insert(out.end(), found.begin(), found.end());
@@ -170,8 +141,14 @@ int run_sheet(SheetArgs& a) {
   std::vector<sheet::SheetInput> inputs;
   std::vector<std::string> refusals;
   std::vector<std::string> empty_dirs;
-  for (const std::string& f : expand(a.inputs, empty_dirs))
+  for (const std::string& f : expand(a.inputs, a.recursive, empty_dirs)) {
     inputs.push_back(sheet::file_input(f, a.view.anim));
+    if (has_ext(f, ".vox")) {  // a MagicaVoxel model: a sheet is drawn from its .cvr
+      refusals.resize(inputs.size());
+      refusals.back() = "a MagicaVoxel model; make a .cvr of it first: cvrsplat convert " + f + " " +
+                        (fs::path(f).replace_extension(".cvr")).string();
+    }
+  }
   for (const std::string& r : a.recipes) {
     auto in = sheet::read_recipe(r);
     if (!in) {
@@ -241,6 +218,7 @@ Command add_sheet(CLI::App& root) {
   auto a = std::make_shared<SheetArgs>();
   CLI::App* app = root.add_subcommand("sheet", "Sprite sheets (PNG + JSON) of .cvr models, on all cores");
   app->add_option("FILE", a->inputs, ".cvr files and folders (their .cvr files, any case)");
+  app->add_flag("-r,--recursive", a->recursive, "folders: also the .cvr files of every folder below");
   app->add_option("-o,--output", a->out_dir, "output folder (created if missing)")->required();
   app->add_option("--facings", a->facings, "rows: all, or a list such as 0,2,4")->capture_default_str();
   app->add_option("--frames", a->frames, "columns: all, N, or A-B")->capture_default_str();

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/rows_columns.h"
 #include "cli/view_options.h"
 #include "io/atomic_file.h"
 #include "io/png_io.h"
@@ -38,8 +39,8 @@ extern "C" void on_unit_signal(int) { g_unit_cancel.store(true); }
 // Options both commands share.
 struct UnitCommon {
   std::string smac, out;
-  int faction = 1, counter = 0;
-  std::vector<int> facings{0, 1, 2, 3, 4, 5, 6, 7};
+  int faction = 1, counter = 0, shadow_alpha = 60;
+  std::string facings = "all", frames = "all";
   bool animate = false, indexed = false, shadow = false, composite = false, html = false;
   int padding = 1, png_level = 1;
   std::string layout = "grid", meta = "hash";
@@ -49,15 +50,15 @@ struct UnitCommon {
 
 struct UnitArgs {
   UnitCommon c;
-  std::string chassis, weapon, armour, reactor = "Fission", native;
+  std::string chassis, weapon, armour, reactor, native;  // no armour / reactor: No Armor, the first
   std::vector<std::string> abilities;
   bool views = false;
 };
 
 struct UnitsArgs {
   UnitCommon c;
-  std::vector<std::string> chassis, weapons, armours, reactors;
-  bool natives = false;
+  std::vector<std::string> chassis, weapons, armours, reactors, abilities;
+  bool natives = false, list = false;
 };
 
 int fail(const char* cmd, const std::string& what, int code = 1) {
@@ -68,15 +69,19 @@ int fail(const char* cmd, const std::string& what, int code = 1) {
 void add_common(CLI::App& app, UnitCommon& c) {
   app.add_option("--smac", c.smac, "game folder: the .cvr files, alpha.txt, palette.pcx, system.txt (any case)")
       ->required();
-  app.add_option("-o,--output", c.out, "output folder (created if missing)")->required();
+  app.add_option("-o,--output", c.out, "output folder (created if missing); required but with --list");
   app.add_option("--faction", c.faction,
                  "faction slot 0..7, the player number (system.txt: 0 alien red, 1 Gaian green, 2 Labyrinth "
                  "blue, 3 Archon white, 4 Morgan yellow, 5 Spartan black, 6 Conclavist orange, 7 Keeper purple)")
       ->capture_default_str()->check(CLI::Range(0, 7));
   app.add_option("--counter", c.counter, "the game's animation counter (frame of the animated parts)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
-  app.add_option("--facings", c.facings, "sheet rows / views: facings 0..7, e.g. 0,2,4")
-      ->delimiter(',')->check(CLI::Range(0, 7));
+  app.add_option("--facings", c.facings, "sheet rows / views: all, or facings 0..7 such as 0,2,4")
+      ->capture_default_str();
+  app.add_option("--frames", c.frames, "sheet columns: all, N, or A-B (with --animate: counters)")
+      ->capture_default_str();
+  app.add_option("--shadow-alpha", c.shadow_alpha, "alpha of shadow pixels (black)")
+      ->capture_default_str()->check(CLI::Range(1, 255));
   app.add_flag("--animate", c.animate, "columns = counters 0..N-1 (the animated parts' frames)");
   add_view_options(app, c.view);
   app.add_flag("--indexed", c.indexed, "also NAME_indexed.png: 8-bit, the game palette");
@@ -96,10 +101,18 @@ int with_gallery(const char* cmd, const UnitCommon& c, const sheet::BatchReport&
   return report.exit_code();
 }
 
-sheet::SheetJobOptions sheet_options(const UnitCommon& c) {
-  sheet::SheetJobOptions o;
+// The sheet options, or false after saying which option is wrong.
+bool sheet_options(const char* cmd, const UnitCommon& c, sheet::SheetJobOptions& o) {
   o.spec.view = c.view.spec;
-  o.spec.facings = c.facings;
+  if (!parse_facings(c.facings, o.spec.facings)) {
+    std::fprintf(stderr, "%s: --facings takes all or a list of 0..7, e.g. 0,2,4\n", cmd);
+    return false;
+  }
+  if (!parse_frames(c.frames, o.spec.first_frame, o.spec.last_frame)) {
+    std::fprintf(stderr, "%s: --frames takes all, N or A-B with A <= B\n", cmd);
+    return false;
+  }
+  o.spec.shadow_alpha = uint8_t(c.shadow_alpha);
   o.spec.indexed = c.indexed, o.spec.shadow = c.shadow, o.spec.composite = c.composite;
   o.spec.padding = c.padding;
   o.spec.layout = c.layout == "packed" ? sheet::SheetLayout::packed : sheet::SheetLayout::grid;
@@ -108,17 +121,21 @@ sheet::SheetJobOptions sheet_options(const UnitCommon& c) {
                                     : sheet::MetaFormat::hash;
   o.out_dir = c.out;
   o.png_level = c.png_level;
-  return o;
+  return true;
 }
 
-// Loads the folder's unit data and makes the output folder.
-core::Result<units::UnitData> prepare(const char* cmd, const UnitCommon& c) {
+// Loads the folder's unit data and makes the output folder (unless only LISTING).
+core::Result<units::UnitData> prepare(const char* cmd, const UnitCommon& c, bool listing = false) {
+  if (c.out.empty() && !listing) return core::Error{{}, {}, 0, "-o/--output OUTDIR is required"};
   auto data = units::load_unit_data(c.smac);
   if (!data) return data.error();
   for (const auto& w : data->warnings) std::fprintf(stderr, "%s: warning: %s\n", cmd, w.c_str());
+  if (listing) return data;
   std::error_code ec;
   fs::create_directories(c.out, ec);
-  if (!fs::is_directory(c.out)) return core::Error{c.out, {}, 0, "cannot create the output folder"};
+  if (!fs::is_directory(c.out))
+    return core::Error{c.out, {}, 0, "cannot create the output folder: " +
+                                          (ec ? ec.message() : std::string("a file of that name exists"))};
   return data;
 }
 
@@ -149,15 +166,17 @@ core::Result<units::UnitSpec> parse_spec(const units::Components& comp, const Un
     if (!s.native) return core::Error{{}, {}, 0, "--native takes worms, isle or locusts"};
     return s;
   }
-  if (a.chassis.empty() || a.weapon.empty() || a.armour.empty())
-    return core::Error{{}, {}, 0, "--chassis, --weapon and --armour are required (or --native)"};
+  if (a.chassis.empty() || a.weapon.empty())
+    return core::Error{{}, {}, 0, "--chassis and --weapon are required (or --native)"};
   auto c = comp.find_chassis(a.chassis);
   if (!c) return c.error();
   auto w = comp.find_weapon(a.weapon);
   if (!w) return w.error();
-  auto ar = comp.find_armour(a.armour);
+  // No --armour, or "none": #DEFENSES row 0, No Armor; no --reactor: #REACTORS row 0 (id 1).
+  const bool no_armour = a.armour.empty() || units::normalise_name(a.armour) == "none";
+  auto ar = no_armour ? core::Result<int>(0) : comp.find_armour(a.armour);
   if (!ar) return ar.error();
-  auto r = comp.find_reactor(a.reactor);
+  auto r = a.reactor.empty() ? core::Result<int>(1) : comp.find_reactor(a.reactor);
   if (!r) return r.error();
   s.chassis = c.value(), s.weapon = w.value(), s.armour = ar.value(), s.reactor = r.value();
   for (const auto& name : a.abilities) {
@@ -176,7 +195,9 @@ int write_views(const units::UnitData& data, const units::Unit& unit, const Unit
   std::vector<std::string> images;
   render::PreparedView scratch;
   render::Frame frame, overlay;
-  for (int facing : c.facings) {
+  sheet::SheetJobOptions opt;
+  if (!sheet_options("unit", c, opt)) return 2;
+  for (int facing : opt.spec.facings) {
     render::ViewSpec v = c.view.spec;
     v.facing = facing, v.scale_num = unit.scale_num, v.scale_den = unit.scale_den;
     render::render_view(scene->scene, v, scratch, frame, render::kOutIndex);
@@ -215,9 +236,11 @@ int run_unit(UnitArgs& a) {
   if (!unit->overlay.empty() && !a.views)
     std::fprintf(stderr, "unit: warning: the Probability Sheath overlay is drawn only with --views\n");
   if (a.views) return write_views(data.value(), unit.value(), a.c);
+  sheet::SheetJobOptions opt;
+  if (!sheet_options("unit", a.c, opt)) return 2;
   std::vector<std::unique_ptr<sheet::BatchJob>> jobs;
   jobs.push_back(units::make_unit_sheet_job(data.value(), std::make_shared<units::ModelCache>(), spec.value(),
-                                             sheet_options(a.c), a.c.animate));
+                                             opt, a.c.animate));
   return with_gallery("unit", a.c, run_jobs(jobs, a.c, "unit"));
 }
 
@@ -236,7 +259,7 @@ core::Result<std::vector<int>> ids_of(const std::vector<std::string>& names, Fin
 
 int run_units(UnitsArgs& a) {
   if (!finish_view_options(a.c.view, "units")) return 2;
-  auto data = prepare("units", a.c);
+  auto data = prepare("units", a.c, a.list);
   if (!data) return fail("units", data.error().to_string());
   const units::Components& comp = data->components;
   units::CatalogueFilter f;
@@ -248,11 +271,25 @@ int run_units(UnitsArgs& a) {
   for (const auto* r : {&ch, &we, &ar, &re})
     if (!*r) return fail("units", r->error().message, 2);
   f.chassis = ch.value(), f.weapons = we.value(), f.armours = ar.value(), f.reactors = re.value();
-  const std::vector<units::UnitSpec> specs = units::unit_catalogue(comp, f);
+  auto ab = ids_of(a.abilities, [&](const std::string& n) { return comp.find_ability(n); });
+  if (!ab) return fail("units", ab.error().message, 2);
+  // --ability: the designs that can carry every named ability, carrying them.
+  std::vector<units::UnitSpec> specs;
+  for (units::UnitSpec s : units::unit_catalogue(comp, f)) {
+    if (!s.native)
+      for (int row : ab.value()) s.abilities |= 1u << row;
+    if (s.native ? ab->empty() : units::design_allowed(comp, s).ok()) specs.push_back(s);
+  }
   if (specs.empty()) return fail("units", "no design the game allows matches the filter", 2);
+  if (a.list) {  // --list / --dry-run: the names, nothing drawn or written
+    for (const auto& s : specs) std::printf("%s\n", units::unit_name(comp, s).c_str());
+    std::fprintf(stderr, "units: %zu designs\n", specs.size());
+    return 0;
+  }
 
   auto cache = std::make_shared<units::ModelCache>();
-  const sheet::SheetJobOptions opt = sheet_options(a.c);
+  sheet::SheetJobOptions opt;
+  if (!sheet_options("units", a.c, opt)) return 2;
   std::vector<std::unique_ptr<sheet::BatchJob>> jobs;
   for (const auto& s : specs) jobs.push_back(units::make_unit_sheet_job(data.value(), cache, s, opt, a.c.animate));
   const sheet::BatchReport report = run_jobs(jobs, a.c, "units");
@@ -273,7 +310,7 @@ int run_units(UnitsArgs& a) {
       for (const auto& p : report.written[i]) files.push_back(fs::path(p).filename().string());
     u["files"] = files;
     for (const auto& fl : report.failures)
-      if (fl.label == u["name"]) u["error"] = fl.message;
+      if (fl.label == u["name"]) u["error"] = fl.message, u["error_kind"] = fl.kind;
     units.push_back(std::move(u));
   }
   index["units"] = std::move(units);
@@ -299,9 +336,9 @@ void add_design_help(CLI::App& app, std::string& chassis, std::string& weapon, s
                  "Transport, Supply Transport, Probe Team, Alien Artifact, Conventional Payload");
   app.add_option("--armour,--armor", armour,
                  "alpha.txt #DEFENSES, full or short name: No Armor (Scout), Synthmetal, Plasma Steel, Silksteel, "
-                 "Photon Wall, Probability Sheath, Neutronium, Antimatter, Stasis, Psi");
-  app.add_option("--reactor", reactor, "alpha.txt #REACTORS: Fission, Fusion, Quantum, Singularity")
-      ->capture_default_str();
+                 "Photon Wall, Probability Sheath, Neutronium, Antimatter, Stasis, Psi; none or left out: No Armor");
+  app.add_option("--reactor", reactor,
+                 "alpha.txt #REACTORS: Fission, Fusion, Quantum, Singularity; left out: the first (Fission)");
 }
 
 }  // namespace
@@ -331,6 +368,9 @@ Command add_units(CLI::App& root) {
   app->add_option("--armour,--armor", a->armours, "only these armours")->delimiter(',');
   app->add_option("--reactor", a->reactors, "only these reactors")->delimiter(',');
   app->add_flag("--natives", a->natives, "also Mind Worms, Isle of the Deep, Locusts of Chiron");
+  app->add_option("--ability", a->abilities, "only designs that can carry these abilities, drawn with them")
+      ->delimiter(',');
+  app->add_flag("--list,--dry-run", a->list, "print the names of the designs the filter selects; draw nothing");
   return Command{app, [a] { return run_units(*a); }};
 }
 

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <memory>
 #include <string>
 
 namespace cvrsplat::cli {
@@ -25,6 +26,11 @@ Command add_unit(CLI::App& root);
 Command add_units(CLI::App& root);
 Command add_convert(CLI::App& root);
 Command add_gallery(CLI::App& root);
+Command add_help(CLI::App& root);  // last: it lists the others
+
+// Help that shows an option's choices as words (cli/help.cpp); set on the
+// root before the subcommands are added, which inherit it.
+std::shared_ptr<CLI::Formatter> words_formatter();
 
 // Writes DIR/index.html (the gallery) and reports on stderr as CMD; the exit code.
 int write_gallery_page(const char* cmd, const std::string& dir);

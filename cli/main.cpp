@@ -8,6 +8,7 @@ int main(int argc, char** argv) {
   using namespace cvrsplat::cli;
   CLI::App root{"cvrsplat — CPU splat renderer for Alpha Centauri Caviar (.cvr) voxel models"};
   root.set_version_flag("--version", CVRSPLAT_VERSION);
+  root.formatter(words_formatter());
   root.require_subcommand(1);
   std::vector<Command> commands = {
       add_info(root),
@@ -19,7 +20,9 @@ int main(int argc, char** argv) {
       add_units(root),
       add_convert(root),
       add_gallery(root),
+      add_help(root),
   };
+  for (auto& c : commands) c.app->set_version_flag("--version", CVRSPLAT_VERSION);
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -471,13 +472,13 @@ Result<std::vector<ChunkNode>> chunk_tree(std::span<const uint8_t> bytes, const 
 
 Result<std::vector<uint8_t>> read_file_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return Error{path, "", 0, "cannot open file"};
+  if (!in) return Error{path, "", 0, std::string("cannot open file: ") + std::strerror(errno)};
   const std::streamoff size = in.tellg();
   if (size < 0) return Error{path, "", 0, "cannot read file size"};
   std::vector<uint8_t> bytes(static_cast<size_t>(size));
   in.seekg(0);
   if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size))
-    return Error{path, "", 0, "read failed"};
+    return Error{path, "", 0, std::string("read failed: ") + std::strerror(errno)};
   return bytes;
 }
 
@@ -485,7 +486,7 @@ Result<Model> load_cvr(const std::string& path, ReadStats* stats) {
   // Check the FILE header before reading the rest, so a large file that is
   // not a .cvr costs 8 bytes of reading, not its whole size.
   std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return Error{path, "", 0, "cannot open file"};
+  if (!in) return Error{path, "", 0, std::string("cannot open file: ") + std::strerror(errno)};
   const std::streamoff size = in.tellg();
   uint8_t head[8] = {};
   in.seekg(0);

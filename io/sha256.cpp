@@ -2,7 +2,9 @@
 
 #include <openssl/evp.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -42,7 +44,7 @@ std::string sha256_hex(std::string_view bytes) {
 
 core::Result<std::string> sha256_file(const std::string& path) {
   std::unique_ptr<std::FILE, FileClose> f(std::fopen(path.c_str(), "rb"));
-  if (!f) return core::Error{path, "", 0, "cannot open file"};
+  if (!f) return core::Error{path, "", 0, std::string("cannot open file: ") + std::strerror(errno)};
   std::unique_ptr<EVP_MD_CTX, CtxFree> ctx(EVP_MD_CTX_new());
   if (!ctx || !EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr))
     return core::Error{path, "", 0, "cannot start SHA-256"};
@@ -50,7 +52,7 @@ core::Result<std::string> sha256_file(const std::string& path) {
   size_t n;
   while ((n = std::fread(block.data(), 1, block.size(), f.get())) > 0)
     if (!EVP_DigestUpdate(ctx.get(), block.data(), n)) return core::Error{path, "", 0, "SHA-256 update failed"};
-  if (std::ferror(f.get())) return core::Error{path, "", 0, "read failed"};
+  if (std::ferror(f.get())) return core::Error{path, "", 0, std::string("read failed: ") + std::strerror(errno)};
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned len = 0;
   if (!EVP_DigestFinal_ex(ctx.get(), digest, &len)) return core::Error{path, "", 0, "SHA-256 final failed"};

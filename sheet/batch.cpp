@@ -103,28 +103,28 @@ class Runner {
       if (js.failed) continue;  // its remaining steps are skipped
       ++running_;
       lock.unlock();
-      std::string error;
+      std::string error, kind;
       core::Result<int> opened = 0;
       core::Result<std::vector<std::string>> closed = std::vector<std::string>{};
       try {
         if (t.kind == Task::open) {
           opened = jobs_[t.job]->open();
-          if (!opened) error = opened.error().to_string();
+          if (!opened) error = opened.error().to_string(), kind = "input";
         } else if (t.kind == Task::run) {
-          if (auto st = jobs_[t.job]->step(t.index); !st) error = st.error().to_string();
+          if (auto st = jobs_[t.job]->step(t.index); !st) error = st.error().to_string(), kind = "render";
         } else {
           closed = jobs_[t.job]->close();
-          if (!closed) error = closed.error().to_string();
+          if (!closed) error = closed.error().to_string(), kind = "output";
         }
       } catch (const std::exception& e) {
-        error = std::string("internal error: ") + e.what();
+        error = std::string("internal error: ") + e.what(), kind = "internal";
       } catch (...) {
-        error = "internal error";
+        error = "internal error", kind = "internal";
       }
       lock.lock();
       --running_;
       if (!error.empty()) {
-        fail(t.job, error);
+        fail(t.job, error, kind);
       } else if (t.kind == Task::open) {
         js.start = Clock::now();
         js.steps = *opened;
@@ -142,7 +142,7 @@ class Runner {
     cv_.notify_all();
   }
 
-  void fail(size_t job, const std::string& message) {
+  void fail(size_t job, const std::string& message, const std::string& kind) {
     JobState& js = state_[job];
     js.failed = js.finished = true;
     ++report_.base.failed;
@@ -153,9 +153,9 @@ class Runner {
     if (opt_.errors_out)
       std::fprintf(opt_.errors_out, "cvrsplat: %s%s%s\n", named ? "" : label.c_str(),
                    named ? "" : ": ", message.c_str());
-    report_.failures.push_back({job, BatchFailure{jobs_[job]->label(), message}});
+    report_.failures.push_back({job, BatchFailure{jobs_[job]->label(), message, kind}});
     if (mode_ == Progress::lines && opt_.lines_out) {
-      nlohmann::ordered_json line{{"file", jobs_[job]->label()}, {"ok", false}, {"error", message}};
+      nlohmann::ordered_json line{{"file", jobs_[job]->label()}, {"ok", false}, {"error", message}, {"kind", kind}};
       std::fprintf(opt_.lines_out, "%s\n", line.dump().c_str());
       std::fflush(opt_.lines_out);
     }

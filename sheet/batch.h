@@ -54,8 +54,11 @@ struct BatchOptions {
   const std::atomic<bool>* cancel = nullptr;
 };
 
+// KIND says where the job failed, for scripts: "input" (reading, decoding or
+// refusing its inputs: open()), "render" (a view: step()), "output" (laying
+// out or writing the files: close()), "internal" (an exception).
 struct BatchFailure {
-  std::string label, message;
+  std::string label, message, kind;
 };
 
 struct BatchReport {
