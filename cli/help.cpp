@@ -12,8 +12,10 @@
 namespace cvrsplat::cli {
 namespace {
 
-// "{a->0,b->1} OR {0,1}" or "{a,b}" -> "a|b"; anything else as it is.
+// "value in {a->0,b->1} OR {0,1}" (a map transformer) or "{a,b}" (IsMember)
+// -> "a|b"; anything else as it is.
 std::string words_of(std::string v) {
+  if (v.rfind("value in ", 0) == 0) v.erase(0, 9);
   if (v.size() < 2 || v.front() != '{') return v;
   const size_t close = v.find('}');
   if (close == std::string::npos) return v;
@@ -40,8 +42,9 @@ class WordsFormatter : public CLI::Formatter {
       const size_t next = full.find(':', pos + 1);
       const std::string v = full.substr(pos + 1, next == std::string::npos ? std::string::npos : next - pos - 1);
       const std::string w = words_of(v);
-      if (w != v) type = w;                // a list of choices
-      else if (!v.empty()) extra += " " + v;  // e.g. "INT in [0 - 7]" stays readable
+      if (w != v) type = w;  // a list of choices
+      // A range reads "INT in [0 - 7]": the type is said once.
+      else if (!v.empty()) extra += " " + (v.rfind(type + " ", 0) == 0 ? v.substr(type.size() + 1) : v);
       pos = next;
     }
     std::string out = " " + type + extra;

@@ -62,6 +62,10 @@ target_compile_definitions(test_batch PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrspl
 add_dependencies(test_batch cvrsplat)  # the interrupt test runs the built binary
 # Golden images (issue 6, docs/golden.md); CVRSPLAT_UPDATE_GOLDEN=1 rewrites them.
 cvrsplat_test(test_golden SOURCES test_golden.cpp golden_suite.cpp LIBS cvrsplat::units)
+# The CLI's common behaviour (issue 17 §4): help, --version, info --json, errors, sheet -r.
+cvrsplat_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
+add_dependencies(test_cli cvrsplat)
 # Browser tests (issue 17): the gallery and Phaser's Aseprite loader in headless Chromium,
 # driven by node over the DevTools pipe (tests/browser/). They skip (77) with a message when
 # chromium or Phaser is missing, unless CI is set (.ci/setup installs both).

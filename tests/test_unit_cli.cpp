@@ -126,6 +126,7 @@ TEST(UnitCli, UnitsSpeederWritesEveryAllowedDesignAndAnIndex) {
     if (u.contains("error")) {
       ++failed;
       EXPECT_NE(u["error"].get<std::string>().find("missing"), std::string::npos) << u.dump();
+      EXPECT_EQ(u["error_kind"], "input") << u.dump();
       continue;
     }
     ++ok;
@@ -136,6 +137,53 @@ TEST(UnitCli, UnitsSpeederWritesEveryAllowedDesignAndAnIndex) {
   EXPECT_EQ(failed, index["failed"].get<int>());
   EXPECT_GT(ok, 0);
   std::printf("units --chassis speeder: %d sheets, %d designs lack files\n", ok, failed);
+}
+
+// unit: --armour left out or "none" is No Armor, the reactor the first;
+// --facings all, --frames and --shadow-alpha shape the sheet as in `sheet`.
+TEST(UnitCli, DefaultsAndSheetShape) {
+  const std::string smac = test::smac_dir();
+  if (smac.empty()) GTEST_SKIP() << "no ../shared/testdata/smac";
+  const fs::path out = fs::path(test::binary_dir()) / "unit_cli_defaults";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string base = "unit --smac '" + smac + "' -o '" + out.string() + "' --no-progress --chassis speeder "
+                           "--weapon laser";
+  const CliRun plain = run_cvrsplat(base, out);
+  ASSERT_EQ(plain.code, 0) << plain.output;
+  const std::string name = "Speeder-Laser-No_Armor-Fission_Plant-slot1";
+  ASSERT_TRUE(fs::exists(out / (name + ".json"))) << plain.output;
+  const CliRun none = run_cvrsplat(base + " --armour none --facings all --frames 0 --composite --shadow-alpha 200", out);
+  ASSERT_EQ(none.code, 0) << none.output;
+  const auto j = nlohmann::json::parse(std::ifstream(out / (name + ".json")));
+  EXPECT_EQ(j["frames"].size(), 8u);
+  EXPECT_EQ(j["meta"]["cvrsplat"]["shadow"]["alpha"], 200);
+  EXPECT_EQ(run_cvrsplat(base + " --facings 9", out).code, 2);
+  EXPECT_EQ(run_cvrsplat(base + " --frames 3-1", out).code, 2);
+}
+
+// units --list prints what the filter selects and writes nothing; --ability
+// keeps the designs that can carry it.
+TEST(UnitCli, UnitsListAndAbilityFilter) {
+  const std::string smac = test::smac_dir();
+  if (smac.empty()) GTEST_SKIP() << "no ../shared/testdata/smac";
+  const fs::path out = fs::path(test::binary_dir()) / "units_cli_list";
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const std::string base = "units --smac '" + smac + "' --chassis speeder --weapon laser";
+  const CliRun list = run_cvrsplat(base + " --list", out);
+  ASSERT_EQ(list.code, 0) << list.output;
+  std::istringstream in(list.output);
+  std::string line;
+  int designs = 0;
+  while (std::getline(in, line))
+    if (line.rfind("Speeder-Laser-", 0) == 0) ++designs;
+  EXPECT_EQ(designs, 10 * 4);  // 10 armours x 4 reactors
+  EXPECT_FALSE(fs::exists(out / "index.json"));
+  const CliRun dry = run_cvrsplat(base + " --dry-run --ability 'Deep Radar'", out);
+  ASSERT_EQ(dry.code, 0) << dry.output;
+  EXPECT_NE(dry.output.find("Speeder-Laser-No_Armor-Fission_Plant-Deep_Radar-slot1"), std::string::npos) << dry.output;
+  EXPECT_EQ(run_cvrsplat(base + " --list --ability nosuchability", out).code, 2);
 }
 
 }  // namespace
