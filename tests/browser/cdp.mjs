@@ -147,3 +147,28 @@ export function run(cmd, args) {
   if (r.status !== 0) throw new Error(`${cmd} ${args.join(" ")} exited ${r.status}: ${r.stderr}`);
   return r;
 }
+
+// --name value pairs of the command line.
+export function parseArgs(argv = process.argv.slice(2)) {
+  const opt = {};
+  for (let i = 0; i + 1 < argv.length; i += 2) opt[argv[i].replace(/^--/, "")] = argv[i + 1];
+  return opt;
+}
+
+// Runs BODY(browser, check) in a fresh headless Chromium (EXTRA_ARGS added to its
+// command line); any exception and any error the pages logged fail the test; then
+// the closing line and the exit code.
+export async function runBrowserTest(binary, extraArgs, body) {
+  const check = new Checks();
+  const browser = await launch(binary, extraArgs);
+  try {
+    await body(browser, check);
+    for (const l of browser.consoleLines)
+      check.ok(!l.startsWith("exception") && !l.startsWith("error"), `page said ${l}`);
+  } catch (e) {
+    check.ok(false, e.stack || String(e));
+  } finally {
+    await browser.close();
+  }
+  check.finish();
+}

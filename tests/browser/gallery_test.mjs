@@ -10,10 +10,9 @@
 //   node gallery_test.mjs --exe build/cvrsplat --golden golden/expected --smac DIR --work DIR
 import fs from "node:fs";
 import path from "node:path";
-import { Checks, findChromium, launch, run, skipOrFail } from "./cdp.mjs";
+import { findChromium, parseArgs, run, runBrowserTest, skipOrFail } from "./cdp.mjs";
 
-const opt = {};
-for (let i = 2; i + 1 < process.argv.length; i += 2) opt[process.argv[i].replace(/^--/, "")] = process.argv[i + 1];
+const opt = parseArgs();
 const chromium = findChromium();
 if (!chromium) skipOrFail("no chromium on PATH (Debian package chromium)");
 const work = path.resolve(opt.work || "browser-work");
@@ -89,11 +88,9 @@ async function checkGallery(page, check, dir, expectSheets, filterWord, layer = 
   return sprites.length;
 }
 
-const check = new Checks();
 // --allow-file-access-from-files only lets the test read the canvas back (file:// images
 // taint it otherwise); the page draws the same without it.
-const browser = await launch(chromium, ["--allow-file-access-from-files"]);
-try {
+await runBrowserTest(chromium, ["--allow-file-access-from-files"], async (browser, check) => {
   const page = await browser.newPage();
   // 1. The golden sheets, as committed.
   const golden = path.join(work, "golden");
@@ -129,10 +126,4 @@ try {
   } else {
     console.log(`SKIP (part): no game folder at ${opt.smac}: the units gallery is not tested`);
   }
-  for (const l of browser.consoleLines) check.ok(!l.startsWith("exception") && !l.startsWith("error"), `page said ${l}`);
-} catch (e) {
-  check.ok(false, e.stack || String(e));
-} finally {
-  await browser.close();
-}
-check.finish();
+});

@@ -12,11 +12,10 @@
 import fs from "node:fs";
 import path from "node:path";
 import { fileURLToPath, pathToFileURL } from "node:url";
-import { Checks, findChromium, launch, run, skipOrFail } from "./cdp.mjs";
+import { findChromium, parseArgs, run, runBrowserTest, skipOrFail } from "./cdp.mjs";
 
 const here = path.dirname(fileURLToPath(import.meta.url));
-const opt = {};
-for (let i = 2; i + 1 < process.argv.length; i += 2) opt[process.argv[i].replace(/^--/, "")] = process.argv[i + 1];
+const opt = parseArgs();
 const chromium = findChromium();
 if (!chromium) skipOrFail("no chromium on PATH (Debian package chromium)");
 const phaser = path.join(here, "node_modules", "phaser", "dist", "phaser.min.js");
@@ -56,9 +55,8 @@ window.result = new Promise((done) => {
   return file;
 }
 
-const check = new Checks();
-const browser = await launch(chromium, ["--allow-file-access-from-files"]);  // Phaser's loader XHRs the JSON
-try {
+// --allow-file-access-from-files: Phaser's loader reads the JSON by XHR, which file:// forbids otherwise.
+await runBrowserTest(chromium, ["--allow-file-access-from-files"], async (browser, check) => {
   const tab = await browser.newPage();
   const name = path.basename(opt.model, ".cvr");
   for (const meta of ["aseprite", "hash"]) {
@@ -98,10 +96,4 @@ try {
     console.log(`${meta}: ${got.anims.length} animations of ${got.anims.map((a) => a.frames.length)} frames, ` +
                 `sprite playing at frame ${got.at}`);
   }
-  for (const l of browser.consoleLines) check.ok(!l.startsWith("exception") && !l.startsWith("error"), `page said ${l}`);
-} catch (e) {
-  check.ok(false, e.stack || String(e));
-} finally {
-  await browser.close();
-}
-check.finish();
+});
