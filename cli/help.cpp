@@ -65,15 +65,15 @@ Command add_help(CLI::App& root) {
   app->add_option("COMMAND", *topic, "a command");
   CLI::App* r = &root;
   return Command{app, [r, topic] {
-                   if (topic->empty()) {
-                     std::fputs(r->help().c_str(), stdout);
+                   // The formatter directly: App::help() of an app whose subcommand ran
+                   // ("help") would describe that subcommand.
+                   const auto page = [&](const CLI::App* app, const std::string& usage) {
+                     std::fputs(app->get_formatter()->make_help(app, usage, CLI::AppFormatMode::Normal).c_str(), stdout);
                      return 0;
-                   }
+                   };
+                   if (topic->empty()) return page(r, r->get_name());
                    for (const CLI::App* sub : r->get_subcommands({}))
-                     if (sub->get_name() == *topic) {
-                       std::fputs(sub->help().c_str(), stdout);
-                       return 0;
-                     }
+                     if (sub->get_name() == *topic) return page(sub, r->get_name() + " " + sub->get_name());
                    std::fprintf(stderr, "help: no command %s; cvrsplat help lists them\n", topic->c_str());
                    return 2;
                  }};

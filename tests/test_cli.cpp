@@ -18,7 +18,13 @@ namespace fs = std::filesystem;
 
 test::CommandRun cli(const std::string& args) { return test::run_command(std::string(CVRSPLAT_EXE) + " " + args); }
 
-std::string golden(const std::string& name) { return "'" + test::source_dir() + "/golden/inputs/" + name + "'"; }
+// A golden input, quoted for the shell (appended, not chained with +: GCC 12's
+// -Wrestrict misfires on "'" + string + …).
+std::string golden(const std::string& name) {
+  std::string q = "'";
+  q.append(test::source_dir()).append("/golden/inputs/").append(name).append("'");
+  return q;
+}
 
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::path(test::binary_dir()) / "test_cli_tmp" / name;
@@ -35,7 +41,7 @@ TEST(Cli, HelpShowsChoicesAsWords) {
   EXPECT_NE(h.out.find("engine|flat|lambert"), std::string::npos) << h.out;
   const auto s = cli("help sheet");
   ASSERT_EQ(s.code, 0) << s.out;
-  EXPECT_NE(s.out.find("hash|array|aseprite"), std::string::npos) << s.out;
+  EXPECT_NE(s.out.find("--meta array|aseprite|hash"), std::string::npos) << s.out;
   EXPECT_NE(s.out.find("--recursive"), std::string::npos) << s.out;
   EXPECT_EQ(s.out, cli("sheet --help").out);
   const auto all = cli("help");
