@@ -124,25 +124,30 @@ const char* facing_compass(int facing) {
 }
 
 std::string sheet_json(const Sheet& s, const SheetSpec& spec, const SheetMeta& meta,
-                       const std::string& image) {
+                       const std::string& image, const char* pixel_format) {
   Json doc;
-  Json frames = meta.format == MetaFormat::array ? Json::array() : Json::object();
-  for (const SheetCell& c : s.cells) {
+  Json frames = meta.format == MetaFormat::hash ? Json::object() : Json::array();
+  for (size_t i = 0; i < s.cells.size(); ++i) {
+    const SheetCell& c = s.cells[i];
     const std::string n = frame_name(meta.name, c.facing, c.frame);
-    if (meta.format == MetaFormat::array) {
-      Json f{{"filename", n}};
-      f.update(frame_json(s, c));
-      frames.push_back(f);
-    } else {
+    if (meta.format == MetaFormat::hash) {
       frames[n] = frame_json(s, c);
+      continue;
     }
+    // Phaser's createFromAseprite takes frame i of a tag as the texture frame
+    // named i.toString() and reads its `duration` (AnimationManager.js).
+    const bool ase = meta.format == MetaFormat::aseprite;
+    Json f{{"filename", ase ? std::to_string(i) : n}};
+    f.update(frame_json(s, c));
+    if (ase) f["duration"] = kAsepriteFrameMs;
+    frames.push_back(f);
   }
   doc["frames"] = frames;
   Json m;
   m["app"] = "cvrsplat";
   m["version"] = "1.0";
   m["image"] = image;
-  m["format"] = "RGBA8888";
+  m["format"] = pixel_format;
   m["size"] = Json{{"w", s.width}, {"h", s.height}};
   m["scale"] = "1";
   Json tags = Json::array();
@@ -163,7 +168,10 @@ std::string sheet_json(const Sheet& s, const SheetSpec& spec, const SheetMeta& m
 
 std::vector<std::string> sheet_file_names(const SheetSpec& spec, const std::string& name) {
   std::vector<std::string> out = {name + ".png", name + ".json"};
-  if (spec.indexed) out.push_back(name + "_indexed.png");
+  if (spec.indexed) {
+    out.push_back(name + "_indexed.png");
+    out.push_back(name + "_indexed.json");
+  }
   if (spec.shadow || spec.composite) {
     out.push_back(name + "_shadow.png");
     out.push_back(name + "_shadow.json");
@@ -214,8 +222,10 @@ core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
     written.push_back(png);
   }
   for (const Layer& l : layers) {
-    if (!l.rgba) continue;  // the indexed layer has no JSON of its own
-    const std::string text = sheet_json(sheet, spec, hashed, layer_name(meta.name, l.suffix, ".png"));
+    // Every layer's JSON, the indexed one too (TexturePacker's "INDEXED": the PNG
+    // is 8-bit with tRNS), so each loads as an atlas on its own.
+    const std::string text = sheet_json(sheet, spec, hashed, layer_name(meta.name, l.suffix, ".png"),
+                                        l.rgba ? "RGBA8888" : "INDEXED");
     const std::string json = path(layer_name(meta.name, l.suffix, ".json"));
     if (auto st = group.add(json, std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
         !st)
