@@ -2,7 +2,9 @@
 
 #include <openssl/evp.h>
 
-#include <cstdio>
+#include "core/file_read.h"
+
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -22,9 +24,6 @@ std::string to_hex(const unsigned char* d, unsigned n) {
 struct CtxFree {
   void operator()(EVP_MD_CTX* c) const { EVP_MD_CTX_free(c); }
 };
-struct FileClose {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
 
 }  // namespace
 
@@ -41,16 +40,17 @@ std::string sha256_hex(std::string_view bytes) {
 }
 
 core::Result<std::string> sha256_file(const std::string& path) {
-  std::unique_ptr<std::FILE, FileClose> f(std::fopen(path.c_str(), "rb"));
-  if (!f) return core::Error{path, "", 0, "cannot open file"};
+  auto f = core::open_input(path);  // a directory or FIFO fails here instead of blocking or reading garbage
+  if (!f) return f.error();
   std::unique_ptr<EVP_MD_CTX, CtxFree> ctx(EVP_MD_CTX_new());
   if (!ctx || !EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr))
     return core::Error{path, "", 0, "cannot start SHA-256"};
   std::vector<unsigned char> block(1 << 16);
-  size_t n;
-  while ((n = std::fread(block.data(), 1, block.size(), f.get())) > 0)
+  for (uint64_t at = 0; at < f->size(); at += block.size()) {
+    const size_t n = size_t(std::min<uint64_t>(block.size(), f->size() - at));
+    if (auto s = f->read_at(at, std::span<uint8_t>(block.data(), n)); !s) return s.error();
     if (!EVP_DigestUpdate(ctx.get(), block.data(), n)) return core::Error{path, "", 0, "SHA-256 update failed"};
-  if (std::ferror(f.get())) return core::Error{path, "", 0, "read failed"};
+  }
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned len = 0;
   if (!EVP_DigestFinal_ex(ctx.get(), digest, &len)) return core::Error{path, "", 0, "SHA-256 final failed"};

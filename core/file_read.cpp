@@ -1,0 +1,90 @@
+// Checked input reading (see file_read.h): one open + fstat decides whether a
+// path is a regular file before any byte is read or any buffer is sized.
+#include "core/file_read.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <utility>
+
+namespace cvrsplat::core {
+namespace {
+
+Error sys_error(const std::string& path, const char* what, int err) {
+  return Error{path, "", 0, std::string(what) + ": " + std::strerror(err)};
+}
+
+const char* kind_of(mode_t mode) {
+  if (S_ISFIFO(mode)) return "FIFO";
+  if (S_ISCHR(mode)) return "character device";
+  if (S_ISBLK(mode)) return "block device";
+  if (S_ISSOCK(mode)) return "socket";
+  return "special file";
+}
+
+}  // namespace
+
+InputFile::InputFile(InputFile&& other) noexcept
+    : fd_(std::exchange(other.fd_, -1)), path_(std::move(other.path_)), size_(other.size_) {}
+
+InputFile& InputFile::operator=(InputFile&& other) noexcept {
+  if (this != &other) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = std::exchange(other.fd_, -1);
+    path_ = std::move(other.path_);
+    size_ = other.size_;
+  }
+  return *this;
+}
+
+InputFile::~InputFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+Result<InputFile> open_input(const std::string& path, uint64_t max_bytes) {
+  // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer.
+  // It does not change reads of a regular file, the only kind we go on with.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return sys_error(path, "cannot open", errno);
+  InputFile file(fd, path, 0);
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) return sys_error(path, "cannot stat", errno);
+  if (S_ISDIR(st.st_mode)) return Error{path, "", 0, "is a directory"};
+  if (!S_ISREG(st.st_mode)) return Error{path, "", 0, std::string("not a regular file (") + kind_of(st.st_mode) + ")"};
+  if (st.st_size < 0 || uint64_t(st.st_size) > max_bytes)
+    return Error{path, "", 0, "file of " + std::to_string(st.st_size) + " bytes is over the limit of " +
+                                  std::to_string(max_bytes) + " bytes for this input"};
+  file.size_ = uint64_t(st.st_size);
+  return file;
+}
+
+Status InputFile::read_at(uint64_t offset, std::span<uint8_t> out) const {
+  size_t done = 0;
+  while (done < out.size()) {
+    const ssize_t n = ::pread(fd_, out.data() + done, out.size() - done, off_t(offset + done));
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return sys_error(path_, "read failed", errno);
+    if (n == 0)
+      return Error{path_, "", offset + done, "file ended after " + std::to_string(offset + done) +
+                                                 " bytes, " + std::to_string(offset + out.size()) + " expected (it shrank while read)"};
+    done += size_t(n);
+  }
+  return Ok{};
+}
+
+Result<std::vector<uint8_t>> InputFile::read_all() const {
+  std::vector<uint8_t> bytes(size_);
+  if (auto s = read_at(0, bytes); !s) return s.error();
+  return bytes;
+}
+
+Result<std::vector<uint8_t>> read_file_bytes(const std::string& path, uint64_t max_bytes) {
+  auto f = open_input(path, max_bytes);
+  if (!f) return f.error();
+  return f->read_all();
+}
+
+}  // namespace cvrsplat::core
