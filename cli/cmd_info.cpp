@@ -148,7 +148,12 @@ Command add_info(CLI::App& root) {
                 continue;
               }
               auto tree = core::chunk_tree(*bytes, file);
-              if (tree) print_tree(file, *tree);
+              if (!tree) {
+                std::fprintf(stderr, "cvrsplat info: %s\n", tree.error().to_string().c_str());
+                status = 1;
+                continue;
+              }
+              print_tree(file, *tree);
               print_summary(*model);
             }
             return status;

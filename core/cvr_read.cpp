@@ -9,7 +9,6 @@
 #include <bit>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <limits>
 
 #include "core/chunks.h"
@@ -163,6 +162,7 @@ class ModelDecoder {
   Status run() {
     CVR_TRY(check_file_header(r_.header_bytes(), r_.file_size(), r_.label()));
     const uint32_t size = r_.u32(4);
+    m_.has_palette = false;  // until PALETTE_DATA is read
     Reader::Scope scope(r_, "FILE");
     CVR_TRY(r_.children(Span{kChunkHeader, size},
                         [&](uint32_t tag, uint64_t at, Span s) { return file_child(tag, at, s); }));
@@ -203,6 +203,7 @@ class ModelDecoder {
         m_.last_index = r_.u8(s.begin + 1);
         std::memcpy(m_.palette.data(), r_.data() + s.begin + 2, sizeof m_.palette);
         std::memcpy(m_.shade.data(), r_.data() + s.begin + kShadeOffset, sizeof m_.shade);
+        m_.has_palette = true;
         return Ok{};
       }
       case kTagMaterial: {
@@ -373,6 +374,13 @@ class ModelDecoder {
       if (next == 0 || next > s.size() - o)
         return r_.error(h + 0x0C, "next LOD offset " + std::to_string(next) +
                                       " does not point forward inside VOXEL_OBJECT");
+      // §1.3: a block's last byte is the next header's offset − 1 in every real
+      // file. Blocks that overlap would each walk the shared bytes again, and
+      // each reserve for them: n aliased blocks cost n times the input.
+      if (next <= obj.lods.back().last_byte)
+        return r_.error(h + 0x0C, "next LOD header at +" + std::to_string(next) +
+                                      " lies inside this LOD block (its last byte is +" +
+                                      std::to_string(obj.lods.back().last_byte) + "): LOD blocks must not overlap");
       o += next;
     }
   }
@@ -446,6 +454,9 @@ class TreeLister {
         n.text = std::to_string(r_.u32(s.begin));
       out_.push_back(std::move(n));
       if (!is_container(tag)) return Ok{};
+      if (depth + 1 >= kMaxChunkDepth && s.size() > 0)
+        return r_.error(at, "containers nest deeper than " + std::to_string(kMaxChunkDepth) +
+                                " levels (the limit; the game's files nest 5 deep)");
       Reader::Scope scope(r_, tag_name(tag));
       return list(s, depth + 1);
     });
@@ -469,30 +480,16 @@ Result<std::vector<ChunkNode>> chunk_tree(std::span<const uint8_t> bytes, const 
   return TreeLister(bytes, label).run();
 }
 
-Result<std::vector<uint8_t>> read_file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return Error{path, "", 0, "cannot open file"};
-  const std::streamoff size = in.tellg();
-  if (size < 0) return Error{path, "", 0, "cannot read file size"};
-  std::vector<uint8_t> bytes(static_cast<size_t>(size));
-  in.seekg(0);
-  if (size > 0 && !in.read(reinterpret_cast<char*>(bytes.data()), size))
-    return Error{path, "", 0, "read failed"};
-  return bytes;
-}
-
 Result<Model> load_cvr(const std::string& path, ReadStats* stats) {
   // Check the FILE header before reading the rest, so a large file that is
   // not a .cvr costs 8 bytes of reading, not its whole size.
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return Error{path, "", 0, "cannot open file"};
-  const std::streamoff size = in.tellg();
+  auto file = open_input(path);
+  if (!file) return file.error();
   uint8_t head[8] = {};
-  in.seekg(0);
-  const size_t got = size >= 8 && in.read(reinterpret_cast<char*>(head), 8) ? 8 : 0;
+  const size_t got = file->size() >= 8 && file->read_at(0, head) ? 8 : 0;
   if (stats) stats->bytes_read = got;
-  CVR_TRY(check_file_header(std::span<const uint8_t>(head, got), uint64_t(std::max<std::streamoff>(size, 0)), path));
-  auto bytes = read_file_bytes(path);
+  CVR_TRY(check_file_header(std::span<const uint8_t>(head, got), file->size(), path));
+  auto bytes = file->read_all();
   if (!bytes) return bytes.error();
   if (stats) stats->bytes_read = bytes->size();
   return read_cvr(*bytes, path);

@@ -7,7 +7,10 @@
 // the bytes that must hold it before anything is reserved. Cost: one pass
 // over the bytes, no per-voxel allocation.
 //
-// chunk_tree lists every chunk (including unknown ones) for `cvrsplat info`.
+// chunk_tree lists every chunk (including unknown ones) for `cvrsplat info`,
+// down to kMaxChunkDepth levels of containers; a deeper file is an Error that
+// names the limit (the listing recurses once per level, and its text grows
+// with the depth, so both stay bounded).
 #pragma once
 
 #include <cstdint>
@@ -15,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "core/file_read.h"  // read_file_bytes, for the callers that decode bytes
 #include "core/model.h"
 #include "core/result.h"
 
@@ -28,12 +32,13 @@ struct ChunkNode {
   std::string text;     // the string of name chunks; the decimal value of counters
 };
 
+// The game's files nest 5 deep (FILE/SCENE/OBJECT/GEOMETRY/VOXEL_OBJECT); the
+// decoder itself only descends into known containers, so it never nests deeper.
+inline constexpr int kMaxChunkDepth = 64;
+
 Result<Model> read_cvr(std::span<const uint8_t> bytes, const std::string& label = {});
 Result<std::vector<ChunkNode>> chunk_tree(std::span<const uint8_t> bytes,
                                           const std::string& label = {});
-
-// Reads a whole file (bounded by its size on disk).
-Result<std::vector<uint8_t>> read_file_bytes(const std::string& path);
 
 // Decodes a file. Its 8-byte FILE header is checked against the file size
 // before the rest is read, so a file that is not a .cvr (or claims another

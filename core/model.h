@@ -136,6 +136,9 @@ struct Model {
   std::string db_name;
   std::string palette_name;
   std::string scene_name;
+  // False when a decoded file had no PALETTE_DATA: its palette and shade
+  // table are then all zero (every voxel black), which callers warn about.
+  bool has_palette = true;
   uint8_t first_index = 10;
   uint8_t last_index = 245;
   std::array<std::array<uint8_t, 3>, kColours> palette{};  // RGB
