@@ -111,20 +111,93 @@ std::array<int, 3> apply(const std::array<int, 9>& m, const std::array<int, 3>& 
 }
 
 // Scene graph walk from the root transform: R = R_parent·R, t = R_parent·t + t_parent.
-void collect(const std::map<int, Node>& nodes, int id, const std::array<int, 9>& r,
-             const std::array<int, 3>& t, const std::string& name, int depth, VoxScene& out) {
-  auto it = nodes.find(id);
-  if (it == nodes.end() || depth > 64 || out.instances.size() > 65536) return;
-  const Node& n = it->second;
-  if (n.kind == 'T') {
-    const auto tt = apply(r, n.translation);
-    const std::array<int, 3> t2{t[0] + tt[0], t[1] + tt[1], t[2] + tt[2]};
-    for (int c : n.children) collect(nodes, c, mul(r, n.rotation), t2, n.name.empty() ? name : n.name, depth + 1, out);
-  } else if (n.kind == 'G') {
-    for (int c : n.children) collect(nodes, c, r, t, name, depth + 1, out);
-  } else if (n.kind == 'S') {
-    for (int m : n.children) out.instances.push_back(VoxInstance{m, r, t, name});
+// Every way the walk could run away is an error (vox_import.h, the caps): a
+// node on its own path (a cycle), more than kMaxVoxDepth levels, more than
+// kMaxVoxNodeVisits visits (shared subtrees count once per use), more than
+// kMaxVoxInstances shapes, or a translation beyond ±kMaxVoxTranslation.
+class GraphWalk {
+ public:
+  GraphWalk(const std::map<int, Node>& nodes, const std::string& label, VoxScene& out)
+      : nodes_(nodes), label_(label), out_(out) {}
+
+  core::Status collect(int id, const std::array<int, 9>& r, const std::array<int64_t, 3>& t,
+                 const std::string& name) {
+    auto it = nodes_.find(id);
+    if (it == nodes_.end()) return Ok{};  // a dangling reference draws nothing, as in MagicaVoxel
+    if (std::find(path_.begin(), path_.end(), id) != path_.end())
+      return fail("node " + std::to_string(id) + " contains itself (a cycle in the scene graph)");
+    if (path_.size() >= size_t(kMaxVoxDepth))
+      return fail("the scene graph is deeper than " + std::to_string(kMaxVoxDepth) + " levels (the limit)");
+    if (++visits_ > kMaxVoxNodeVisits)
+      return fail("the scene graph expands to more than " + std::to_string(kMaxVoxNodeVisits) +
+                  " node visits (the limit; shared nodes count once per use)");
+    path_.push_back(id);
+    core::Status s = visit(it->second, r, t, name);
+    path_.pop_back();
+    return s;
   }
+
+ private:
+  core::Status visit(const Node& n, const std::array<int, 9>& r, const std::array<int64_t, 3>& t,
+               const std::string& name) {
+    if (n.kind == 'T') {
+      std::array<int64_t, 3> t2{};
+      for (int a = 0; a < 3; ++a) {
+        // |R| entries are 0 or ±1 and |translation| <= the cap, so no int64 overflow.
+        t2[a] = t[a] + int64_t(r[a * 3]) * n.translation[0] + int64_t(r[a * 3 + 1]) * n.translation[1] +
+                int64_t(r[a * 3 + 2]) * n.translation[2];
+        if (t2[a] > kMaxVoxTranslation || t2[a] < -kMaxVoxTranslation)
+          return fail("node translation adds up to " + std::to_string(t2[a]) + ", beyond ±" +
+                      std::to_string(kMaxVoxTranslation));
+      }
+      for (int c : n.children)
+        if (core::Status s = collect(c, mul(r, n.rotation), t2, n.name.empty() ? name : n.name); !s) return s;
+    } else if (n.kind == 'G') {
+      for (int c : n.children)
+        if (core::Status s = collect(c, r, t, name); !s) return s;
+    } else if (n.kind == 'S') {
+      for (int m : n.children) {
+        if (out_.instances.size() >= size_t(kMaxVoxInstances))
+          return fail("more than " + std::to_string(kMaxVoxInstances) + " shape instances (the limit)");
+        out_.instances.push_back(VoxInstance{m, r, {int(t[0]), int(t[1]), int(t[2])}, name});
+      }
+    }
+    return Ok{};
+  }
+
+  core::Error fail(const std::string& message) const { return core::Error{label_, "nTRN/nGRP/nSHP", 0, message}; }
+
+  const std::map<int, Node>& nodes_;
+  const std::string& label_;
+  VoxScene& out_;
+  std::vector<int> path_;  // node ids from the root to the current node
+  uint64_t visits_ = 0;
+};
+
+// The box [lo, hi] of a model's voxels inside its SIZE (the rest are ignored);
+// empty (lo > hi) without any.
+struct VoxBox {
+  std::array<int, 3> lo{256, 256, 256}, hi{-1, -1, -1};
+  bool empty() const { return lo[0] > hi[0]; }
+  uint64_t cells() const {
+    return empty() ? 0 : uint64_t(hi[0] - lo[0] + 1) * uint64_t(hi[1] - lo[1] + 1) * uint64_t(hi[2] - lo[2] + 1);
+  }
+};
+
+bool inside_size(const VoxModel& vm, const std::array<uint8_t, 4>& v) {
+  return v[0] < vm.sx && v[1] < vm.sy && v[2] < vm.sz;
+}
+
+VoxBox voxel_box(const VoxModel& vm) {
+  VoxBox b;
+  for (const auto& v : vm.voxels) {
+    if (!inside_size(vm, v)) continue;
+    for (int a = 0; a < 3; ++a) {
+      b.lo[a] = std::min<int>(b.lo[a], v[a]);
+      b.hi[a] = std::max<int>(b.hi[a], v[a]);
+    }
+  }
+  return b;
 }
 
 struct ModelSurface {
@@ -132,21 +205,30 @@ struct ModelSurface {
   std::vector<uint8_t> colour;  // .vox colour index of each surface voxel
 };
 
-ModelSurface model_surface(const VoxModel& vm, int radius) {
-  // XYZI coordinates are bytes, so no voxel lies beyond 255: the grid never needs more,
-  // whatever SIZE declares (bounded memory for untrusted sizes).
-  VoxelGrid grid{std::min(vm.sx, 256), std::min(vm.sy, 256), std::min(vm.sz, 256), {}};
+ModelSurface model_surface(const VoxModel& vm, const VoxBox& box, int radius) {
+  // The grid spans the voxels' box, not the declared SIZE: the cells around
+  // the box are all empty and reach the outside, which is what the padding of
+  // surface_voxels stands for, so the surface and its normals are the same as
+  // over the whole SIZE (and in the same x-fastest order) at the cost of the
+  // voxels actually present. Coordinates are shifted back to the model's own.
+  ModelSurface out;
+  if (box.empty()) return out;
+  VoxelGrid grid{box.hi[0] - box.lo[0] + 1, box.hi[1] - box.lo[1] + 1, box.hi[2] - box.lo[2] + 1, {}};
   grid.filled.assign(size_t(grid.sx) * grid.sy * grid.sz, 0);
   std::vector<uint8_t> colour(grid.filled.size(), 0);
   for (const auto& v : vm.voxels) {
-    if (v[0] >= grid.sx || v[1] >= grid.sy || v[2] >= grid.sz) continue;  // outside its SIZE: ignored
-    const size_t i = (size_t(v[2]) * grid.sy + v[1]) * grid.sx + v[0];
+    if (!inside_size(vm, v)) continue;  // outside its SIZE: ignored
+    const size_t i = (size_t(v[2] - box.lo[2]) * grid.sy + (v[1] - box.lo[1])) * grid.sx + (v[0] - box.lo[0]);
     grid.filled[i] = 1;
     colour[i] = v[3];
   }
-  ModelSurface out;
   out.voxels = surface_voxels(grid, radius);
-  for (const SurfaceVoxel& s : out.voxels) out.colour.push_back(colour[(size_t(s.z) * grid.sy + s.y) * grid.sx + s.x]);
+  for (SurfaceVoxel& s : out.voxels) {
+    out.colour.push_back(colour[(size_t(s.z) * grid.sy + s.y) * grid.sx + s.x]);
+    s.x += box.lo[0];
+    s.y += box.lo[1];
+    s.z += box.lo[2];
+  }
   return out;
 }
 
@@ -213,7 +295,14 @@ core::Result<VoxScene> parse_vox(std::span<const uint8_t> bytes, const std::stri
           auto f = c.dict();
           if (!f["_r"].empty()) node.rotation = decode_rotation(std::atoi(f["_r"].c_str()));
           std::istringstream ts(f["_t"]);
-          ts >> node.translation[0] >> node.translation[1] >> node.translation[2];
+          long long t[3] = {0, 0, 0};  // wider than int: a value near ±2^31 must not wrap
+          ts >> t[0] >> t[1] >> t[2];
+          for (int a = 0; a < 3; ++a) {
+            if (t[a] > kMaxVoxTranslation || t[a] < -kMaxVoxTranslation)
+              return core::Error{label, id, at, "translation \"" + f["_t"] + "\" is beyond ±" +
+                                              std::to_string(kMaxVoxTranslation)};
+            node.translation[a] = int(t[a]);
+          }
         }
       } else if (node.kind == 'G') {
         const uint32_t k = c.u32();
@@ -229,7 +318,12 @@ core::Result<VoxScene> parse_vox(std::span<const uint8_t> bytes, const std::stri
     at = content + n + m;
   }
   if (scene.models.empty()) return core::Error{label, "MAIN", 0, "no SIZE/XYZI model"};
-  if (nodes.count(0)) collect(nodes, 0, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, 0, 0}, {}, 0, scene);
+  if (nodes.count(0))
+    if (core::Status s = GraphWalk(nodes, label, scene).collect(0, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, 0, 0}, {}); !s)
+      return s.error();
+  if (scene.instances.empty() && scene.models.size() > size_t(kMaxVoxInstances))
+    return core::Error{label, "MAIN", 0, std::to_string(scene.models.size()) + " models: at most " +
+                                             std::to_string(kMaxVoxInstances) + " (the instance limit)"};
   if (scene.instances.empty())
     for (size_t i = 0; i < scene.models.size(); ++i) scene.instances.push_back(VoxInstance{int(i), {1, 0, 0, 0, 1, 0, 0, 0, 1}, {}, {}});
   for (const VoxInstance& in : scene.instances)
@@ -249,12 +343,37 @@ core::Result<core::Model> model_from_vox(const VoxScene& scene, const VoxImportO
     for (int q = 0; q < quarter; ++q) { const double t = c0; c0 = -c1; c1 = t; }
     return std::array<double, 3>{c0, c1, z};
   };
+  // The caps (vox_import.h) are checked before the work they bound: the grid
+  // cells of every model in use, then the voxels all instances place.
+  if (scene.instances.size() > size_t(kMaxVoxInstances))
+    return core::Error{{}, {}, 0, std::to_string(scene.instances.size()) + " shape instances: at most " +
+                                std::to_string(kMaxVoxInstances)};
+  std::vector<VoxBox> boxes(scene.models.size());
+  std::vector<bool> used(scene.models.size(), false);
+  uint64_t cells = 0;
+  for (const VoxInstance& in : scene.instances) {
+    if (used[in.model]) continue;
+    used[in.model] = true;
+    boxes[in.model] = voxel_box(scene.models[in.model]);
+    cells += boxes[in.model].cells();
+  }
+  if (cells > kMaxVoxCells)
+    return core::Error{{}, {}, 0, "the models' voxels span " + std::to_string(cells) + " grid cells: at most " +
+                                std::to_string(kMaxVoxCells) + " (the limit)"};
+  uint64_t placed_voxels = 0;
+  for (const VoxInstance& in : scene.instances) {
+    auto& surface = surfaces[in.model];  // instances of one model share its surface
+    if (!surface) surface = model_surface(scene.models[in.model], boxes[in.model], opt.normal_radius);
+    placed_voxels += surface->voxels.size();
+  }
+  if (placed_voxels > kMaxVoxVoxels)
+    return core::Error{{}, {}, 0, "the instances place " + std::to_string(placed_voxels) +
+                                " surface voxels: at most " + std::to_string(kMaxVoxVoxels) + " (the limit)"};
   int lo[3] = {INT32_MAX, INT32_MAX, INT32_MAX}, hi[3] = {INT32_MIN, INT32_MIN, INT32_MIN};
   for (size_t k = 0; k < scene.instances.size(); ++k) {
     const VoxInstance& in = scene.instances[k];
     const VoxModel& vm = scene.models[in.model];
-    auto& surface = surfaces[in.model];  // instances of one model share its surface
-    if (!surface) surface = model_surface(vm, opt.normal_radius);
+    const auto& surface = surfaces[in.model];
     Placed p;
     p.name = in.name.empty() ? opt.name + "_" + std::to_string(k) : in.name;
     const std::array<int, 3> centre{vm.sx / 2, vm.sy / 2, vm.sz / 2};

@@ -20,6 +20,15 @@
 // bounding box is centred in c0/c1 (min = −floor(extent/2), as the real files)
 // and sits on c2 = 0. Voxel positions carry the placement; every object gets
 // one animation frame with location 0, identity matrix and flag 0.
+//
+// Caps (README "Reliability"), each an Error naming it, checked before the
+// work it bounds: the scene graph may not contain a cycle, nest deeper than
+// kMaxVoxDepth, expand to more than kMaxVoxNodeVisits node visits or make
+// more than kMaxVoxInstances instances; translations (and their sums along a
+// path) stay within ±kMaxVoxTranslation; the models in use may span at most
+// kMaxVoxCells grid cells (each model's voxel box, not its declared SIZE:
+// the cost follows the voxels) and the instances place at most kMaxVoxVoxels
+// surface voxels.
 #pragma once
 
 #include <array>
@@ -33,6 +42,13 @@
 #include "import/shade_palette.h"
 
 namespace cvrsplat::import {
+
+inline constexpr int kMaxVoxInstances = 4096;            // objects of the .cvr; the game's have <= 58
+inline constexpr int kMaxVoxDepth = 64;                  // scene-graph levels
+inline constexpr uint64_t kMaxVoxNodeVisits = 1 << 20;   // scene-graph walk steps
+inline constexpr int64_t kMaxVoxTranslation = 1 << 24;   // far beyond int16 coordinates, far below int overflow
+inline constexpr uint64_t kMaxVoxCells = uint64_t(1) << 26;   // four full 256^3 models
+inline constexpr uint64_t kMaxVoxVoxels = uint64_t(1) << 22;  // placed surface voxels
 
 struct VoxModel {
   int sx = 0, sy = 0, sz = 0;
