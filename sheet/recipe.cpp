@@ -68,7 +68,7 @@ core::Result<PartInput> parse_part(const std::string& arg) {
 }
 
 core::Result<SheetInput> read_recipe(const std::string& path) {
-  auto bytes = core::read_file_bytes(path);
+  auto bytes = core::read_file_bytes(path, kMaxRecipeBytes);
   if (!bytes) return bytes.error();
   const nlohmann::json doc = nlohmann::json::parse(bytes->begin(), bytes->end(), nullptr, false);
   if (doc.is_discarded() || !doc.is_object()) return bad(path, "not a JSON object");
@@ -86,6 +86,9 @@ core::Result<SheetInput> read_recipe(const std::string& path) {
   }
   if (!doc.contains("parts") || !doc["parts"].is_array() || doc["parts"].empty())
     return bad(path, "\"parts\" must be a non-empty array");
+  if (doc["parts"].size() > kMaxRecipeParts)
+    return bad(path, std::to_string(doc["parts"].size()) + " parts: a recipe may list at most " +
+                         std::to_string(kMaxRecipeParts));
   for (size_t i = 0; i < doc["parts"].size(); ++i) {
     const auto& j = doc["parts"][i];
     const std::string where = path + ": parts[" + std::to_string(i) + "]";

@@ -13,8 +13,17 @@
 //               "offset": [x, y, z],      optional, scene units
 //               "frame": N}, …]}          optional fixed frame
 // Both return an Error naming the argument or file and what is wrong.
+// Part paths are joined to the recipe's folder: `../` climbs out of it and an
+// absolute path is used as written (a recipe names inputs to read, like the
+// command line; nothing is ever written at those paths).
+//
+// Caps (README "Reliability"): a recipe file is at most kMaxRecipeBytes and
+// lists at most kMaxRecipeParts parts; each part loads a model, so a recipe
+// of 100,000 parts would otherwise decode 100,000 files into one scene.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -22,6 +31,9 @@
 #include "core/result.h"
 
 namespace cvrsplat::sheet {
+
+inline constexpr size_t kMaxRecipeParts = 256;         // a game unit has at most a handful
+inline constexpr uint64_t kMaxRecipeBytes = 1 << 20;   // 1 MiB; 256 parts need a few KB
 
 struct PartInput {
   std::string file, anim;
