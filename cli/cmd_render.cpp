@@ -14,6 +14,7 @@
 #include "io/atomic_file.h"
 #include "io/png_io.h"
 #include "render/render.h"
+#include "render/scene_warnings.h"
 
 namespace cvrsplat::cli {
 namespace {
@@ -22,6 +23,7 @@ struct RenderArgs {
   std::string input, output;
   std::vector<float> canvas;
   bool indexed = false;
+  bool allow_empty = false;
   ViewArgs view;  // the options shared with `sheet` (cli/view_options.h)
 };
 
@@ -53,8 +55,15 @@ int run_render(RenderArgs& a) {
     }
   }
   const render::Scene scene = render::Scene::of(*model, a.view.anim.empty() ? nullptr : &anim.value());
+  for (const std::string& w : render::scene_warnings(scene))
+    std::fprintf(stderr, "render: %s: warning: %s\n", a.input.c_str(), w.c_str());
   const render::Frame frame =
       render::render_view(scene, spec, a.indexed ? render::kOutIndex : render::kOutRgba);
+  if (!a.allow_empty && !render::any_pixel(frame.coverage, [](uint8_t c) { return c != 0; })) {
+    std::fprintf(stderr, "render: %s: nothing to draw: no voxel is visible in this view (an animation-only "
+                 "or empty model?); --allow-empty writes the empty image\n", a.input.c_str());
+    return 1;
+  }
   if (frame.clip.clipped > 0)
     std::fprintf(stderr, "render: %llu of %llu voxels clipped by the %dx%d canvas (--fit grows it)\n",
                  static_cast<unsigned long long>(frame.clip.clipped),
@@ -83,6 +92,7 @@ Command add_render(CLI::App& root) {
   add_view_options(*app, a->view);
   app->add_flag("--indexed", a->indexed, "write an 8-bit PNG with the model's palette");
   app->add_flag("--fit", a->view.spec.fit, "grow the canvas to the extent over all facings and frames");
+  app->add_flag("--allow-empty", a->allow_empty, "write the image even when nothing is drawn (else exit 1)");
   app->add_option("--canvas", a->canvas, "W,H,AX,AY: explicit canvas and anchor")->delimiter(',')->expected(4);
   return Command{app, [a] { return run_render(*a); }};
 }

@@ -244,6 +244,7 @@ Command add_sheet(CLI::App& root) {
   app->add_option("--frames", a->frames, "columns: all, N, or A-B")->capture_default_str();
   add_view_options(*app, a->view);
   app->add_flag("--indexed", a->job.spec.indexed, "also NAME_indexed.png: 8-bit, the model's palette");
+  app->add_flag("--allow-empty", a->job.spec.allow_empty, "write sheets with nothing drawn (else the job fails)");
   const std::map<std::string, sheet::MetaFormat> metas = {{"hash", sheet::MetaFormat::hash},
                                                            {"array", sheet::MetaFormat::array}};
   app->add_option("--meta", a->job.format, "hash (TexturePacker JSON Hash) | array (JSON Array)")

@@ -40,7 +40,7 @@ struct UnitCommon {
   std::string smac, out;
   int faction = 1, counter = 0;
   std::vector<int> facings{0, 1, 2, 3, 4, 5, 6, 7};
-  bool animate = false, indexed = false, shadow = false, composite = false;
+  bool animate = false, indexed = false, shadow = false, composite = false, allow_empty = false;
   int padding = 1, png_level = 1;
   std::string layout = "grid", meta = "hash";
   ViewArgs view;
@@ -80,6 +80,7 @@ void add_common(CLI::App& app, UnitCommon& c) {
   app.add_flag("--animate", c.animate, "columns = counters 0..N-1 (the animated parts' frames)");
   add_view_options(app, c.view);
   app.add_flag("--indexed", c.indexed, "also NAME_indexed.png: 8-bit, the game palette");
+  app.add_flag("--allow-empty", c.allow_empty, "write sheets with nothing drawn (else the job fails)");
   add_shadow_options(app, c.shadow, c.composite);
   app.add_option("--layout", c.layout, "grid | packed")->check(CLI::IsMember({"grid", "packed"}, CLI::ignore_case));
   app.add_option("--meta", c.meta, "hash | array (TexturePacker JSON Hash / Array)")
@@ -95,6 +96,7 @@ sheet::SheetJobOptions sheet_options(const UnitCommon& c) {
   o.spec.facings = c.facings;
   o.spec.indexed = c.indexed, o.spec.shadow = c.shadow, o.spec.composite = c.composite;
   o.spec.padding = c.padding;
+  o.spec.allow_empty = c.allow_empty;
   o.spec.layout = c.layout == "packed" ? sheet::SheetLayout::packed : sheet::SheetLayout::grid;
   o.format = c.meta == "array" ? sheet::MetaFormat::array : sheet::MetaFormat::hash;
   o.out_dir = c.out;

@@ -1,9 +1,10 @@
 # cvrsplat::render — a decoded Model and a ViewSpec to pixels: the game's view
 # setup, light table and splat kernels (scalar reference + Highway dynamic
-# dispatch), colour resolve, shadow and extent bounds. Pure functions; links
-# no image, JSON or file library. render/detail/ holds engine internals.
+# dispatch), colour resolve, shadow, extent bounds and the warnings for a scene
+# that would draw wrongly. Pure functions; links no image, JSON or file
+# library. render/detail/ holds engine internals.
 set(_sources light.cpp light_table.cpp camera.cpp prepare.cpp splat_scalar.cpp render.cpp shadow.cpp extent_bound.cpp
-  screen_size.cpp)
+  screen_size.cpp scene_warnings.cpp)
 if(NOT CVRSPLAT_FORCE_SCALAR)
   list(APPEND _sources splat_hwy.cpp)
 endif()

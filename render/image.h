@@ -75,6 +75,14 @@ class Image {
   std::vector<T> data_;
 };
 
+// Whether any pixel (padding excluded) satisfies PRED: "was anything drawn?"
+template <class T, class Pred>
+bool any_pixel(const Image<T>& img, Pred pred) {
+  for (int y = 0; y < img.height(); ++y)
+    if (std::any_of(img.row(y), img.row(y) + img.width(), pred)) return true;
+  return false;
+}
+
 using ImageU8 = Image<uint8_t>;     // palette indices, coverage masks (0 = not drawn)
 using ImageU16 = Image<uint16_t>;   // depth, X1R5G5B5 colour
 using ImageRgba8 = Image<Rgba8>;

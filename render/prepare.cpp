@@ -39,15 +39,6 @@ uint16_t rgb555(const std::array<uint8_t, 3>& c) {
   return uint16_t(((c[0] >> 3) << 10) | ((c[1] >> 3) << 5) | (c[2] >> 3));
 }
 
-// The animation slot of object I for this part (cvr-format §1.4: an
-// animation-only file drives a geometry file by object index).
-const core::Animation* animation_of(const ScenePart& part, size_t i) {
-  if (part.anim && i < part.anim->objects.size() && part.anim->objects[i].has_animation)
-    return &part.anim->objects[i].anim;
-  const auto& obj = part.model->objects[i];
-  return obj.has_animation ? &obj.anim : nullptr;
-}
-
 // --light-model lambert: level = round(23·max(0, n·ℓ)) with the decoded
 // normal taken to the world frame and turned toward the viewer (cvr-format §3.1).
 void lambert_levels(const Camera& cam, const core::Mat3f& M, const core::Vec3f& light,
@@ -102,6 +93,15 @@ void retarget_view(PreparedView& view, const Canvas& canvas) {
   view.origin_y = canvas.ay - 128;
 }
 
+// The animation slot of object I for this part (cvr-format §1.4: an
+// animation-only file drives a geometry file by object index).
+const core::Animation* part_animation(const ScenePart& part, size_t i) {
+  if (part.anim && i < part.anim->objects.size() && part.anim->objects[i].has_animation)
+    return &part.anim->objects[i].anim;
+  const auto& obj = part.model->objects[i];
+  return obj.has_animation ? &obj.anim : nullptr;
+}
+
 void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas,
                   PreparedView& out) {
   retarget_view(out, canvas);
@@ -148,7 +148,7 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
     for (size_t oi = 0; oi < part.model->objects.size(); ++oi) {
       const core::Object& obj = part.model->objects[oi];
       if (obj.lods.empty()) continue;
-      const core::Animation* anim = animation_of(part, oi);
+      const core::Animation* anim = part_animation(part, oi);
       core::Vec3f L{0, 0, 0};
       core::Mat3f M{1, 0, 0, 0, 1, 0, 0, 0, 1};
       if (anim) {
@@ -169,6 +169,12 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
       const float upp = po.lod->units_per_voxel;
       po.small = double(upp) * double(out.scale) <= 0.5;  // engine-render §3
       const Projection pr = project_object(cam, M, L, upp);
+      // A NaN or infinite pose (or units per voxel) has no place on screen:
+      // the object is left out of this frame (render/scene_warnings.h says so)
+      // rather than cast to garbage positions or a huge --fit canvas.
+      if (!std::all_of(pr.P, pr.P + 9, [](float v) { return std::isfinite(v); }) ||
+          !std::all_of(pr.t, pr.t + 3, [](float v) { return std::isfinite(v); }))
+        continue;
       std::copy(pr.P, pr.P + 9, po.P);
       std::copy(pr.t, pr.t + 3, po.t);
       // engine-details §2: steps are exact integer sums of the rounded matrix.

@@ -65,6 +65,10 @@ struct PreparedView {
   std::vector<uint16_t> rgb555_tables; // 6144 (+pad) per part, material path
 };
 
+// The animation object I of PART takes its poses from: the --anim model's
+// object I when it has one, else the model's own; nullptr for none.
+const core::Animation* part_animation(const ScenePart& part, size_t i);
+
 // Fills OUT for SCENE under SPEC on CANVAS (the caller resolves the canvas:
 // see resolve_canvas in render.h). Parts without a model are skipped.
 void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas,

@@ -142,11 +142,20 @@ class Runner {
     cv_.notify_all();
   }
 
+  void warn(size_t job) {
+    if (!opt_.errors_out) return;
+    const std::vector<std::string> warnings = jobs_[job]->warnings();
+    if (!warnings.empty()) clear_bar();
+    for (const std::string& w : warnings)
+      std::fprintf(opt_.errors_out, "cvrsplat: %s: warning: %s\n", jobs_[job]->label().c_str(), w.c_str());
+  }
+
   void fail(size_t job, const std::string& message) {
     JobState& js = state_[job];
     js.failed = js.finished = true;
     ++report_.base.failed;
     clear_bar();
+    warn(job);
     // Errors that already name the input are not prefixed with it twice.
     const std::string label = jobs_[job]->label();
     const bool named = message.rfind(label + ":", 0) == 0;
@@ -166,6 +175,7 @@ class Runner {
     js.finished = true;
     ++report_.base.ok;
     report_.base.views += js.steps;
+    warn(job);
     if (mode_ == Progress::lines && opt_.lines_out) {
       const double s = std::chrono::duration<double>(Clock::now() - js.start).count();
       nlohmann::ordered_json line{{"file", jobs_[job]->label()}, {"ok", true}, {"views", js.steps},

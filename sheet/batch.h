@@ -36,6 +36,9 @@ class BatchJob {
   virtual core::Result<int> open() = 0;   // → number of steps (0 allowed)
   virtual core::Status step(int i) = 0;
   virtual core::Result<std::vector<std::string>> close() = 0;
+  // Problems that did not stop the job (e.g. a model without a palette),
+  // printed to errors_out as "LABEL: warning: ..." once the job has finished.
+  virtual std::vector<std::string> warnings() const { return {}; }
 };
 
 enum class Progress { automatic, bar, lines, none };

@@ -49,6 +49,7 @@ struct SheetSpec {
   bool indexed = false;       // keep palette indices and coverage
   uint8_t shadow_alpha = 60;  // shadow pixels: black at this alpha (INFERRED "darken by 60")
   render::Kernel kernel = render::Kernel::best;  // scalar: the unit drawn by the reference kernel (golden tests)
+  bool allow_empty = false;  // write a sheet with nothing drawn instead of failing (--allow-empty)
 };
 
 // One frame of the sheet.

@@ -5,6 +5,7 @@
 #include "core/cvr_read.h"
 #include "io/sha256.h"
 #include "io/atomic_file.h"
+#include "render/scene_warnings.h"
 
 namespace cvrsplat::sheet {
 namespace {
@@ -17,6 +18,7 @@ class SheetJob final : public SheetBuilderJob {
       : in_(std::move(in)), opt_(o), refuse_(std::move(refuse)) {}
 
   std::string label() const override { return in_.label; }
+  std::vector<std::string> warnings() const override { return warnings_; }
 
   core::Result<int> open() override {
     if (!refuse_.empty()) return error(refuse_);
@@ -54,6 +56,7 @@ class SheetJob final : public SheetBuilderJob {
       scene_.parts.push_back(part);
     }
     if (auto st = check_sheet_frames(scene_, opt_.spec); !st) return st.error();
+    warnings_ = scene_warnings(scene_);
     builder_ = std::make_unique<SheetBuilder>(scene_, opt_.spec);
     if (builder_->views() == 0)
       return error("frames " + std::to_string(opt_.spec.first_frame) + "-" +
@@ -90,6 +93,7 @@ class SheetJob final : public SheetBuilderJob {
   const SheetJobOptions opt_;
   std::string refuse_;
   SheetMeta meta_;
+  std::vector<std::string> warnings_;
   std::vector<std::unique_ptr<core::Model>> models_;
   render::Scene scene_;
 };

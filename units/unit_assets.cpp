@@ -83,6 +83,12 @@ core::Result<UnitData> load_unit_data(const std::string& folder) {
   if (!vbp_path) return vbp_path.error();
   auto vbp = core::load_cvr(vbp_path.value());
   if (!vbp) return vbp.error();
+  // The faction and armour tables are tints of VBP's shade table: without its
+  // PALETTE_DATA they would all be black, so no unit colour could be right.
+  if (!vbp->has_palette)
+    return core::Error{vbp_path.value(), {}, 0,
+                       "the faction colour template has no PALETTE_DATA (its shade table makes every "
+                       "faction and armour colour)"};
   d.colours = unit_colours(vbp.value(), d.palette, d.keys);
 
   for (PartOffset o : kAnimOffsets) {
