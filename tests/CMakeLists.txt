@@ -29,10 +29,15 @@ function(cvrsplat_test name)
 endfunction()
 
 cvrsplat_test(test_core SOURCES test_cvr_read.cpp test_real_decode.cpp test_walk_simd.cpp LIBS hwy::hwy)
-cvrsplat_test(test_robust SOURCES test_robust.cpp)
+cvrsplat_test(test_robust SOURCES test_robust.cpp alloc_counter.cpp)
 # GCC 12 falsely warns that inlined library code frees interior pointers through
 # the test's replacement operator delete.
 target_compile_options(test_robust PRIVATE -Wno-free-nonheap-object)
+# Hostile inputs built in code (issue 15): allocation-counted, and the CLI runs.
+cvrsplat_test(test_hostile SOURCES test_hostile_inputs.cpp alloc_counter.cpp LIBS cvrsplat::render)
+target_compile_options(test_hostile PRIVATE -Wno-free-nonheap-object)
+target_compile_definitions(test_hostile PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
+add_dependencies(test_hostile cvrsplat)
 cvrsplat_test(test_image SOURCES test_image.cpp test_image_diff.cpp test_image_refs.cpp
   LIBS cvrsplat::units PNG::PNG nlohmann_json::nlohmann_json)
 target_compile_definitions(test_image PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")

@@ -3,29 +3,16 @@
 // by counting every allocation rather than by timing.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <new>
 #include <random>
 
 #include "core/chunks.h"
 #include "core/cvr_read.h"
+#include "tests/alloc_counter.h"
 #include "tests/testutil.h"
-
-// ---- allocation counter (this test binary only) ----------------------------
-namespace {
-std::atomic<uint64_t> g_allocated{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  g_allocated.fetch_add(n, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace cvrsplat;
 namespace fs = std::filesystem;
@@ -38,9 +25,9 @@ struct Decoded {
 };
 
 Decoded decode_counting(const std::vector<uint8_t>& bytes) {
-  const uint64_t before = g_allocated.load();
+  const uint64_t before = test::allocated_bytes();
   auto m = core::read_cvr(bytes, "sweep");
-  const uint64_t used = g_allocated.load() - before;
+  const uint64_t used = test::allocated_bytes() - before;
   return {m.ok(), used};
 }
 
@@ -160,10 +147,10 @@ TEST(Robust, HugeRandomFileFailsAfterEightBytes) {
     for (int i = 0; i < 4096; ++i) out.put(char(rng()));
   }
   fs::resize_file(p, uint64_t(1) << 30);  // sparse: no 1 GiB written to disk
-  const uint64_t before = g_allocated.load();
+  const uint64_t before = test::allocated_bytes();
   core::ReadStats stats;
   auto m = core::load_cvr(p.string(), &stats);
-  const uint64_t used = g_allocated.load() - before;
+  const uint64_t used = test::allocated_bytes() - before;
   fs::remove(p);
   ASSERT_FALSE(m.ok());
   EXPECT_EQ(stats.bytes_read, 8u);
@@ -187,4 +174,82 @@ TEST(Robust, FileSizeMismatchIsCaughtFromTheHeader) {
   ASSERT_FALSE(m.ok());
   EXPECT_EQ(stats.bytes_read, 8u);
   EXPECT_NE(m.error().message.find("claims"), std::string::npos);
+}
+
+// Issue 15 class 1: containers nested far deeper than the game's 5 levels.
+// The chunk listing of `info` used to recurse once per level (15,000 levels
+// overflowed the stack) and indent each line by its depth (quadratic text).
+
+TEST(Robust, ChunkNestingDeeperThanTheCapIsAnErrorNamingIt) {
+  const auto deep = test::nested_containers(core::kTagSceneContainer, 15000);
+  const uint64_t before = test::allocated_bytes();
+  auto tree = core::chunk_tree(deep, "deep");
+  const uint64_t used = test::allocated_bytes() - before;
+  ASSERT_FALSE(tree.ok());
+  EXPECT_NE(tree.error().message.find(std::to_string(core::kMaxChunkDepth)), std::string::npos)
+      << tree.error().to_string();
+  EXPECT_LE(used, bound(deep.size()));
+  // The decoder only descends into known containers: the inner ones are skipped as unknown.
+  EXPECT_TRUE(core::read_cvr(deep).ok());
+
+  // At the cap everything is listed: FILE plus 63 levels.
+  auto at_cap = core::chunk_tree(test::nested_containers(core::kTagSceneContainer, core::kMaxChunkDepth - 1), "cap");
+  ASSERT_TRUE(at_cap.ok()) << at_cap.error().to_string();
+  EXPECT_EQ(at_cap->size(), size_t(core::kMaxChunkDepth));
+  EXPECT_EQ(at_cap->back().depth, core::kMaxChunkDepth - 1);
+  EXPECT_FALSE(core::chunk_tree(test::nested_containers(core::kTagSceneContainer, core::kMaxChunkDepth), "over").ok());
+}
+
+// Issue 15 class 2: LOD headers 42 bytes apart whose blocks each run to the
+// end of the payload alias the same bytes; each block reserved voxels for all
+// of them (a 253 KB file took 2.26 GB). Overlap is an error, found before the
+// second block reserves anything; disjoint blocks packed as densely as the
+// format allows stay within the bound.
+namespace {
+std::vector<uint8_t> lod_chain(int blocks, uint32_t spacing, bool to_end, size_t tail) {
+  const size_t payload = size_t(blocks) * spacing + tail;
+  std::vector<uint8_t> p(payload, 0);  // zero entries: direction 0, a valid step
+  for (int k = 0; k < blocks; ++k) {
+    const size_t h = size_t(k) * spacing;
+    const bool last = k + 1 == blocks;
+    const uint32_t last_byte = to_end ? uint32_t(payload - h - 1) : spacing - 1 + (last ? uint32_t(tail) : 0);
+    set_u32(p, h + 0x00, last ? 0 : core::kFlagNextLod);
+    set_u32(p, h + 0x04, uint32_t(payload - h));
+    set_u32(p, h + 0x08, 0x3f800000);  // 1.0 units per voxel
+    set_u32(p, h + 0x0C, last ? uint32_t(payload - h) : spacing);
+    set_u32(p, h + 0x10, last_byte);
+    set_u32(p, h + 0x26, 0);  // no entries: only the reservation for the block's bytes is at stake
+  }
+  auto obj = test::chunk(core::kTagObjectContainer,
+                         test::chunk(core::kTagGeometryContainer, test::chunk(core::kTagVoxelObject, p)));
+  return test::chunk(core::kTagFile, test::chunk(core::kTagSceneContainer, obj));
+}
+}  // namespace
+
+TEST(Robust, OverlappingLodBlocksAreAnErrorWithinTheMemoryBound) {
+  for (int blocks : {2, 100, 6000}) {
+    const auto file = lod_chain(blocks, core::kVoxelHeaderSize, true, 4096);
+    const auto d = decode_counting(file);
+    EXPECT_FALSE(d.ok) << blocks;
+    EXPECT_LE(d.allocated, bound(file.size())) << blocks << " blocks";
+    auto m = core::read_cvr(file);
+    ASSERT_FALSE(m.ok());
+    EXPECT_NE(m.error().message.find("overlap"), std::string::npos) << m.error().to_string();
+  }
+  // A next header one byte before the block's end: still an overlap.
+  auto file = lod_chain(2, 100, false, 64);
+  set_u32(file, 8 + 8 + 8 + 8 + 8 + 0x10, 100);  // FILE/SCENE/OBJECT/GEOMETRY/VOXEL headers, then block 0's +0x10
+  EXPECT_FALSE(core::read_cvr(file).ok());
+}
+
+TEST(Robust, DenselyPackedDisjointLodBlocksStayWithinTheMemoryBound) {
+  // 6000 minimal blocks (header + 5 padding bytes), each ending where the next begins.
+  const auto file = lod_chain(6000, core::kVoxelHeaderSize + core::kBlockPadding, false, 3000);
+  const auto d = decode_counting(file);
+  auto m = core::read_cvr(file);
+  ASSERT_TRUE(m.ok()) << m.error().to_string();
+  EXPECT_EQ(m->objects[0].lods.size(), 6000u);
+  EXPECT_LE(d.allocated, bound(file.size()));
+  std::printf("6000 disjoint LOD blocks: %.2f bytes allocated per input byte\n",
+              double(d.allocated) / double(file.size()));
 }

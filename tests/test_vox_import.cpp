@@ -427,39 +427,14 @@ TEST(VoxImport, CorruptedFilesGiveErrorsOrModelsNeverCrashes) {
 }
 
 TEST(VoxImport, SceneGraphTranslationsAndRotations) {
-  auto str = [](test::Bytes& b, const std::string& s) { b.u32(uint32_t(s.size())).str(s); };
-  auto chunk = [](const char* id, const test::Bytes& content) {
-    test::Bytes c;
-    c.raw({uint8_t(id[0]), uint8_t(id[1]), uint8_t(id[2]), uint8_t(id[3])}).u32(uint32_t(content.size())).u32(0);
-    return c.raw(content.b);
-  };
-  auto trn = [&](int id, int child, const std::string& name, const std::string& r, const std::string& t) {
-    test::Bytes c;
-    c.u32(uint32_t(id));
-    c.u32(name.empty() ? 0 : 1);
-    if (!name.empty()) { str(c, "_name"); str(c, name); }
-    c.u32(uint32_t(child)).u32(0xffffffffu).u32(0).u32(1);
-    c.u32(uint32_t(!r.empty() + !t.empty()));
-    if (!r.empty()) { str(c, "_r"); str(c, r); }
-    if (!t.empty()) { str(c, "_t"); str(c, t); }
-    return chunk("nTRN", c);
-  };
-  test::Bytes size, xyzi, grp, shp1, shp2;
-  size.u32(3).u32(1).u32(1);
-  xyzi.u32(3).raw({0, 0, 0, 1, 1, 0, 0, 1, 2, 0, 0, 1});  // a bar along x
-  grp.u32(1).u32(0).u32(2).u32(2).u32(4);
-  shp1.u32(3).u32(0).u32(1).u32(0).u32(0);
-  shp2.u32(5).u32(0).u32(1).u32(0).u32(0);
   // The spec's example rotation: rows (0 1 0), (0 0 -1), (-1 0 0).
   const int r = (1 << 0) | (2 << 2) | (0 << 4) | (1 << 5) | (1 << 6);
-  test::Bytes children;
-  for (const auto& c : {chunk("SIZE", size), chunk("XYZI", xyzi), trn(0, 1, "", "", ""), chunk("nGRP", grp),
-                        trn(2, 3, "plain", "", "10 0 0"), chunk("nSHP", shp1),
-                        trn(4, 5, "turned", std::to_string(r), "-10 0 5"), chunk("nSHP", shp2)})
-    children.raw(c.b);
-  test::Bytes file;
-  file.raw({'V', 'O', 'X', ' '}).u32(200).raw({'M', 'A', 'I', 'N'}).u32(0).u32(uint32_t(children.size())).raw(children.b);
-  auto scene = import::parse_vox(file.b, "graph");
+  const auto file = test::vox_file({test::vox_model(3, 1, 1, {{0, 0, 0, 1}, {1, 0, 0, 1}, {2, 0, 0, 1}}),  // a bar along x
+                                    test::vox_trn(0, 1), test::vox_grp(1, {2, 4}),
+                                    test::vox_trn(2, 3, "plain", "", "10 0 0"), test::vox_shp(3, 0),
+                                    test::vox_trn(4, 5, "turned", std::to_string(r), "-10 0 5"),
+                                    test::vox_shp(5, 0)});
+  auto scene = import::parse_vox(file, "graph");
   ASSERT_TRUE(scene.ok()) << scene.error().to_string();
   ASSERT_EQ(scene->instances.size(), 2u);
   EXPECT_EQ(scene->instances[0].name, "plain");

@@ -79,4 +79,63 @@ std::vector<uint8_t> cat(std::initializer_list<std::vector<uint8_t>> parts) {
   return out;
 }
 
+std::vector<uint8_t> nested_containers(uint32_t tag, int levels) {
+  std::vector<uint8_t> inner;
+  for (int i = 0; i < levels; ++i) inner = chunk(tag, inner);
+  return chunk(0x00525643, inner);  // FILE
+}
+
+Bytes vox_chunk(const char* id, const Bytes& content) {
+  Bytes c;
+  c.raw({uint8_t(id[0]), uint8_t(id[1]), uint8_t(id[2]), uint8_t(id[3])}).u32(uint32_t(content.size())).u32(0);
+  return c.raw(content.b);
+}
+
+namespace {
+void vox_str(Bytes& b, const std::string& s) { b.u32(uint32_t(s.size())).str(s); }
+}  // namespace
+
+Bytes vox_trn(int id, int child, const std::string& name, const std::string& rotation,
+              const std::string& translation) {
+  Bytes c;
+  c.u32(uint32_t(id));
+  c.u32(name.empty() ? 0 : 1);
+  if (!name.empty()) { vox_str(c, "_name"); vox_str(c, name); }
+  c.u32(uint32_t(child)).u32(0xffffffffu).u32(0).u32(1);  // child, reserved, layer, one frame
+  c.u32(uint32_t(!rotation.empty() + !translation.empty()));
+  if (!rotation.empty()) { vox_str(c, "_r"); vox_str(c, rotation); }
+  if (!translation.empty()) { vox_str(c, "_t"); vox_str(c, translation); }
+  return vox_chunk("nTRN", c);
+}
+
+Bytes vox_grp(int id, const std::vector<int>& children) {
+  Bytes c;
+  c.u32(uint32_t(id)).u32(0).u32(uint32_t(children.size()));
+  for (int k : children) c.u32(uint32_t(k));
+  return vox_chunk("nGRP", c);
+}
+
+Bytes vox_shp(int id, int model) {
+  Bytes c;
+  c.u32(uint32_t(id)).u32(0).u32(1).u32(uint32_t(model)).u32(0);
+  return vox_chunk("nSHP", c);
+}
+
+Bytes vox_model(int sx, int sy, int sz, const std::vector<std::array<uint8_t, 4>>& voxels) {
+  Bytes size, xyzi;
+  size.u32(uint32_t(sx)).u32(uint32_t(sy)).u32(uint32_t(sz));
+  xyzi.u32(uint32_t(voxels.size()));
+  for (const auto& v : voxels) xyzi.raw({v[0], v[1], v[2], v[3]});
+  Bytes out = vox_chunk("SIZE", size);
+  return out.raw(vox_chunk("XYZI", xyzi).b);
+}
+
+std::vector<uint8_t> vox_file(const std::vector<Bytes>& chunks) {
+  Bytes children;
+  for (const Bytes& c : chunks) children.raw(c.b);
+  Bytes file;
+  file.raw({'V', 'O', 'X', ' '}).u32(200).raw({'M', 'A', 'I', 'N'}).u32(0).u32(uint32_t(children.size()));
+  return file.raw(children.b).b;
+}
+
 }  // namespace cvrsplat::test

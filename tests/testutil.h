@@ -2,6 +2,7 @@
 // for byte-array fixtures.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <initializer_list>
 #include <optional>
@@ -50,5 +51,17 @@ struct Bytes {
 // A chunk: tag, size = 8 + payload, payload.
 std::vector<uint8_t> chunk(uint32_t tag, const std::vector<uint8_t>& payload);
 std::vector<uint8_t> cat(std::initializer_list<std::vector<uint8_t>> parts);
+// A FILE chunk holding LEVELS chunks of TAG, each inside the one before.
+std::vector<uint8_t> nested_containers(uint32_t tag, int levels);
+
+// MagicaVoxel .vox fixtures (ephtracy's spec): a chunk "ID" with its content
+// and no children; scene-graph nodes; a whole file (VOX 200, MAIN holding CHUNKS).
+Bytes vox_chunk(const char* id, const Bytes& content);
+Bytes vox_trn(int id, int child, const std::string& name = {}, const std::string& rotation = {},
+              const std::string& translation = {});
+Bytes vox_grp(int id, const std::vector<int>& children);
+Bytes vox_shp(int id, int model);
+Bytes vox_model(int sx, int sy, int sz, const std::vector<std::array<uint8_t, 4>>& voxels);  // SIZE + XYZI
+std::vector<uint8_t> vox_file(const std::vector<Bytes>& chunks);
 
 }  // namespace cvrsplat::test
