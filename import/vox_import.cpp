@@ -123,7 +123,7 @@ class GraphWalk {
   core::Status collect(int id, const std::array<int, 9>& r, const std::array<int64_t, 3>& t,
                  const std::string& name) {
     auto it = nodes_.find(id);
-    if (it == nodes_.end()) return Ok{};  // a dangling reference draws nothing, as in MagicaVoxel
+    if (it == nodes_.end()) return core::Ok{};  // a dangling reference draws nothing, as in MagicaVoxel
     if (std::find(path_.begin(), path_.end(), id) != path_.end())
       return fail("node " + std::to_string(id) + " contains itself (a cycle in the scene graph)");
     if (path_.size() >= size_t(kMaxVoxDepth))
@@ -162,7 +162,7 @@ class GraphWalk {
         out_.instances.push_back(VoxInstance{m, r, {int(t[0]), int(t[1]), int(t[2])}, name});
       }
     }
-    return Ok{};
+    return core::Ok{};
   }
 
   core::Error fail(const std::string& message) const { return core::Error{label_, "nTRN/nGRP/nSHP", 0, message}; }

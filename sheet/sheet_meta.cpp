@@ -173,7 +173,7 @@ core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
   // A sheet with no pixel drawn (an animation-only file, an empty or fully
   // hidden model, non-finite poses) is an error unless asked for: writing it
   // and reporting "ok" hid the problem.
-  if (!spec.allow_empty && !any_pixel(sheet.rgba, [](const Rgba8& p) { return p.a != 0; }))
+  if (!spec.allow_empty && !render::any_pixel(sheet.rgba, [](const render::Rgba8& p) { return p.a != 0; }))
     return core::Error{meta.name, {}, 0,
                        "nothing to draw: no voxel is visible in any cell (an animation-only or empty "
                        "model?); --allow-empty writes the empty sheet"};
