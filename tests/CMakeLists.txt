@@ -34,7 +34,7 @@ cvrsplat_test(test_robust SOURCES test_robust.cpp alloc_counter.cpp)
 # the test's replacement operator delete.
 target_compile_options(test_robust PRIVATE -Wno-free-nonheap-object)
 # Hostile inputs built in code (issue 15): allocation-counted, and the CLI runs.
-cvrsplat_test(test_hostile SOURCES test_hostile_inputs.cpp alloc_counter.cpp LIBS cvrsplat::render)
+cvrsplat_test(test_hostile SOURCES test_hostile_inputs.cpp alloc_counter.cpp LIBS cvrsplat::units)
 target_compile_options(test_hostile PRIVATE -Wno-free-nonheap-object)
 target_compile_definitions(test_hostile PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_hostile cvrsplat)

@@ -15,11 +15,11 @@
 #include "core/chunks.h"
 #include "core/cvr_read.h"
 #include "core/cvr_write.h"
-#include "core/game_dir.h"
-#include "core/sha256.h"
-#include "core/vox_import.h"
-#include "render/recipe.h"
-#include "render/units/unit_assets.h"
+#include "import/vox_import.h"
+#include "io/sha256.h"
+#include "sheet/recipe.h"
+#include "units/game_dir.h"
+#include "units/unit_assets.h"
 #include "tests/alloc_counter.h"
 #include "tests/testutil.h"
 
@@ -98,15 +98,15 @@ TEST_F(Hostile, EveryInputReaderRefusesDirectoriesAndFifosAtOnce) {
   for (const Case& c : {Case{dir, "is a directory"}, Case{pipe, "not a regular file"}}) {
     expect_fails_with(core::read_file_bytes(c.path), c.expect);
     expect_fails_with(core::load_cvr(c.path), c.expect);
-    expect_fails_with(core::load_vox(c.path, {}), c.expect);
-    expect_fails_with(render::read_recipe(c.path), c.expect);
-    expect_fails_with(core::sha256_file(c.path), c.expect);
+    expect_fails_with(import::load_vox(c.path, {}), c.expect);
+    expect_fails_with(sheet::read_recipe(c.path), c.expect);
+    expect_fails_with(io::sha256_file(c.path), c.expect);
   }
   // Game files: alpha.txt as a FIFO, palette.pcx as a directory.
   const std::string game = subdir("game");
   EXPECT_EQ(::mkfifo((fs::path(game) / "alpha.txt").c_str(), 0600), 0);
   fs::create_directories(fs::path(game) / "palette.pcx");
-  auto gd = core::GameDir::open(game);
+  auto gd = units::GameDir::open(game);
   ASSERT_TRUE(gd.ok()) << gd.error().to_string();
   expect_fails_with(gd->read("alpha.txt"), "not a regular file");
   expect_fails_with(gd->read("palette.pcx"), "is a directory");
@@ -136,7 +136,7 @@ TEST_F(Hostile, CommandsFailAtOnceOnADirectoryOrFifo) {
 namespace {
 std::vector<std::array<uint8_t, 4>> two_voxels() { return {{1, 1, 1, 1}, {2, 1, 1, 1}}; }
 
-core::Result<core::VoxScene> parse(const std::vector<uint8_t>& b) { return core::parse_vox(b, "hostile.vox"); }
+core::Result<import::VoxScene> parse(const std::vector<uint8_t>& b) { return import::parse_vox(b, "hostile.vox"); }
 
 void expect_error(const std::vector<uint8_t>& file, const std::string& what) {
   auto s = parse(file);
@@ -186,7 +186,7 @@ TEST(HostileVox, DepthInstanceAndExpansionCapsAreErrorsWithinBoundedMemory) {
   expect_error(wide_file, "more than 4096 shape instances");
   const uint64_t used = test::allocated_bytes() - before;
   // The node table is proportional to the file; the instances stop at the cap.
-  EXPECT_LE(used, 16 * wide_file.size() + uint64_t(core::kMaxVoxInstances) * 256) << used;
+  EXPECT_LE(used, 16 * wide_file.size() + uint64_t(import::kMaxVoxInstances) * 256) << used;
   std::printf("70,000 instances: %.1f MB allocated for a %.1f MB file\n", double(used) / 1e6,
               double(wide_file.size()) / 1e6);
 
@@ -204,7 +204,7 @@ TEST(HostileVox, TranslationsThatWouldWrapAreErrors) {
   expect_error(test::vox_file({model, test::vox_trn(0, 1, "", "", "0 -2147483648 0"), test::vox_shp(1, 0)}),
                "beyond");
   // Each within the cap, their sum along the path not.
-  const std::string t = std::to_string(core::kMaxVoxTranslation) + " 0 0";
+  const std::string t = std::to_string(import::kMaxVoxTranslation) + " 0 0";
   expect_error(test::vox_file({model, test::vox_trn(0, 1, "", "", t), test::vox_trn(1, 2, "", "", t),
                                test::vox_shp(2, 0)}),
                "adds up to");
@@ -213,7 +213,7 @@ TEST(HostileVox, TranslationsThatWouldWrapAreErrors) {
                                    test::vox_trn(2, 3, "", "", "-20000 0 0"), test::vox_shp(3, 0),
                                    test::vox_trn(4, 5, "", "", "20000 0 0"), test::vox_shp(5, 0)}));
   ASSERT_TRUE(far.ok()) << far.error().to_string();
-  EXPECT_FALSE(core::model_from_vox(*far, {}).ok());
+  EXPECT_FALSE(import::model_from_vox(*far, {}).ok());
 }
 
 TEST(HostileVox, WorkFollowsTheVoxelsNotTheDeclaredGrid) {
@@ -223,7 +223,7 @@ TEST(HostileVox, WorkFollowsTheVoxelsNotTheDeclaredGrid) {
   auto scene = parse(test::vox_file(models));
   ASSERT_TRUE(scene.ok()) << scene.error().to_string();
   const uint64_t before = test::allocated_bytes();
-  auto m = core::model_from_vox(*scene, {});
+  auto m = import::model_from_vox(*scene, {});
   const uint64_t used = test::allocated_bytes() - before;
   ASSERT_TRUE(m.ok()) << m.error().to_string();
   EXPECT_EQ(m->objects.size(), 200u);
@@ -235,7 +235,7 @@ TEST(HostileVox, WorkFollowsTheVoxelsNotTheDeclaredGrid) {
   scene = parse(test::vox_file(models));
   ASSERT_TRUE(scene.ok());
   const uint64_t before2 = test::allocated_bytes();
-  auto refused = core::model_from_vox(*scene, {});
+  auto refused = import::model_from_vox(*scene, {});
   ASSERT_FALSE(refused.ok());
   EXPECT_TRUE(has(refused.error().message, "grid cells")) << refused.error().to_string();
   EXPECT_LT(test::allocated_bytes() - before2, 1u << 20);
@@ -251,8 +251,8 @@ TEST(HostileVox, CroppingToTheVoxelsChangesNothingInTheOutput) {
         tight.push_back({x, y, z, uint8_t(1 + (x + y) % 3)});
         loose.push_back({uint8_t(x + 20), uint8_t(y + 31), uint8_t(z + 7), uint8_t(1 + (x + y) % 3)});
       }
-  auto a = core::model_from_vox(*parse(test::vox_file({test::vox_model(6, 5, 4, tight)})), {});
-  auto b = core::model_from_vox(*parse(test::vox_file({test::vox_model(64, 64, 64, loose)})), {});
+  auto a = import::model_from_vox(*parse(test::vox_file({test::vox_model(6, 5, 4, tight)})), {});
+  auto b = import::model_from_vox(*parse(test::vox_file({test::vox_model(64, 64, 64, loose)})), {});
   ASSERT_TRUE(a.ok() && b.ok());
   const auto& va = a->objects[0].lods[0].voxels;
   const auto& vb = b->objects[0].lods[0].voxels;
@@ -272,17 +272,17 @@ TEST_F(Hostile, RecipePartsAndSizeAreCapped) {
     for (size_t i = 0; i < parts; ++i) s += std::string(i ? "," : "") + "{\"file\": \"part" + std::to_string(i) + ".cvr\"}";
     return s + "]}";
   };
-  auto at_cap = render::read_recipe(write("cap.json", recipe(render::kMaxRecipeParts)));
+  auto at_cap = sheet::read_recipe(write("cap.json", recipe(sheet::kMaxRecipeParts)));
   ASSERT_TRUE(at_cap.ok()) << at_cap.error().to_string();
-  EXPECT_EQ(at_cap->parts.size(), render::kMaxRecipeParts);
-  auto over = render::read_recipe(write("over.json", recipe(render::kMaxRecipeParts + 1)));
+  EXPECT_EQ(at_cap->parts.size(), sheet::kMaxRecipeParts);
+  auto over = sheet::read_recipe(write("over.json", recipe(sheet::kMaxRecipeParts + 1)));
   ASSERT_FALSE(over.ok());
   EXPECT_TRUE(has(over.error().message, "at most 256")) << over.error().to_string();
   // 100,000 parts (2.2 MB): refused by its size before a byte is parsed.
   const std::string big = write("big.json", recipe(100000));
-  ASSERT_GT(fs::file_size(big), render::kMaxRecipeBytes);
+  ASSERT_GT(fs::file_size(big), sheet::kMaxRecipeBytes);
   const uint64_t before = test::allocated_bytes();
-  auto huge = render::read_recipe(big);
+  auto huge = sheet::read_recipe(big);
   EXPECT_LT(test::allocated_bytes() - before, 64u * 1024);
   ASSERT_FALSE(huge.ok());
   EXPECT_TRUE(has(huge.error().message, "over the limit")) << huge.error().to_string();
@@ -419,7 +419,7 @@ TEST_F(Hostile, AnEmptyFactionTemplateIsAnError) {
     if (low != "vbp.cvr") fs::create_symlink(fs::absolute(e.path()), fs::path(game) / e.path().filename());
   }
   write("game/VBP.cvr", test::chunk(core::kTagFile, {}));
-  auto data = render::load_unit_data(game);
+  auto data = units::load_unit_data(game);
   ASSERT_FALSE(data.ok());
   EXPECT_TRUE(has(data.error().to_string(), "VBP.cvr")) << data.error().to_string();
   EXPECT_TRUE(has(data.error().message, "no PALETTE_DATA")) << data.error().to_string();
