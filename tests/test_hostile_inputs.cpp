@@ -355,6 +355,9 @@ TEST_F(Hostile, NothingToDrawFailsUnlessAllowed) {
   const std::vector<std::pair<std::string, std::vector<uint8_t>>> cases{
       {"eight.cvr", test::chunk(core::kTagFile, {})}, {"anim_only.cvr", bytes_of(anim_only)}};
   for (const auto& [name, bytes] : cases) {
+    // The previous case's --allow-empty run wrote these: start each case without them.
+    fs::remove(path("r.png"));
+    fs::remove_all(path("sheets"));
     const std::string in = write(name, bytes);
     auto run = cli("render '" + in + "' -o '" + path("r.png") + "'");
     EXPECT_EQ(run.code, 1) << name << "\n" << run.out;
