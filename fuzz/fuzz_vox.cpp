@@ -24,6 +24,7 @@ constexpr size_t kMaxBlockVoxels = 64;
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace cvrsplat::core;
+  namespace import = cvrsplat::import;
   auto scene = import::parse_vox(std::span<const uint8_t>(data, size), "fuzz");
   if (!scene) return 0;
   uint64_t volume = 0, voxels = 0;
