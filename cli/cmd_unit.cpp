@@ -44,7 +44,7 @@ struct UnitCommon {
   std::string smac, out;
   int faction = 1, counter = 0, shadow_alpha = 60;
   std::string facings = "all", frames = "all";
-  bool animate = false, indexed = false, shadow = false, composite = false, html = false;
+  bool animate = false, indexed = false, shadow = false, composite = false, html = false, allow_empty = false;
   int padding = 1, png_level = 1, max_size = render::kDefaultMaxSize;
   std::string layout = "grid", meta = "hash";
   ViewArgs view;
@@ -92,6 +92,7 @@ void add_common(CLI::App& app, UnitCommon& c) {
   app.add_flag("--animate", c.animate, "columns = counters 0..N-1 (the animated parts' frames)");
   add_view_options(app, c.view);
   app.add_flag("--indexed", c.indexed, "also NAME_indexed.png: 8-bit, the game palette");
+  app.add_flag("--allow-empty", c.allow_empty, "write sheets with nothing drawn (else the job fails)");
   add_shadow_options(app, c.shadow, c.composite);
   app.add_option("--layout", c.layout, "grid | packed")->check(CLI::IsMember({"grid", "packed"}, CLI::ignore_case));
   app.add_option("--meta", c.meta, "hash | array | aseprite (TexturePacker JSON Hash / Array, Aseprite's array)")
@@ -124,6 +125,7 @@ bool sheet_options(const char* cmd, const UnitCommon& c, sheet::SheetJobOptions&
   o.spec.indexed = c.indexed, o.spec.shadow = c.shadow, o.spec.composite = c.composite;
   o.spec.padding = c.padding;
   o.spec.max_size = c.max_size;
+  o.spec.allow_empty = c.allow_empty;
   o.spec.layout = c.layout == "packed" ? sheet::SheetLayout::packed : sheet::SheetLayout::grid;
   o.format = c.meta == "array"      ? sheet::MetaFormat::array
              : c.meta == "aseprite" ? sheet::MetaFormat::aseprite

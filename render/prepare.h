@@ -84,6 +84,10 @@ struct ObjectPose {
 };
 std::optional<ObjectPose> object_pose(const ScenePart& part, size_t object, const ViewSpec& spec);
 
+// The animation object I of PART takes its poses from: the --anim model's
+// object I when it has one, else the model's own; nullptr for none.
+const core::Animation* part_animation(const ScenePart& part, size_t i);
+
 // Fills OUT for SCENE under SPEC on CANVAS (the caller resolves the canvas:
 // see resolve_canvas in render.h). Parts without a model are skipped. With
 // ONLY (one flag per slot), only the objects whose flag is set are prepared.

@@ -151,11 +151,20 @@ class Runner {
     cv_.notify_all();
   }
 
+  void warn(size_t job) {
+    if (!opt_.errors_out) return;
+    const std::vector<std::string> warnings = jobs_[job]->warnings();
+    if (!warnings.empty()) clear_bar();
+    for (const std::string& w : warnings)
+      std::fprintf(opt_.errors_out, "cvrsplat: %s: warning: %s\n", jobs_[job]->label().c_str(), w.c_str());
+  }
+
   void fail(size_t job, const std::string& message, const std::string& kind) {
     JobState& js = state_[job];
     js.failed = js.finished = true;
     ++report_.base.failed;
     clear_bar();
+    warn(job);
     // Errors that already name the input are not prefixed with it twice.
     // Both come from outside (file names, exception texts): shown printable
     // (core/text.h), as Error::to_string already is.
@@ -179,6 +188,7 @@ class Runner {
     js.finished = true;
     ++report_.base.ok;
     report_.base.views += js.steps;
+    warn(job);
     if (mode_ == Progress::lines && opt_.lines_out) {
       const double s = std::chrono::duration<double>(Clock::now() - js.start).count();
       nlohmann::ordered_json line{{"file", jobs_[job]->label()}, {"ok", true}, {"views", js.steps},

@@ -62,6 +62,7 @@ struct SheetSpec {
   // every view alone, the reference the composed bytes are tested against.
   bool compose = true;
   int max_size = render::kDefaultMaxSize;  // largest sheet side in pixels (`--max-size`)
+  bool allow_empty = false;  // write a sheet with nothing drawn instead of failing (--allow-empty)
 };
 
 // One frame of the sheet.

@@ -6,6 +6,7 @@
 #include "io/sha256.h"
 #include "io/atomic_file.h"
 #include "render/stage_stats.h"
+#include "render/scene_warnings.h"
 
 namespace cvrsplat::sheet {
 namespace {
@@ -18,6 +19,7 @@ class SheetJob final : public SheetBuilderJob {
       : in_(std::move(in)), opt_(o), refuse_(std::move(refuse)) {}
 
   std::string label() const override { return in_.label; }
+  std::vector<std::string> warnings() const override { return warnings_; }
 
   core::Result<int> open() override {
     if (!refuse_.empty()) return error(refuse_);
@@ -54,6 +56,7 @@ class SheetJob final : public SheetBuilderJob {
       part.frame = p.frame;
       scene_.parts.push_back(part);
     }
+    warnings_ = scene_warnings(scene_);
     auto builder = SheetBuilder::make(scene_, opt_.spec);
     if (!builder) return builder.error();
     builder_ = std::move(*builder);
@@ -92,6 +95,7 @@ class SheetJob final : public SheetBuilderJob {
   const SheetJobOptions opt_;
   std::string refuse_;
   SheetMeta meta_;
+  std::vector<std::string> warnings_;
   std::vector<std::unique_ptr<core::Model>> models_;
   render::Scene scene_;
 };

@@ -28,7 +28,6 @@
 #include "tests/testutil.h"
 
 using namespace cvrsplat;
-using test::g_allocated;
 namespace fs = std::filesystem;
 using nlohmann::json;
 
@@ -39,9 +38,9 @@ constexpr uint64_t kMiB = 1 << 20;
 // Bytes allocated while FN runs.
 template <class Fn>
 uint64_t allocated_by(Fn&& fn) {
-  const uint64_t before = g_allocated.load();
+  const uint64_t before = test::allocated_bytes();
   fn();
-  return g_allocated.load() - before;
+  return test::allocated_bytes() - before;
 }
 
 // The golden cube as a reader gives it (the import leaves the chains to the writer).
