@@ -75,7 +75,7 @@ def main(src, out_md, out_png):
     sh = med.get("BM_Sheet/VI.cvr/threads:2/real_time")
     if sh:
         targets.append(("VI.cvr sheet (136 views) ≤ 3 ms, 2 threads", f"{fmt_time(sh)} (CPU of the calling thread; wall {sh['real_time']:.3g} {sh['time_unit']})", sh["real_time"] <= 3 and sh["time_unit"] == "ms"))
-    lines.extend(["## Targets (issue 7)", "", "| target | measured (median) | met |", "|---|---|---|"])
+    lines.extend(["## Targets", "", "| target | measured (median) | met |", "|---|---|---|"])
     lines.extend(f"| {t} | {m} | {'yes' if ok else 'no'} |" for t, m, ok in targets)
     lines.extend(["", "Why the unmet ones are not met, with numbers: see *Where the time goes* at the end.", ""])
     def section(title, prefix, cols):

@@ -1,7 +1,7 @@
 // The `diff` report and verdict, shared by `cvrsplat diff` (PNG files,
 // libpng) and the `cvrsplat-diff` executable (any format OpenImageIO reads),
 // which `cvrsplat diff` runs in its place when an input is not a PNG, so
-// that the CLI itself never loads OpenImageIO (issue 16: start-up).
+// that the CLI itself never loads OpenImageIO.
 // Exit codes: 0 PASS, 1 FAILURE (including different sizes), 2 error (a
 // file missing or unreadable, or -o naming an input).
 #pragma once

@@ -1,4 +1,4 @@
-// cvrsplat::import — the .cvrmeta.json sidecar of a .cvr → .vox export (issue 17).
+// cvrsplat::import — the .cvrmeta.json sidecar of a .cvr → .vox export.
 //
 // A .vox holds voxel positions, one colour index per voxel and a palette. The
 // sidecar holds the rest of the .cvr, so that .vox + sidecar rebuild the file

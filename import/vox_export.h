@@ -1,4 +1,4 @@
-// cvrsplat::import — .cvr Model → MagicaVoxel .vox plus its sidecar (issue 17).
+// cvrsplat::import — .cvr Model → MagicaVoxel .vox plus its sidecar.
 //
 // export_vox writes a version-200 .vox (docs/vox-export.md):
 // - each object with geometry becomes one model of its LOD 0 voxels, on the

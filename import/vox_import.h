@@ -1,4 +1,4 @@
-// cvrsplat::import — MagicaVoxel .vox → Model (issue 5).
+// cvrsplat::import — MagicaVoxel .vox → Model.
 //
 // parse_vox reads versions 150 and 200 (ephtracy/voxel-model's spec): the
 // SIZE/XYZI pairs (model id = their order), RGBA (colour i → palette index

@@ -1,4 +1,4 @@
-// cvrsplat::import — .vox + .cvrmeta.json sidecar → the .cvr Model (issue 17).
+// cvrsplat::import — .vox + .cvrmeta.json sidecar → the .cvr Model.
 //
 // rebuild_from_vox takes the header, tables, objects, animation and LOD
 // blocks from the sidecar and the voxels and palette (entries 0–254) from the

@@ -4,7 +4,7 @@
 // (cells outside the grid count as empty), in x-fastest order, as the game's
 // models are hollow shells (cvr-format §2).
 //
-// Normal method (documented for issue 5): the outside is found by a 6-connected
+// Normal method: the outside is found by a 6-connected
 // flood fill from beyond the grid. A surface voxel's normal is the normalised
 // sum of the unit directions from it to every outside cell within Euclidean
 // radius R (default 3). On a flat face farther than R from its edges the

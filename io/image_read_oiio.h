@@ -1,6 +1,6 @@
 // cvrsplat::io — reading any image format through OpenImageIO (target
 // cvrsplat_io_oiio). Linked only by `cvrsplat-diff` and the tests, never by
-// the cvrsplat CLI (issue 16: OpenImageIO loads ~230 shared libraries).
+// the cvrsplat CLI.
 //
 // read_image_oiio reads the first subimage of any file OpenImageIO opens
 // (PNG included: the tests use it as a reader independent of our libpng

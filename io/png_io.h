@@ -3,7 +3,7 @@
 // Both go through libpng (io/png_codec.h): RGBA images (any PNG is read,
 // expanded to 8-bit straight-alpha RGBA) and indexed images, whose raw
 // palette indices survive exactly. No OpenImageIO: the CLI that writes
-// these starts without its libraries (issue 16). Writes are atomic (io/atomic_file.h): the
+// these starts without its libraries. Writes are atomic (io/atomic_file.h): the
 // target is replaced whole or left as it was, and errors name the path.
 // zlib_level is 0 (fastest) .. 9 (smallest); other values are clamped.
 // Nothing here throws; unreadable or malformed files return an Error.

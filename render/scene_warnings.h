@@ -1,7 +1,7 @@
 // cvrsplat::render — what in a scene would draw wrongly without an error.
 //
 // scene_warnings lists, once each, the problems that still leave something
-// drawable but make the picture wrong or partial (issue 15, class 11):
+// drawable but make the picture wrong or partial (class 11):
 // a part whose file had no PALETTE_DATA (black voxels), and objects whose
 // animation gives a non-finite location or matrix in some frame (they are
 // not drawn in those frames: prepare_view skips a non-finite projection).

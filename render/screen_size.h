@@ -1,5 +1,5 @@
 // cvrsplat::render — how big a model is drawn at zoom 0, and the scale that
-// makes an imported model game-sized (issue 17 part 2).
+// makes an imported model game-sized.
 //
 // screen_size is the pixel box of frame 0 at zoom 0 over all 8 facings (the
 // union of view_extent, anchor-relative, as a sheet cell for one frame is

@@ -1,4 +1,4 @@
-// cvrsplat::sheet — a sheet's frames composed from what moves (issue 18).
+// cvrsplat::sheet — a sheet's frames composed from what moves.
 //
 // A pixel's winner is the voxel of smallest key (depth, stream position):
 // the game's strictly-less depth test in stream order keeps the first voxel

@@ -37,7 +37,7 @@ cvrsplat_test(test_robust SOURCES test_robust.cpp alloc_counter.cpp)
 # GCC 12 falsely warns that inlined library code frees interior pointers through
 # the test's replacement operator delete.
 target_compile_options(test_robust PRIVATE -Wno-free-nonheap-object)
-# Hostile inputs built in code (issue 15): allocation-counted, and the CLI runs.
+# Hostile inputs built in code: allocation-counted, and the CLI runs.
 cvrsplat_test(test_hostile SOURCES test_hostile_inputs.cpp alloc_counter.cpp LIBS cvrsplat::units)
 target_compile_options(test_hostile PRIVATE -Wno-free-nonheap-object)
 target_compile_definitions(test_hostile PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
@@ -47,7 +47,7 @@ cvrsplat_test(test_image SOURCES test_image.cpp test_image_diff.cpp test_image_r
 target_compile_definitions(test_image PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_image cvrsplat)  # the CLI smoke tests run the built binary
 cvrsplat_test(test_render SOURCES test_render.cpp test_render_refs.cpp test_render_simd.cpp test_extent_bound.cpp LIBS cvrsplat_png_check cvrsplat::units nlohmann_json::nlohmann_json)
-# Writer (issue 5): the synthetic golden inputs, their generator, the writer/import tests.
+# Writer: the synthetic golden inputs, their generator, the writer/import tests.
 add_library(cvrsplat_golden_inputs STATIC golden_inputs.cpp)
 target_link_libraries(cvrsplat_golden_inputs PUBLIC cvrsplat_flags cvrsplat::import)
 add_executable(make_golden_inputs make_golden_inputs.cpp)
@@ -55,29 +55,29 @@ target_link_libraries(make_golden_inputs PRIVATE cvrsplat_golden_inputs cvrsplat
 cvrsplat_test(test_writer SOURCES test_cvr_write.cpp test_vox_import.cpp LIBS cvrsplat_golden_inputs cvrsplat::units)
 target_compile_definitions(test_writer PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_writer cvrsplat)  # the convert CLI test runs the built binary
-# The normal-code search against its brute-force reference (issue 8: the .vox importer's speed).
+# The normal-code search against its brute-force reference.
 cvrsplat_test(test_normal_code SOURCES test_normal_code_fast.cpp)
-# Game units (issue 9): game-file parsers, colour tables, the vehicle builder's part lists.
+# Game units: game-file parsers, colour tables, the vehicle builder's part lists.
 cvrsplat_test(test_units SOURCES test_game_files.cpp test_units.cpp test_unit_refs.cpp test_unit_cli.cpp
   LIBS cvrsplat_png_check cvrsplat::units nlohmann_json::nlohmann_json)
 target_compile_definitions(test_units PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_units cvrsplat)  # the CLI test runs the built binary
 cvrsplat_test(test_unit_batch SOURCES test_unit_batch.cpp LIBS cvrsplat::units LABELS batch)
-# Sheets and batch (issue 4); the batch tests also run under ThreadSanitizer (label batch).
+# Sheets and batch; the batch tests also run under ThreadSanitizer (label batch).
 cvrsplat_test(test_sheet SOURCES test_sheet.cpp test_sheet_compose.cpp test_gallery.cpp LIBS cvrsplat_png_check cvrsplat::units nlohmann_json::nlohmann_json)
 cvrsplat_test(test_batch SOURCES test_batch.cpp LIBS cvrsplat::units nlohmann_json::nlohmann_json
   LABELS batch)
 target_compile_definitions(test_batch PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_batch cvrsplat)  # the interrupt test runs the built binary
-# Golden images (issue 6, docs/golden.md); CVRSPLAT_UPDATE_GOLDEN=1 rewrites them.
+# Golden images (docs/golden.md); CVRSPLAT_UPDATE_GOLDEN=1 rewrites them.
 cvrsplat_test(test_golden SOURCES test_golden.cpp golden_suite.cpp LIBS cvrsplat_png_check cvrsplat::units
   nlohmann_json::nlohmann_json)
-# Full disk, kill -9 during sheets, planted symlinks (issue 15 classes 8-10) against the built CLI.
+# Full disk, kill -9 during sheets, planted symlinks against the built CLI.
 cvrsplat_test(test_io_safety SOURCES test_io_safety.cpp LIBS cvrsplat_png_check cvrsplat::units
   nlohmann_json::nlohmann_json)
 target_compile_definitions(test_io_safety PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_io_safety cvrsplat)
-# .cvr -> .vox export and the lossless way back (issue 17); vox_check.py reads the written .vox
+# .cvr -> .vox export and the lossless way back; vox_check.py reads the written .vox
 # with a second, independent parser.
 cvrsplat_test(test_vox_export SOURCES test_vox_export.cpp LIBS cvrsplat::render cvrsplat::import)
 target_compile_definitions(test_vox_export PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
@@ -93,18 +93,18 @@ add_test(NAME vox_check.real COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE
 # Label "independent": the Python reader is the same in every build, so the sanitizer stages skip it
 # (test_vox_export runs the exporter itself under ASan).
 set_tests_properties(vox_check.golden vox_check.real PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800 LABELS independent)
-# Limits and input safety of the whole tool (issue 15 classes 3, 4, 12-14): in-process
+# Limits and input safety of the whole tool (4, 12-14): in-process
 # allocation counts for the library limits, the built CLI for the commands.
 cvrsplat_test(test_limits SOURCES test_limits.cpp alloc_counter.cpp
   LIBS cvrsplat::sheet cvrsplat_golden_inputs nlohmann_json::nlohmann_json)
 target_compile_options(test_limits PRIVATE -Wno-free-nonheap-object -Wno-mismatched-new-delete)  # as test_robust
 target_compile_definitions(test_limits PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_limits cvrsplat)  # the CLI tests run the built binary
-# The CLI's common behaviour (issue 17 §4): help, --version, info --json, errors, sheet -r.
+# The CLI's common behaviour: help, --version, info --json, errors, sheet -r.
 cvrsplat_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_cli cvrsplat)
-# Browser tests (issue 17): the gallery and Phaser's Aseprite loader in headless Chromium,
+# Browser tests: the gallery and Phaser's Aseprite loader in headless Chromium,
 # driven by node over the DevTools pipe (tests/browser/). They skip (77) with a message when
 # chromium or Phaser is missing, unless CI is set (.ci/setup installs both).
 find_program(CVRSPLAT_NODE node)

@@ -1,4 +1,4 @@
-// The golden-image suite (issue 6, docs/golden.md): every redistributable
+// The golden-image suite (docs/golden.md): every redistributable
 // model of golden/ rendered as a sprite sheet and compared with the
 // committed expected files, pixel for pixel, once per kernel variant (the
 // scalar reference and every compiled SIMD target the CPU supports).

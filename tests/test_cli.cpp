@@ -1,4 +1,4 @@
-// The CLI's common behaviour (issue 17 §4), the built binary end to end:
+// The CLI's common behaviour, the built binary end to end:
 // help in words, help COMMAND, --version everywhere, info --json as one
 // array / --jsonl with float32 in shortest form, errno reasons, sheet -r and
 // its .vox hint. Game-folder behaviour of unit/units: test_unit_cli.cpp.

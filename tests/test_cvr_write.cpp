@@ -1,4 +1,4 @@
-// The .cvr encoder (issue 5): layout, round trips, real files, the game's
+// The .cvr encoder: layout, round trips, real files, the game's
 // group-count rule, LOD chains, errors.
 #include <gtest/gtest.h>
 

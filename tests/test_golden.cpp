@@ -1,4 +1,4 @@
-// The golden-image regression suite (issue 6, docs/golden.md): the sheets of
+// The golden-image regression suite (docs/golden.md): the sheets of
 // golden/'s redistributable models equal the committed goldens exactly on
 // the scalar reference and on every compiled SIMD target; the real game
 // files' indexed sheets hash to golden/real_manifest.tsv; a changed pixel is

@@ -1,4 +1,4 @@
-// Hostile input files (issue 15, classes 1, 5, 6, 7, 11): each input is built
+// Hostile input files (classes 1, 5, 6, 7, 11): each input is built
 // here by a generator, never copied; memory is asserted by counting
 // allocations (tests/alloc_counter.h), never by time.
 #include <gtest/gtest.h>

@@ -172,7 +172,7 @@ TEST_F(DiffCli, ExitCodesAndReport) {
   EXPECT_TRUE(cvrsplat::test::read_png_rgba(f("b.png")).ok());  // input untouched
 }
 
-// Issue 16: the CLI links no OpenImageIO. ld.so's own record (LD_DEBUG=files)
+// The CLI links no OpenImageIO. ld.so's own record (LD_DEBUG=files)
 // of every object it maps for `cvrsplat --version` and `diff` of two PNGs.
 TEST_F(DiffCli, CliLoadsNoOpenImageIo) {
   for (const std::string& args : {std::string("--version"), "diff " + f("a.png") + " " + f("b.png")}) {

@@ -1,4 +1,4 @@
-// Issue 15 classes 8-10 against the built CLI: a full disk (a small tmpfs
+// Output safety against the built CLI: a full disk (a small tmpfs
 // when this runs as root and mount works, else the file size limit, EFBIG)
 // never replaces a good file and exits 1 naming the file and the errno text;
 // kill -9 during `sheet -j2` never leaves a PNG beside a JSON of another run

@@ -1,5 +1,5 @@
-// Limits and input safety of the tool as a whole (issue 15 classes 3, 4, 12,
-// 13 and 14; issue 16 item 5). Every hostile input is built here in code:
+// Limits and input safety of the tool as a whole: sizes, encodings,
+// arguments, input safety, FRAME_COUNTER width. Every hostile input is built here in code:
 // objects far apart, a FRAME_COUNTER near 2³², names and file names that are
 // not UTF-8, a job that throws. Memory is asserted by counting every
 // allocation of this test binary, never by time.
@@ -177,7 +177,7 @@ TEST(Limits, CanvasOverTheLimitIsRefusedBeforeAllocating) {
   EXPECT_EQ(*fits, render::resolve_canvas(scene, spec, scratch));
 }
 
-// ---- FRAME_COUNTER's width and the frame limit (issue 16 item 5) -----------
+// ---- FRAME_COUNTER's width and the frame limit -----------
 
 // A FRAME_COUNTER above INT_MAX was read as a negative count. It keeps its
 // width: the scene has that many frames, a sheet of them is refused by the

@@ -1,4 +1,4 @@
-// Every real game file decodes, with the counts of issue 2 (cvr-format §6).
+// Every real game file decodes, with the counts of cvr-format §6.
 #include <gtest/gtest.h>
 
 #include "core/cvr_read.h"

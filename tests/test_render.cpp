@@ -1,4 +1,4 @@
-// Renderer rules on hand-built models with known answers (issue 3), plus the
+// Renderer rules on hand-built models with known answers, plus the
 // LOD rule on the real VLIGHTS.cvr.
 #include <gtest/gtest.h>
 

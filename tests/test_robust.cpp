@@ -1,4 +1,4 @@
-// Robustness of the decoder on real data (issue 8): prefix sweeps,
+// Robustness of the decoder on real data: prefix sweeps,
 // random corruptions, a large non-.cvr file, and the memory bound, asserted
 // by counting every allocation rather than by timing.
 #include <gtest/gtest.h>
@@ -176,7 +176,7 @@ TEST(Robust, FileSizeMismatchIsCaughtFromTheHeader) {
   EXPECT_NE(m.error().message.find("claims"), std::string::npos);
 }
 
-// Issue 15 class 1: containers nested far deeper than the game's 5 levels.
+// containers nested far deeper than the game's 5 levels.
 // The chunk listing of `info` used to recurse once per level (15,000 levels
 // overflowed the stack) and indent each line by its depth (quadratic text).
 
@@ -200,7 +200,7 @@ TEST(Robust, ChunkNestingDeeperThanTheCapIsAnErrorNamingIt) {
   EXPECT_FALSE(core::chunk_tree(test::nested_containers(core::kTagSceneContainer, core::kMaxChunkDepth), "over").ok());
 }
 
-// Issue 15 class 2: LOD headers 42 bytes apart whose blocks each run to the
+// LOD headers 42 bytes apart whose blocks each run to the
 // end of the payload alias the same bytes; each block reserved voxels for all
 // of them (a 253 KB file took 2.26 GB). Overlap is an error, found before the
 // second block reserves anything; disjoint blocks packed as densely as the

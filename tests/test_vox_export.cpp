@@ -1,4 +1,4 @@
-// .cvr → .vox export and the way back with the sidecar (issue 17): every real
+// .cvr → .vox export and the way back with the sidecar: every real
 // file rebuilds to the same bytes and views; edits change only what they touch.
 #include <gtest/gtest.h>
 

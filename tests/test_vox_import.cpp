@@ -1,4 +1,4 @@
-// .vox import (issue 5): normal codes, flat faces, palette and shading, the 28
+// .vox import: normal codes, flat faces, palette and shading, the 28
 // real .vox models, axes and rotation, malformed input.
 #include <gtest/gtest.h>
 

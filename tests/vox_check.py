@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Independent check of `cvrsplat convert UNIT.cvr UNIT.vox` (issue 17).
+"""Independent check of `cvrsplat convert UNIT.cvr UNIT.vox`.
 
 A second MagicaVoxel reader, written from the public format spec
 (ephtracy/voxel-model, MagicaVoxel-file-format-vox.txt and

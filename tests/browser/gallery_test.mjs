@@ -1,4 +1,4 @@
-// The gallery in a real browser (issue 17 §3): headless Chromium opens
+// The gallery in a real browser: headless Chromium opens
 // index.html from file:// over the golden sheets (copied from golden/expected,
 // written by `cvrsplat gallery`) and over a `units` run on the test game
 // folder (`--html`; skipped with a message when the folder is absent), and

@@ -1,4 +1,4 @@
-// Aseprite's frame tags, as Phaser 3 reads them (issue 17 §4): a sheet of the
+// Aseprite's frame tags, as Phaser 3 reads them: a sheet of the
 // golden turret (8 facings x 8 frames) written with `--meta aseprite` is
 // loaded in headless Chromium by Phaser's `load.aseprite`, and
 // `anims.createFromAseprite` must give 8 animations, one per facing, each
