@@ -156,7 +156,8 @@ class Runner {
     const std::vector<std::string> warnings = jobs_[job]->warnings();
     if (!warnings.empty()) clear_bar();
     for (const std::string& w : warnings)
-      std::fprintf(opt_.errors_out, "cvrsplat: %s: warning: %s\n", jobs_[job]->label().c_str(), w.c_str());
+      std::fprintf(opt_.errors_out, "cvrsplat: %s: warning: %s\n", core::printable(jobs_[job]->label()).c_str(),
+                   core::printable(w).c_str());
   }
 
   void fail(size_t job, const std::string& message, const std::string& kind) {
@@ -177,8 +178,7 @@ class Runner {
     report_.failures.push_back({job, BatchFailure{jobs_[job]->label(), shown, kind}});
     if (mode_ == Progress::lines && opt_.lines_out) {
       nlohmann::ordered_json line{{"file", jobs_[job]->label()}, {"ok", false}, {"error", shown}, {"kind", kind}};
-      std::fprintf(opt_.lines_out, "%s
-", io::json_text(line).c_str());
+      std::fprintf(opt_.lines_out, "%s\n", io::json_text(line).c_str());
       std::fflush(opt_.lines_out);
     }
   }

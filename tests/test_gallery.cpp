@@ -32,7 +32,9 @@ void write_sheet(const fs::path& dir, const std::string& name, bool layers) {
   sheet::SheetSpec spec;
   spec.last_frame = 0;
   spec.composite = layers, spec.indexed = layers;
-  const sheet::Sheet s = sheet::make_sheet(render::Scene::of(*model), spec);
+  auto made = sheet::make_sheet(render::Scene::of(*model), spec);
+  ASSERT_TRUE(made.ok()) << made.error().to_string();
+  const sheet::Sheet& s = *made;
   sheet::SheetMeta meta;
   meta.name = name;
   ASSERT_TRUE(sheet::write_sheet_files(s, spec, meta, dir.string(), 1).ok());

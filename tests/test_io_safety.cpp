@@ -216,9 +216,11 @@ TEST(SheetCrash, KillNineNeverLeavesAnUndetectedMix) {
   }
   ASSERT_EQ(test::run_command(exe() + args(0)).code, 0);
   EXPECT_EQ(temp_count(d.path()), 0);  // the dead runs' temporaries are gone
-  for (const auto& e : fs::directory_iterator(d.path()))
-    if (e.path().extension() == ".json")
+  for (const auto& e : fs::directory_iterator(d.path())) {
+    if (e.path().extension() == ".json") {
       EXPECT_TRUE(sheet::verify_sheet_json(e.path().string()).ok()) << e.path();
+    }
+  }
   std::printf("  %d kills, %d temporaries left by them, %d mixes detected by the hashes\n", kills,
               temps_seen, mixes_detected);
 }

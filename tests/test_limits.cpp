@@ -19,6 +19,7 @@
 #include "core/cvr_read.h"
 #include "core/cvr_write.h"
 #include "core/text.h"
+#include "io/atomic_file.h"
 #include "io/json_text.h"
 #include "render/render.h"
 #include "sheet/batch.h"
@@ -359,7 +360,9 @@ class LimitsCli : public ::testing::Test {
     return s;
   }
   void save(const core::Model& m, const std::string& name) const {
-    ASSERT_TRUE(core::save_cvr(m, f(name)).ok()) << name;
+    auto bytes = core::write_cvr(m);
+    ASSERT_TRUE(bytes.ok()) << name;
+    ASSERT_TRUE(io::write_file_atomic(f(name), *bytes).ok()) << name;
   }
   static test::CommandRun cli(const std::string& args) {
     return test::run_command(std::string(CVRSPLAT_EXE) + " " + args);

@@ -329,7 +329,7 @@ TEST(Sheet, AsepriteMetaNamesFramesByIndex) {
   const core::Model model = load("turret.cvr");
   SheetSpec spec;
   spec.facings = {3, 0};
-  const Sheet s = sheet::make_sheet(render::Scene::of(model), spec);
+  const Sheet s = made_sheet(render::Scene::of(model), spec);
   sheet::SheetMeta meta;
   meta.name = "turret";
   meta.format = sheet::MetaFormat::array;
@@ -360,7 +360,7 @@ TEST(Sheet, IndexedPngHasItsOwnJson) {
   const core::Model model = load("cube.cvr");
   SheetSpec spec;
   spec.indexed = true;
-  const Sheet s = sheet::make_sheet(render::Scene::of(model), spec);
+  const Sheet s = made_sheet(render::Scene::of(model), spec);
   sheet::SheetMeta meta;
   meta.name = "cube";
   const fs::path dir = temp_dir("indexed_json");
