@@ -157,7 +157,7 @@ TEST(Batch, BytesDoNotDependOnJobs) {
     const BatchRun r = run_jobs(inputs_of(golden_files()), opt, jobs);
     ASSERT_EQ(r.report.failed, 0) << r.errors;
     const auto bytes = dir_bytes(opt.out_dir);
-    EXPECT_EQ(bytes.size(), golden_files().size() * 7);
+    EXPECT_EQ(bytes.size(), golden_files().size() * 8);  // 4 PNG layers, each with its JSON
     if (jobs == 1) first = bytes;
     else EXPECT_TRUE(bytes == first) << "--jobs 2 wrote other bytes than --jobs 1";
   }

@@ -91,7 +91,7 @@ TEST(Cli, InfoJsonIsOneDocument) {
 TEST(Cli, ErrorsSayWhy) {
   const auto r = cli("info /no/such/file.cvr");
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.out.find("cannot open file: No such file or directory"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("cannot open: No such file or directory"), std::string::npos) << r.out;
 }
 
 TEST(Cli, SheetRecursiveAndVoxHint) {

@@ -209,5 +209,5 @@ TEST_F(DiffCli, OtherFormatsGoThroughCvrsplatDiff) {
   EXPECT_EQ(run_cli("diff --fail 5 " + f("b.ppm") + " " + f("a.png")).code, 0);
   EXPECT_EQ(run_cli("diff --fail-percent 0.5 " + f("a.png") + " " + f("b.ppm")).code, 0);
   auto garbage = run_cli("diff " + f("a.png") + " " + f("a.png").substr(0, f("a.png").size() - 4));
-  EXPECT_EQ(garbage.code, 2) << garbage.out;  // missing: named by the PNG reader
+  EXPECT_EQ(garbage.code, 1) << garbage.out;  // missing: an input problem, named by the PNG reader
 }

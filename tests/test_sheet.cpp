@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -368,8 +369,12 @@ TEST(Sheet, IndexedPngHasItsOwnJson) {
   ASSERT_TRUE(written.ok()) << written.error().to_string();
   std::vector<std::string> names;
   for (const auto& p : *written) names.push_back(fs::path(p).filename().string());
-  EXPECT_EQ(names, sheet::sheet_file_names(spec, "cube"));
-  EXPECT_EQ(names.back(), "cube_indexed.json");
+  // The group commit renames the PNGs first, then the JSONs (sheet_meta.h).
+  std::vector<std::string> expected = sheet::sheet_file_names(spec, "cube");
+  std::sort(names.begin(), names.end());
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(names, expected);
+  EXPECT_NE(std::find(names.begin(), names.end(), "cube_indexed.json"), names.end());
   const auto main = nlohmann::json::parse(std::ifstream(dir / "cube.json"));
   const auto idx = nlohmann::json::parse(std::ifstream(dir / "cube_indexed.json"));
   EXPECT_EQ(idx["meta"]["image"], "cube_indexed.png");

@@ -59,7 +59,7 @@ TEST(UnitBatch, SameBytesOnAnyThreadCount) {
     if (first.empty()) first = bytes;
     else EXPECT_TRUE(bytes == first) << "output differs between 1 and " << threads << " threads";
   }
-  EXPECT_EQ(first.size(), 9u * 4u);  // sheet PNG, indexed PNG, JSON, unit JSON
+  EXPECT_EQ(first.size(), 9u * 5u);  // sheet PNG, indexed PNG and their JSONs, unit JSON
 }
 
 }  // namespace
