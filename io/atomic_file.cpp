@@ -13,6 +13,8 @@
 #include <set>
 #include <utility>
 
+#include "render/stage_stats.h"
+
 namespace cvrsplat::io {
 namespace fs = std::filesystem;
 
@@ -140,6 +142,7 @@ AtomicGroup::~AtomicGroup() {
 }
 
 core::Status AtomicGroup::add(const std::string& path, std::span<const uint8_t> bytes) {
+  const render::StageTimer io(render::Stage::io);  // --stats: writes, syncs and renames are the io stage
   auto temp = create_temp(path);
   if (!temp) return temp.error();
   auto [name, fd] = std::move(*temp);
@@ -152,6 +155,7 @@ core::Status AtomicGroup::add(const std::string& path, std::span<const uint8_t> 
 }
 
 core::Status AtomicGroup::commit() {
+  const render::StageTimer io(render::Stage::io);
   std::set<std::string> folders;
   core::Status result = core::Ok{};
   size_t i = 0;
