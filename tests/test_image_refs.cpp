@@ -36,8 +36,9 @@ static void check_refs(const std::string& refs) {
   const fs::path tmp = fs::temp_directory_path() / ("cvrsplat_refs_" + std::to_string(::getpid()));
   fs::create_directories(tmp);
   const std::string out = (tmp / "again.png").string();
-  int checked = 0;
+  int checked = 0, listed = 0;
   for (const auto& [name, entry] : manifest.items()) {
+    if (!test::in_sample(size_t(listed++))) continue;
     auto img = io::read_indexed_png(refs + "/" + name);
     ASSERT_TRUE(img.ok()) << img.error().to_string();
     ASSERT_EQ(img->indices.width(), entry["size"][0].get<int>()) << name;
@@ -63,7 +64,8 @@ static void check_refs(const std::string& refs) {
     ++checked;
   }
   fs::remove_all(tmp);
-  EXPECT_EQ(checked, 1472);
+  EXPECT_EQ(listed, 1472);
+  EXPECT_EQ(checked, (listed + test::sample_stride() - 1) / test::sample_stride());
 }
 
 TEST(ImageRefs, ReadsAndRewritesEveryReferenceExactly) {

@@ -59,8 +59,10 @@ TEST(Robust, EveryPrefixOfFiveRealFiles) {
   for (const char* name : {"Apsid.cvr", "VLIGHTS.cvr", "VI.cvr", "ADROPER.cvr", "Vw00.cvr"}) {
     const auto full = real(name);
     ASSERT_FALSE(full.empty());
-    size_t errors = 0, patched_ok = 0;
+    size_t errors = 0, patched_ok = 0, tried = 0;
     for (size_t n = 0; n < full.size(); ++n) {
+      if (n >= 256 && !test::in_sample(n)) continue;  // headers whole, the rest sampled (testutil.h)
+      ++tried;
       std::vector<uint8_t> prefix(full.begin(), full.begin() + long(n));
       errors += !core::read_cvr(prefix).ok();  // as cut: the FILE size disagrees
       if (n < 8) continue;
@@ -69,7 +71,7 @@ TEST(Robust, EveryPrefixOfFiveRealFiles) {
       patched_ok += d.ok;  // a cut exactly between FILE's children is a valid file
       ASSERT_LE(d.allocated, bound(n)) << name << " prefix " << n;
     }
-    EXPECT_EQ(errors, full.size()) << name << ": a strict prefix never decodes";
+    EXPECT_EQ(errors, tried) << name << ": a strict prefix never decodes";
     EXPECT_LE(patched_ok, 4u) << name << ": only cuts between FILE's children decode";
   }
 }

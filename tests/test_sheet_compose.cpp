@@ -50,7 +50,7 @@ sheet::SheetSpec all_layers() {
 
 TEST(SheetCompose, EveryRealFileWithFramesEqualsTheScalarViews) {
   int files = 0;
-  for (const auto& path : test::smac_cvr_files()) {
+  for (const auto& path : test::sampled_cvr_files()) {
     auto m = core::load_cvr(path);
     ASSERT_TRUE(m) << m.error().to_string();
     if (m->frames < 2) continue;

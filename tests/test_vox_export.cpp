@@ -113,7 +113,7 @@ int expect_same_views(const core::Model& a, const core::Model& b, const std::str
 }
 
 TEST(VoxExport, EveryRealFileRebuildsToTheSameBytesAndViews) {
-  const auto files = test::smac_cvr_files();
+  const auto files = test::sampled_cvr_files();
   if (files.empty()) GTEST_SKIP() << "no real game files in " << test::smac_dir() << " (set CVRSPLAT_SMAC)";
   int checked = 0, views = 0, tiled = 0;
   for (const auto& path : files) {

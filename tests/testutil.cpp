@@ -32,6 +32,27 @@ std::string find_ci(const std::string& dir, const std::string& name) {
   return game ? game->find(name) : std::string{};
 }
 
+int sample_stride() {
+  static const int stride = [] {
+    const char* e = std::getenv("CVRSPLAT_TEST_SAMPLE");
+    char* end = nullptr;
+    const long n = e ? std::strtol(e, &end, 10) : 1;
+    const int s = (e && *e && *end == 0 && n >= 2 && n <= 1000) ? int(n) : 1;
+    if (s > 1) std::printf("CVRSPLAT_TEST_SAMPLE=%d: the real-data sweeps take 1 item in %d\n", s, s);
+    return s;
+  }();
+  return stride;
+}
+
+bool in_sample(size_t index) { return index % size_t(sample_stride()) == 0; }
+
+std::vector<std::string> sampled_cvr_files() {
+  std::vector<std::string> all = smac_cvr_files(), out;
+  for (size_t i = 0; i < all.size(); ++i)
+    if (in_sample(i)) out.push_back(all[i]);
+  return out;
+}
+
 std::vector<std::string> smac_cvr_files() {
   const std::string dir = smac_dir();
   if (dir.empty()) return {};

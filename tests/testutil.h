@@ -26,6 +26,15 @@ std::string find_ci(const std::string& dir, const std::string& name);
 // The .cvr files of smac_dir() (any case of the extension), sorted; empty without it.
 std::vector<std::string> smac_cvr_files();
 
+// Sampling of the exhaustive real-data sweeps. The sanitizer stage of .ci/test sets
+// CVRSPLAT_TEST_SAMPLE=N, and a sweep then takes items 0, N, 2N, ... (in_sample); the
+// release stage leaves it unset and every item is checked. sample_stride() is 1 unless the
+// variable holds an integer in [2, 1000]; the first call prints the stride when it is not 1.
+int sample_stride();
+bool in_sample(size_t index);
+// smac_cvr_files() thinned by in_sample.
+std::vector<std::string> sampled_cvr_files();
+
 // Runs a shell command (stderr folded into stdout) and returns its exit code
 // (-1 if it did not exit normally) and output.
 struct CommandRun {
