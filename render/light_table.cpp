@@ -1,33 +1,65 @@
 #include "render/light_table.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <vector>
 
 namespace cvrsplat::render {
 
+namespace {
+
 // engine-render §1.3: the closed form reproduces every reachable entry
-// (j = 0..2136) of the game's table; j = 2137..2139 is zero padding.
+// (j = 0..2136) of the game's table; j = 2137..2139 is zero padding. Entry
+// (r, j) with q = j + 88, B = min(q / 89, 23), t = q % 89 is the level of
+// c = sin(B·S)·cos(2πt/89)·sin(r·S) + cos(B·S)·cos(r·S).
+constexpr double kPi = std::numbers::pi;
+constexpr double kStep = (kPi / 2) / 23;  // S
+
+struct Column {
+  int B, t;
+};
+Column column(int j) { return {std::min((j + 88) / 89, 23), (j + 88) % 89}; }
+
+uint8_t level_of(double c) {
+  const double alpha = std::acos(std::min(std::fabs(c), 1.0));
+  const double level = std::floor(23 - alpha / kStep + 0.5);
+  return uint8_t(std::clamp(level, 0.0, 23.0));
+}
+
+// The factors of c depend on r, B or t alone, so the table is built from 24 + 89
+// sines and cosines instead of three per entry (a one-view render spent ~3.5 ms
+// building it). Same expression, same order, same doubles as light_table_entry:
+// test_render checks every entry.
+struct Trig {
+  std::array<double, kLtRows> sin_s{}, cos_s{};  // sin(k·S), cos(k·S), k = 0..23
+  std::array<double, 89> cos_t{};                // cos(t·2π/89)
+  Trig() {
+    for (int k = 0; k < kLtRows; ++k) sin_s[k] = std::sin(k * kStep), cos_s[k] = std::cos(k * kStep);
+    for (int t = 0; t < 89; ++t) cos_t[t] = std::cos(t * 2 * kPi / 89);
+  }
+  uint8_t entry(int r, int j) const {
+    const Column k = column(j);
+    return level_of(sin_s[k.B] * cos_t[k.t] * sin_s[r] + cos_s[k.B] * cos_s[r]);
+  }
+};
+
+}  // namespace
+
 uint8_t light_table_entry(int r, int j) {
   if (r < 0 || r >= kLtRows || j < 0 || j >= 2137) return 0;
-  const double pi = std::numbers::pi;
-  const double S = (pi / 2) / 23;
-  const int q = j + 88;
-  const int B = std::min(q / 89, 23);
-  const int t = q % 89;
-  const double c = std::sin(B * S) * std::cos(t * 2 * pi / 89) * std::sin(r * S) +
-                   std::cos(B * S) * std::cos(r * S);
-  const double alpha = std::acos(std::min(std::fabs(c), 1.0));
-  const double level = std::floor(23 - alpha / S + 0.5);
-  return uint8_t(std::clamp(level, 0.0, 23.0));
+  const Column k = column(j);
+  return level_of(std::sin(k.B * kStep) * std::cos(k.t * 2 * kPi / 89) * std::sin(r * kStep) +
+                  std::cos(k.B * kStep) * std::cos(r * kStep));
 }
 
 const uint8_t* light_table() {
   static const std::vector<uint8_t> table = [] {
+    const Trig trig;
     std::vector<uint8_t> t(size_t(kLtRows) * kLtCols + 4, 0);
     for (int r = 0; r < kLtRows; ++r)
-      for (int j = 0; j < kLtCols; ++j) t[size_t(r) * kLtCols + j] = light_table_entry(r, j);
+      for (int j = 0; j < 2137; ++j) t[size_t(r) * kLtCols + j] = trig.entry(r, j);
     return t;
   }();
   return table.data();

@@ -64,6 +64,17 @@ TEST(LightTable, ClosedFormGivesTheDocumentedSamples) {
   EXPECT_EQ(render::light_table_entry(0, 2137), 0);  // unreachable padding
 }
 
+// The table is built from shared sines and cosines; every entry equals the
+// closed form evaluated on its own, padding included.
+TEST(LightTable, TableEqualsTheClosedFormAtEveryEntry) {
+  const uint8_t* t = render::light_table();
+  int differing = 0;
+  for (int r = 0; r < render::kLtRows; ++r)
+    for (int j = 0; j < render::kLtCols; ++j)
+      differing += t[r * render::kLtCols + j] != render::light_table_entry(r, j);
+  EXPECT_EQ(differing, 0);
+}
+
 TEST(LightTable, BuiltinLightOfAnUnrotatedObjectIsRow14Column33) {
   const core::Model m = one_voxel_model({0, 0, 0, 0, 1});
   render::PreparedView v;
