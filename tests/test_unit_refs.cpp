@@ -26,12 +26,16 @@
 namespace cvrsplat {
 namespace {
 
-// Terraforming Unit, facing 6: the game leaves (98, 27..29) empty, three
-// pixels of vwntu that it draws in the same view of the Speeder and Copter
-// Terraforming units and of the single-file Vwntu_z0_f6 reference. A pixel
-// left empty depends on what was drawn before: the game's stale depths
-// (engine-details §7, "Stale depths between renders", like VT_z16_f3 in the
-// single-file sets); we draw the clean-buffer image.
+// Terraforming Unit, facing 6: the game leaves (98, 27..29) empty in the
+// Gravship unit (and in the Synthmetal Copter of units/). The same voxels of
+// vwntu land on the same three pixels at the same depths in that view of the
+// Speeder and Copter Terraforming units, and there the game draws them
+// (TerraformerTieIsADrawTheGameMakesElsewhere checks this). The emptiness is
+// therefore not a rule of the unit's own draw but state between renders:
+// small offsets of the view (up to 0.01 scene units) do not move these
+// voxels, so it is no rounding tie. engine-details §7 "Stale depths between
+// renders" names the mechanism (the cleared rectangle's last two depths of a
+// row, here x = 98 and 99 at the cell's edge); we draw the clean-buffer image.
 using Ties = std::map<std::string, int>;
 const Ties kMatrixTies = {{"Gravship-Terraforming_Unit-No_Armor-Fission_Reactor-slot1_f6.png", 3}};
 const Ties kUnitTies = {{"Gravship-Terraforming_Unit-No_Armor-Fission_Reactor-slot1_f6.png", 3},
@@ -140,6 +144,51 @@ TEST(UnitRefs, ShippedLightUnitsMatchTheGameAtTheDefaultLight) {
 TEST(UnitRefs, BuiltinLightUnitsMatchTheGameWithLightBuiltin) {
   NEED_REFS("units");
   EXPECT_EQ(check_units(*data, refs + "/units", render::kBuiltinLight, kUnitTies).images, 58 * 8);
+}
+
+// The pixels of the listed tie: identical in the three Terraforming units of
+// the matrix (position, depth, index), drawn by the game in two of them.
+TEST(UnitRefs, TerraformerTieIsADrawTheGameMakesElsewhere) {
+  NEED_REFS("shipped-light/units-matrix");
+  const std::string dir = refs + "/shipped-light/units-matrix/";
+  units::ModelCache cache;
+  struct Drawn {
+    std::vector<uint16_t> depth;
+    std::vector<uint8_t> index, game;
+  };
+  auto draw = [&](int chassis, const std::string& name) {
+    Drawn d;
+    units::UnitSpec s;
+    s.chassis = chassis, s.weapon = 15, s.armour = 0, s.reactor = 1, s.faction = 1;
+    auto unit = units::build_unit(data->components, s, data->offsets);
+    EXPECT_TRUE(unit) << name;
+    if (!unit) return d;
+    auto us = units::unit_scene(*data, unit.value(), cache);
+    EXPECT_TRUE(us) << name;
+    if (!us) return d;
+    render::ViewSpec spec = unit->view(0);
+    spec.facing = 6;
+    const render::Frame f = render::render_view(us->scene, spec, render::kOutIndex);
+    auto ref = io::read_indexed_png(dir + name + "-Terraforming_Unit-No_Armor-Fission_Reactor-slot1_f6.png");
+    EXPECT_TRUE(ref) << name;
+    for (int y = 27; y <= 29 && ref; ++y) {
+      EXPECT_TRUE(f.coverage.at(98, y)) << name << " y " << y;
+      d.depth.push_back(f.depth.at(98, y));
+      d.index.push_back(f.index.at(98, y));
+      d.game.push_back(ref->indices.at(98, y));
+    }
+    return d;
+  };
+  const Drawn gravship = draw(units::kGravship, "Gravship"), speeder = draw(units::kSpeeder, "Speeder"),
+              copter = draw(units::kCopter, "Copter");
+  ASSERT_EQ(gravship.depth.size(), 3u);
+  EXPECT_EQ(speeder.depth, gravship.depth);
+  EXPECT_EQ(copter.depth, gravship.depth);
+  EXPECT_EQ(speeder.index, gravship.index);
+  EXPECT_EQ(copter.index, gravship.index);
+  EXPECT_EQ(speeder.game, gravship.index) << "the game draws them in the Speeder";
+  EXPECT_EQ(copter.game, gravship.index) << "the game draws them in the Copter";
+  EXPECT_EQ(gravship.game, std::vector<uint8_t>(3, 0)) << "and leaves them empty in the Gravship";
 }
 
 }  // namespace
