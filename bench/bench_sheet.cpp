@@ -1,6 +1,5 @@
 // BM_Sheet: whole sheets rendered (views + layout, no PNG) with 1 and 2
-// threads; BM_PngEncode: that sheet written as RGBA PNG at each zlib level;
-// BM_VoxImport: the largest bundled .vox; BM_Encode: .cvr encoding.
+// threads (PNG encoding: bench/bench_png.cpp); BM_VoxImport: the largest bundled .vox; BM_Encode: .cvr encoding.
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -14,7 +13,6 @@
 #include "core/cvr_read.h"
 #include "core/cvr_write.h"
 #include "import/vox_import.h"
-#include "io/png_io.h"
 #include "sheet/sheet.h"
 
 namespace {
@@ -67,25 +65,6 @@ void register_sheet(const std::string& name) {
                                  })
         ->Unit(benchmark::kMillisecond)
         ->UseRealTime();
-  }
-  for (int level : {0, 1, 3, 6, 9}) {
-    benchmark::RegisterBenchmark(("BM_PngEncode/" + name + "/level:" + std::to_string(level)).c_str(),
-                                 [model, level](benchmark::State& state) {
-                                   const auto scene = render::Scene::of(*model);
-                                   const auto sheet = render_sheet(scene, sheet::SheetSpec{}, 1);
-                                   const auto out = std::filesystem::temp_directory_path() /
-                                                    ("cvrsplat_bench_" + std::to_string(level) + ".png");
-                                   for (auto _ : state) {
-                                     auto s = io::write_rgba_png(out.string(), sheet.rgba, level);
-                                     if (!s) state.SkipWithError(s.error().to_string().c_str());
-                                   }
-                                   state.counters["bytes"] = double(std::filesystem::file_size(out));
-                                   const double px = double(sheet.rgba.width()) * sheet.rgba.height();
-                                   state.counters["pixels/s"] =
-                                       benchmark::Counter(px, benchmark::Counter::kIsIterationInvariantRate);
-                                   std::filesystem::remove(out);
-                                 })
-        ->Unit(benchmark::kMillisecond);
   }
 }
 

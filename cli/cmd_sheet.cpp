@@ -19,6 +19,7 @@
 #include "cli/view_options.h"
 #include "core/text.h"
 #include "io/atomic_file.h"
+#include "io/png_io.h"
 #include "sheet/batch.h"
 #include "sheet/recipe.h"
 #include "sheet/sheet_job.h"
@@ -251,8 +252,9 @@ Command add_sheet(CLI::App& root) {
   app->add_option("--depfile", a->depfile, "also write a Make-style depfile: the outputs and every file read");
   add_max_size_option(*app, a->job.spec.max_size);
   app->add_flag("--html", a->html, "also OUTDIR/index.html, the gallery of every sheet in OUTDIR");
-  app->add_option("--png-level", a->job.png_level, "zlib level 0..9 (default 1: fast; 9 for archival)")
-      ->capture_default_str()->check(CLI::Range(0, 9));
+  app->add_option("--png-level", a->job.png_level,
+                  "PNG compression 0..12: 0 stored, 1 fastest .. 12 smallest (libdeflate's levels)")
+      ->capture_default_str()->check(CLI::Range(0, io::kPngMaxLevel));
   return Command{app, [a] { return run_sheet(*a); }};
 }
 

@@ -45,7 +45,7 @@ struct UnitCommon {
   int faction = 1, counter = 0, shadow_alpha = 60;
   std::string facings = "all", frames = "all";
   bool animate = false, indexed = false, shadow = false, composite = false, html = false, allow_empty = false;
-  int padding = 1, png_level = 1, max_size = render::kDefaultMaxSize;
+  int padding = 1, png_level = io::kPngFastLevel, max_size = render::kDefaultMaxSize;
   std::string layout = "grid", meta = "hash";
   ViewArgs view;
   BatchArgs batch;
@@ -98,7 +98,9 @@ void add_common(CLI::App& app, UnitCommon& c) {
   app.add_option("--meta", c.meta, "hash | array | aseprite (TexturePacker JSON Hash / Array, Aseprite's array)")
       ->check(CLI::IsMember({"hash", "array", "aseprite"}, CLI::ignore_case));
   app.add_option("--padding", c.padding, "transparent pixels between and around cells")->check(CLI::Range(0, 64));
-  app.add_option("--png-level", c.png_level, "zlib level 0..9")->check(CLI::Range(0, 9));
+  app.add_option("--png-level", c.png_level,
+                 "PNG compression 0..12: 0 stored, 1 fastest .. 12 smallest (libdeflate's levels)")
+      ->capture_default_str()->check(CLI::Range(0, io::kPngMaxLevel));
   add_batch_options(app, c.batch, "sheet");
   add_max_size_option(app, c.max_size);
   app.add_flag("--html", c.html, "also OUTDIR/index.html, the gallery of every sheet in OUTDIR");

@@ -2,7 +2,9 @@
 # cmake/cvrsplatConfig.cmake.in repeats the exported ones with find_dependency.
 find_package(hwy CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
-find_package(PNG REQUIRED)
+find_package(PNG REQUIRED)  # decoding; encoding is libdeflate's (io/png_encode.cpp)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_LIST_DIR})
+find_package(Libdeflate REQUIRED)  # cmake/FindLibdeflate.cmake: Debian's package has no CMake config
 find_package(OpenSSL REQUIRED)
 find_package(Threads REQUIRED)
 # OpenImageIO: only for cvrsplat-diff (non-PNG `diff`) and the tests' independent PNG reader

@@ -25,5 +25,5 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/cvrsplatConfig.cmake.i
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/cvrsplatConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/cvrsplatConfig.cmake ${PROJECT_BINARY_DIR}/cvrsplatConfigVersion.cmake
-  ${PROJECT_SOURCE_DIR}/cmake/CvrsplatSheets.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/CvrsplatSheets.cmake ${PROJECT_SOURCE_DIR}/cmake/FindLibdeflate.cmake
   DESTINATION ${_cmakedir})

@@ -1,9 +1,9 @@
-# cvrsplat::io — files: PNG read/write (RGBA and indexed, libpng), atomic and
+# cvrsplat::io — files: PNG read (libpng) and write (libdeflate), RGBA and indexed; atomic and
 # durable replacement of outputs, image comparison, SHA-256.
 cvrsplat_library(io
-  SOURCES atomic_file.cpp png_codec.cpp png_indexed.cpp png_rgba.cpp png_write.cpp image_diff.cpp sha256.cpp
+  SOURCES atomic_file.cpp png_codec.cpp png_encode.cpp png_indexed.cpp png_rgba.cpp png_write.cpp image_diff.cpp sha256.cpp
   PUBLIC cvrsplat::render
-  PRIVATE PNG::PNG OpenSSL::Crypto)
+  PRIVATE PNG::PNG Libdeflate::Libdeflate OpenSSL::Crypto)
 
 # cvrsplat_io_oiio — any image format through OpenImageIO (io/image_read_oiio.h),
 # for cvrsplat-diff and the tests only: not installed, and the CLI never links it

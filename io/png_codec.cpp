@@ -1,4 +1,4 @@
-// PNG bytes through libpng (io/png_codec.h). libpng reports errors by
+// PNG decoding through libpng (io/png_codec.h; encoding is io/png_encode.cpp). libpng reports errors by
 // longjmp, so each function here that calls it under setjmp holds no C++
 // object with a destructor: buffers live in the callers, which own the png
 // structs through a guard.
@@ -25,10 +25,9 @@ core::Error fail(const std::string& what, std::string message) {
   return {what, {}, 0, std::move(message)};
 }
 
-// Shared by the libpng callbacks: where bytes go or come from, and the last
+// Shared by the libpng callbacks: where bytes come from, and the last
 // error message (a fixed buffer: filled inside libpng, read after longjmp).
 struct IoState {
-  std::vector<uint8_t>* out = nullptr;
   const uint8_t* in = nullptr;
   size_t in_size = 0, in_pos = 0;
   char message[256] = {};
@@ -41,18 +40,6 @@ void on_error(png_structp png, png_const_charp msg) {
 }
 void on_warning(png_structp, png_const_charp) {}  // benign (e.g. unknown chunks)
 
-void on_write(png_structp png, png_bytep data, png_size_t n) {
-  auto* st = static_cast<IoState*>(png_get_io_ptr(png));
-  bool ok = true;
-  try {
-    st->out->insert(st->out->end(), data, data + n);
-  } catch (...) {
-    ok = false;
-  }
-  if (!ok) png_error(png, "out of memory while encoding");  // outside the handler: no live exception
-}
-void on_flush(png_structp) {}  // bytes go to memory; the file is written and checked whole later
-
 void on_read(png_structp png, png_bytep data, png_size_t n) {
   auto* st = static_cast<IoState*>(png_get_io_ptr(png));
   if (st->in_size - st->in_pos < n) png_error(png, "file is truncated");
@@ -60,46 +47,18 @@ void on_read(png_structp png, png_bytep data, png_size_t n) {
   st->in_pos += n;
 }
 
-// Owns a libpng read or write struct and its info struct.
+// Owns a libpng read struct and its info struct.
 struct PngGuard {
   png_structp png = nullptr;
   png_infop info = nullptr;
-  bool reading;
-  PngGuard(IoState* st, bool read) : reading(read) {
-    png = read ? png_create_read_struct(PNG_LIBPNG_VER_STRING, st, on_error, on_warning)
-               : png_create_write_struct(PNG_LIBPNG_VER_STRING, st, on_error, on_warning);
+  explicit PngGuard(IoState* st) {
+    png = png_create_read_struct(PNG_LIBPNG_VER_STRING, st, on_error, on_warning);
     if (png) info = png_create_info_struct(png);
   }
-  ~PngGuard() {
-    if (reading) png_destroy_read_struct(&png, &info, nullptr);
-    else png_destroy_write_struct(&png, &info);
-  }
+  ~PngGuard() { png_destroy_read_struct(&png, &info, nullptr); }
   PngGuard(const PngGuard&) = delete;
   PngGuard& operator=(const PngGuard&) = delete;
 };
-
-bool encode(png_structp png, png_infop info, const PngEncodeInput* in, const png_color* plte) {
-  if (setjmp(png_jmpbuf(png))) return false;
-  png_set_IHDR(png, info, in->width, in->height, 8,
-               in->palette ? PNG_COLOR_TYPE_PALETTE : PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  if (in->palette) {
-    png_set_PLTE(png, info, plte, 256);
-    png_set_tRNS(png, info, in->trns.data(), in->num_trns, nullptr);
-  } else {
-    // No row filters for RGBA: sprites are flat runs on a transparent field,
-    // where filtering only hurts. Measured on a 3200x1725 mosaic of the
-    // engine references at level 6: 211 ms / 286 KB unfiltered vs 525 ms /
-    // 441 KB adaptive. libpng already leaves palette images unfiltered.
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
-  }
-  png_set_compression_level(png, std::clamp(in->level, 0, 9));
-  png_write_info(png, info);
-  // libpng copies each row before filtering; it never writes through these.
-  png_write_image(png, const_cast<png_bytepp>(in->rows));
-  png_write_end(png, nullptr);
-  return true;
-}
 
 struct Header {
   png_uint_32 width, height;
@@ -169,21 +128,6 @@ FileKind sniff_png_file(const std::string& path) {
   return has_png_signature({head, size_t(n)}) ? FileKind::png : FileKind::other;
 }
 
-core::Result<std::vector<uint8_t>> encode_png(const PngEncodeInput& in) {
-  png_color plte[256];
-  for (int i = 0; i < 256; ++i) plte[i] = {in.plte[i][0], in.plte[i][1], in.plte[i][2]};
-  std::vector<uint8_t> bytes;
-  const size_t bpp = in.palette ? 1 : 4;
-  bytes.reserve(size_t(in.width) * in.height * bpp / 8 + 1024);
-  IoState st;
-  st.out = &bytes;
-  PngGuard g(&st, false);
-  if (!g.info) return fail("", "cannot create a libpng writer");
-  png_set_write_fn(g.png, &st, on_write, on_flush);
-  if (!encode(g.png, g.info, &in, plte)) return fail("", std::string("PNG encode: ") + st.message);
-  return bytes;
-}
-
 core::Result<PngDecoded> decode_png_file(const std::string& path, PngDecodeMode mode) {
   auto bytes = core::read_file_bytes(path);
   if (!bytes) return bytes.error();
@@ -196,7 +140,7 @@ core::Result<PngDecoded> decode_png(std::span<const uint8_t> bytes, PngDecodeMod
   IoState st;
   st.in = bytes.data();
   st.in_size = bytes.size();
-  PngGuard g(&st, true);
+  PngGuard g(&st);
   if (!g.info) return fail(what, "cannot create a libpng reader");
   png_set_read_fn(g.png, &st, on_read);
   Header h{};

@@ -1,35 +1,45 @@
-// cvrsplat::io — PNG bytes in memory through libpng (private to the PNG
-// readers and writers, io/png_io.h).
+// cvrsplat::io — PNG bytes in memory (private to the PNG readers and
+// writers, io/png_io.h).
 //
-// encode_png turns rows of 8-bit RGBA or palette indices into the bytes of
-// a PNG file; decode_png parses PNG bytes either keeping palette indices
-// (palette files only) or expanding any colour type, bit depth and tRNS to
-// 8-bit straight-alpha RGBA (16-bit samples scaled with rounding, no gamma
-// applied). Both return an Error with libpng's message; nothing throws and
-// no libpng longjmp crosses a C++ frame with a destructor. Sides above
-// kPngMaxSide are refused before any pixel memory is allocated.
+// encode_png (io/png_encode.cpp) turns rows of 8-bit RGBA or palette indices
+// into the bytes of a PNG file: its own chunk writer, rows unfiltered, the
+// IDAT stream compressed whole by libdeflate at `level` (0 stored, 1
+// fastest .. 12 smallest; the same level and input always give the same
+// bytes). decode_png (io/png_codec.cpp, libpng) parses PNG bytes either
+// keeping palette indices (palette files only) or expanding any colour type,
+// bit depth and tRNS to 8-bit straight-alpha RGBA (16-bit samples scaled
+// with rounding, no gamma applied), with libpng's message on error; no
+// libpng longjmp crosses a C++ frame with a destructor. Nothing throws.
+// Sides above kPngMaxSide are refused before any pixel memory is allocated.
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "core/result.h"
+#include "io/png_io.h"  // kPngMaxLevel
 
 namespace cvrsplat::io {
 
 inline constexpr uint32_t kPngMaxSide = 1u << 15;  // 32768: a sheet is far smaller; caps memory
+inline constexpr size_t kPngMaxChunk = 0x7fffffff;   // a chunk's length field is 31 bits (PNG 5.3)
 
 struct PngEncodeInput {
   uint32_t width = 0, height = 0;
   bool palette = false;                 // false: 4 bytes per pixel RGBA
-  const uint8_t* const* rows = nullptr;  // height rows of width pixels
+  // Writes row Y's width * (1 or 4) bytes at DST, straight into the
+  // encoder's buffer (the indexed writer's coverage pass happens there).
+  void (*fill_row)(const void* ctx, uint32_t y, uint8_t* dst) = nullptr;
+  const void* fill_ctx = nullptr;
   std::array<std::array<uint8_t, 3>, 256> plte{};  // palette only: all 256 entries written
   std::array<uint8_t, 256> trns{};       // palette only: alpha of the first num_trns entries
   int num_trns = 0;
-  int level = 6;                         // zlib 0..9, clamped
+  int level = 6;                         // libdeflate 0..kPngMaxLevel, clamped
+  size_t idat_max = kPngMaxChunk;        // largest IDAT chunk (a test lowers it to cover the split)
 };
 
 core::Result<std::vector<uint8_t>> encode_png(const PngEncodeInput& in);

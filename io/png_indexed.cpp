@@ -1,7 +1,8 @@
-// Indexed PNGs through libpng (io/png_io.h, io/png_codec.h): the raw
+// Indexed PNGs (io/png_io.h, io/png_codec.h): the raw
 // palette indices survive exactly in both directions.
 #include <algorithm>
 #include <climits>
+#include <cstring>
 #include <vector>
 
 #include "io/png_codec.h"
@@ -12,13 +13,57 @@ namespace cvrsplat::io {
 using render::ImageRgba8;
 using render::ImageU8;
 
-int pick_transparent_index(const render::ImageU8& indices, const render::ImageU8& coverage) {
-  bool used[256] = {};
+namespace {
+
+// True when a drawn pixel has index 0. A branch-free reduction the compiler
+// vectorises: the common case (index 0 unused, so it is the background)
+// needs no histogram.
+bool drawn_zero(const ImageU8& indices, const ImageU8& coverage) {
   for (int y = 0; y < indices.height(); ++y) {
     const uint8_t* ix = indices.row(y);
     const uint8_t* cv = coverage.row(y);
-    for (int x = 0; x < indices.width(); ++x)
-      if (cv[x]) used[ix[x]] = true;
+    uint8_t any = 0;
+    for (int x = 0; x < indices.width(); ++x) any |= uint8_t((cv[x] != 0) & (ix[x] == 0));
+    if (any) return true;
+  }
+  return false;
+}
+
+// What the indexed writer hands the encoder, row by row (png_io.h): raw
+// indices, or under a coverage mask the background index where nothing is
+// drawn and drawn index 0 as zero_to when index 0 is the background.
+struct IndexedRows {
+  const ImageU8* indices;
+  const ImageU8* coverage;
+  uint8_t transparent, zero_to;
+
+  static void fill(const void* ctx, uint32_t y, uint8_t* dst) {
+    const auto& r = *static_cast<const IndexedRows*>(ctx);
+    const uint8_t* ix = r.indices->row(int(y));
+    const int w = r.indices->width();
+    if (!r.coverage) {
+      std::memcpy(dst, ix, size_t(w));
+      return;
+    }
+    const uint8_t* cv = r.coverage->row(int(y));
+    const uint8_t t = r.transparent;
+    if (r.zero_to == 0) {  // every drawn index kept: a select the compiler vectorises
+      for (int x = 0; x < w; ++x) dst[x] = cv[x] ? ix[x] : t;
+    } else {
+      for (int x = 0; x < w; ++x) dst[x] = cv[x] ? (ix[x] == 0 ? r.zero_to : ix[x]) : t;
+    }
+  }
+};
+
+}  // namespace
+
+int pick_transparent_index(const render::ImageU8& indices, const render::ImageU8& coverage) {
+  if (!drawn_zero(indices, coverage)) return 0;
+  bool used[257] = {};  // [256]: undrawn pixels, ignored
+  for (int y = 0; y < indices.height(); ++y) {
+    const uint8_t* ix = indices.row(y);
+    const uint8_t* cv = coverage.row(y);
+    for (int x = 0; x < indices.width(); ++x) used[cv[x] ? ix[x] : 256] = true;
   }
   for (int i = 0; i < 256; ++i)
     if (!used[i]) return i;
@@ -26,7 +71,7 @@ int pick_transparent_index(const render::ImageU8& indices, const render::ImageU8
 }
 
 core::Result<std::vector<uint8_t>> encode_indexed_png(const ImageU8& indices, const ImageU8* coverage,
-                                                      const Palette& palette, int zlib_level) {
+                                                      const Palette& palette, int level) {
   const int w = indices.width(), h = indices.height();
   if (indices.empty()) return core::Error{{}, {}, 0, "cannot write an empty image as PNG"};
   if (coverage && (coverage->width() != w || coverage->height() != h))
@@ -51,33 +96,18 @@ core::Result<std::vector<uint8_t>> encode_indexed_png(const ImageU8& indices, co
     }
   }
 
-  std::vector<uint8_t> pixels;
-  std::vector<const uint8_t*> rows(static_cast<size_t>(h));
-  if (coverage) {
-    pixels.resize(static_cast<size_t>(w) * h);
-    for (int y = 0; y < h; ++y) {
-      const uint8_t* ix = indices.row(y);
-      const uint8_t* cv = coverage->row(y);
-      uint8_t* dst = pixels.data() + static_cast<size_t>(y) * w;
-      for (int x = 0; x < w; ++x)
-        dst[x] = !cv[x] ? static_cast<uint8_t>(transparent)
-                        : (ix[x] == 0 && transparent == 0 ? zero_to : ix[x]);
-      rows[y] = dst;
-    }
-  } else {
-    for (int y = 0; y < h; ++y) rows[y] = indices.row(y);
-  }
-
+  const IndexedRows rows{&indices, coverage, static_cast<uint8_t>(transparent), zero_to};
   PngEncodeInput in;
   in.width = static_cast<uint32_t>(w);
   in.height = static_cast<uint32_t>(h);
   in.palette = true;
-  in.rows = rows.data();
+  in.fill_row = IndexedRows::fill;
+  in.fill_ctx = &rows;
   in.plte = palette;
   in.trns.fill(255);
   in.trns[transparent] = 0;
   in.num_trns = transparent + 1;  // entries past tRNS are opaque
-  in.level = zlib_level;
+  in.level = level;
   return encode_png(in);
 }
 

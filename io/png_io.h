@@ -1,11 +1,17 @@
 // cvrsplat::io — PNG files in and out.
 //
-// Both go through libpng (io/png_codec.h): RGBA images (any PNG is read,
-// expanded to 8-bit straight-alpha RGBA) and indexed images, whose raw
-// palette indices survive exactly. No OpenImageIO: the CLI that writes
-// these starts without its libraries. Writes are atomic (io/atomic_file.h): the
-// target is replaced whole or left as it was, and errors name the path.
-// zlib_level is 0 (fastest) .. 9 (smallest); other values are clamped.
+// RGBA images (any PNG is read, expanded to 8-bit straight-alpha RGBA) and
+// indexed images, whose raw palette indices survive exactly. Reads go
+// through libpng, writes through our own chunk writer and libdeflate
+// (io/png_codec.h). No OpenImageIO: the CLI that writes these starts without
+// its libraries. Writes are atomic (io/atomic_file.h): the target is
+// replaced whole or left as it was, and errors name the path.
+// level is libdeflate's: 0 stored (no compression), 1 fastest .. 12
+// smallest (6 about zlib 6's size, several times faster; 10-12 are much
+// slower); other values are clamped. Pixels never depend on it.
+// kPngFastLevel is the batch commands' default (sheet, unit, units):
+// measured in BENCHMARKS.md "PNG encoding", as fast as zlib 1 was and
+// 10-25 % smaller; single images (render, diff -o) keep 6.
 // Nothing here throws; unreadable or malformed files return an Error.
 //
 // Indexed PNGs are 8-bit with the given 256-entry PLTE and a tRNS chunk that
@@ -31,6 +37,9 @@
 
 namespace cvrsplat::io {
 
+inline constexpr int kPngFastLevel = 3;
+inline constexpr int kPngMaxLevel = 12;  // the highest level (libdeflate's slowest, smallest)
+
 using Palette = std::array<std::array<uint8_t, 3>, 256>;  // RGB, as core::Model::palette
 
 struct IndexedImage {
@@ -41,18 +50,18 @@ struct IndexedImage {
   IndexedImage() { alpha.fill(255); }
 };
 
-core::Status write_rgba_png(const std::string& path, const render::ImageRgba8& image, int zlib_level = 6);
+core::Status write_rgba_png(const std::string& path, const render::ImageRgba8& image, int level = 6);
 
 // The bytes write_rgba_png / write_indexed_png would write (for files that
 // are committed together, io/atomic_file.h AtomicGroup). Errors carry no path.
-core::Result<std::vector<uint8_t>> encode_rgba_png(const render::ImageRgba8& image, int zlib_level = 6);
+core::Result<std::vector<uint8_t>> encode_rgba_png(const render::ImageRgba8& image, int level = 6);
 core::Result<std::vector<uint8_t>> encode_indexed_png(const render::ImageU8& indices, const render::ImageU8* coverage,
-                                                      const Palette& palette, int zlib_level = 6);
+                                                      const Palette& palette, int level = 6);
 
 // COVERAGE, when given, must have the size of INDICES.
 core::Status write_indexed_png(const std::string& path, const render::ImageU8& indices,
                                const render::ImageU8* coverage, const Palette& palette,
-                               int zlib_level = 6);
+                               int level = 6);
 
 // Palette PNGs only (bit depths 1..8 are unpacked to one index per byte);
 // any other colour type is an Error.

@@ -1,4 +1,4 @@
-// RGBA PNGs through libpng (io/png_io.h, io/png_codec.h). Our buffers
+// RGBA PNGs (io/png_io.h, io/png_codec.h). Our buffers
 // are straight alpha and so is PNG, so pixels pass through unchanged in both
 // directions: a pixel with alpha 0 keeps its colour.
 #include <cstring>
@@ -12,15 +12,17 @@ namespace cvrsplat::io {
 using render::ImageRgba8;
 using render::ImageU8;
 
-core::Result<std::vector<uint8_t>> encode_rgba_png(const ImageRgba8& image, int zlib_level) {
+core::Result<std::vector<uint8_t>> encode_rgba_png(const ImageRgba8& image, int level) {
   if (image.empty()) return core::Error{{}, {}, 0, "cannot write an empty image as PNG"};
-  std::vector<const uint8_t*> rows(static_cast<size_t>(image.height()));
-  for (int y = 0; y < image.height(); ++y) rows[y] = reinterpret_cast<const uint8_t*>(image.row(y));
   PngEncodeInput in;
   in.width = static_cast<uint32_t>(image.width());
   in.height = static_cast<uint32_t>(image.height());
-  in.rows = rows.data();
-  in.level = zlib_level;
+  in.fill_row = [](const void* ctx, uint32_t y, uint8_t* dst) {
+    const auto& img = *static_cast<const ImageRgba8*>(ctx);
+    std::memcpy(dst, img.row(int(y)), size_t(img.width()) * 4);
+  };
+  in.fill_ctx = &image;
+  in.level = level;
   return encode_png(in);
 }
 

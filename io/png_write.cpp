@@ -21,13 +21,13 @@ core::Status write_encoded(const std::string& path, core::Result<std::vector<uin
 
 }  // namespace
 
-core::Status write_rgba_png(const std::string& path, const ImageRgba8& image, int zlib_level) {
-  return write_encoded(path, encode_rgba_png(image, zlib_level));
+core::Status write_rgba_png(const std::string& path, const ImageRgba8& image, int level) {
+  return write_encoded(path, encode_rgba_png(image, level));
 }
 
 core::Status write_indexed_png(const std::string& path, const ImageU8& indices,
-                               const ImageU8* coverage, const Palette& palette, int zlib_level) {
-  return write_encoded(path, encode_indexed_png(indices, coverage, palette, zlib_level));
+                               const ImageU8* coverage, const Palette& palette, int level) {
+  return write_encoded(path, encode_indexed_png(indices, coverage, palette, level));
 }
 
 }  // namespace cvrsplat::io

@@ -12,6 +12,7 @@
 #include <memory>
 #include <string>
 
+#include "io/png_io.h"  // kPngFastLevel
 #include "sheet/batch.h"
 #include "sheet/recipe.h"
 #include "sheet/sheet.h"
@@ -23,7 +24,7 @@ struct SheetJobOptions {
   SheetSpec spec;
   MetaFormat format = MetaFormat::hash;
   std::string out_dir = ".";
-  int png_level = 1;  // zlib level: encoding dominates a sheet's time
+  int png_level = io::kPngFastLevel;  // libdeflate level (io/png_io.h)
 };
 
 // The part every sheet job shares (also the unit catalogue's): the steps

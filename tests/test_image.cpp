@@ -20,6 +20,7 @@
 #include "io/image_read_oiio.h"
 #include "io/atomic_file.h"
 #include "render/image.h"
+#include "io/png_codec.h"  // encode_png: the IDAT split below
 #include "io/png_io.h"
 #include "tests/png_check.h"
 
@@ -321,6 +322,182 @@ TEST(Png, LowBitDepthPaletteIsUnpacked) {
 // API, reads as the same RGBA through our reader and through OpenImageIO
 // (read_png_rgba checks each pixel): grey, grey + alpha, RGB, RGBA, and a
 // colour-mapped file with partial tRNS.
+// ---------------------------------------------------------------- the encoder (io/png_encode.cpp)
+// Every file below is read back through test::read_png_* (libpng, checked
+// pixel for pixel against OpenImageIO), so the encoder is never judged by
+// the project's own reader alone.
+namespace {
+
+// A sheet-like image: a transparent field (all zero, as sheets are) with
+// noisy "sprites" every 40 px, one colour kept under zero alpha, and the
+// coverage and indices of the same layout (index 0 drawn in one sprite).
+struct SheetLike {
+  ImageRgba8 rgba;
+  ImageU8 index, coverage;
+  SheetLike(int w, int h) : rgba(w, h), index(w, h, 0x55), coverage(w, h, 0) {
+    uint32_t seed = 12345;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        if ((x % 40) >= 24 || (y % 40) >= 30) continue;  // the transparent field
+        seed = seed * 1664525u + 1013904223u;
+        const uint8_t v = uint8_t(seed >> 24);
+        rgba.at(x, y) = {uint8_t(v & 0xf0), uint8_t(x), uint8_t(y), uint8_t(v & 1 ? 255 : v)};
+        index.at(x, y) = uint8_t(1 + (v & 0x3f) + (x / 40) % 3);
+        coverage.at(x, y) = 1;
+      }
+    rgba.at(0, 0) = {9, 8, 7, 0};  // colour under zero alpha survives
+  }
+  // What the indexed file must hold with background index B.
+  ImageU8 expected_indices(uint8_t b) const {
+    ImageU8 e(index.width(), index.height());
+    for (int y = 0; y < e.height(); ++y)
+      for (int x = 0; x < e.width(); ++x) e.at(x, y) = coverage.at(x, y) ? index.at(x, y) : b;
+    return e;
+  }
+};
+
+uint32_t be32(const uint8_t* p) { return uint32_t(p[0]) << 24 | uint32_t(p[1]) << 16 | uint32_t(p[2]) << 8 | p[3]; }
+
+// The chunk types of a PNG in order, each CRC checked with zlib's crc32 (an
+// implementation independent of the encoder's).
+std::vector<std::string> chunk_types(const std::vector<uint8_t>& png, size_t* largest_idat = nullptr) {
+  std::vector<std::string> types;
+  size_t at = 8;
+  while (at + 12 <= png.size()) {
+    const uint32_t n = be32(&png[at]);
+    if (at + 12 + n > png.size()) break;
+    const uint32_t crc = uint32_t(crc32(crc32(0, nullptr, 0), &png[at + 4], n + 4));
+    EXPECT_EQ(crc, be32(&png[at + 8 + n])) << "chunk " << types.size();
+    types.emplace_back(reinterpret_cast<const char*>(&png[at + 4]), 4);
+    if (largest_idat && types.back() == "IDAT") *largest_idat = std::max<size_t>(*largest_idat, n);
+    at += 12 + n;
+  }
+  EXPECT_EQ(at, png.size()) << "trailing bytes";
+  return types;
+}
+
+void write_bytes(const std::string& path, const std::vector<uint8_t>& bytes) {
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+}
+
+}  // namespace
+
+TEST(PngEncode, EveryLevelRoundTripsRgbaAndIndexed) {
+  TempDir dir;
+  const SheetLike s(203, 131);
+  const Palette pal = test_palette();
+  uintmax_t rgba_size[io::kPngMaxLevel + 1] = {};
+  for (int level = 0; level <= io::kPngMaxLevel; ++level) {
+    SCOPED_TRACE("level " + std::to_string(level));
+    const std::string r = dir.file(std::to_string(level) + "_rgba.png");
+    const std::string i = dir.file(std::to_string(level) + "_indexed.png");
+    ASSERT_TRUE(io::write_rgba_png(r, s.rgba, level).ok());
+    ASSERT_TRUE(io::write_indexed_png(i, s.index, &s.coverage, pal, level).ok());
+    rgba_size[level] = fs::file_size(r);
+    auto back = test::read_png_rgba(r);
+    ASSERT_TRUE(back.ok()) << back.error().to_string();
+    EXPECT_TRUE(*back == s.rgba);
+    auto idx = test::read_png_indexed(i);  // also checks PLTE + tRNS colours against OIIO
+    ASSERT_TRUE(idx.ok()) << idx.error().to_string();
+    EXPECT_TRUE(idx->indices == s.expected_indices(0));
+    EXPECT_EQ(idx->palette, pal);
+    EXPECT_EQ(idx->alpha[0], 0);
+    EXPECT_EQ(idx->alpha[1], 255);
+    // The same level and input give the same bytes (the thread's compressor is reused).
+    auto again = io::encode_rgba_png(s.rgba, level);
+    ASSERT_TRUE(again.ok());
+    EXPECT_EQ(slurp(r), std::string(again->begin(), again->end()));
+  }
+  EXPECT_LT(rgba_size[1], rgba_size[0] / 2);  // 0 is stored
+  EXPECT_LE(rgba_size[12], rgba_size[1]);
+  EXPECT_EQ(io::write_rgba_png(dir.file("c.png"), s.rgba, 99).ok(), true);  // clamped to 12
+  EXPECT_EQ(fs::file_size(dir.file("c.png")), rgba_size[12]);
+}
+
+TEST(PngEncode, OnePixelAndEmptyImages) {
+  TempDir dir;
+  const Palette pal = test_palette();
+  for (int level : {0, io::kPngFastLevel, io::kPngMaxLevel}) {
+    SCOPED_TRACE("level " + std::to_string(level));
+    const ImageRgba8 px(1, 1, {10, 20, 30, 40});
+    ASSERT_TRUE(io::write_rgba_png(dir.file("p.png"), px, level).ok());
+    auto back = test::read_png_rgba(dir.file("p.png"));
+    ASSERT_TRUE(back.ok()) << back.error().to_string();
+    EXPECT_TRUE(*back == px);
+    // One drawn pixel of index 0: index 1 becomes the background, 0 stays opaque.
+    const ImageU8 idx(1, 1, 0), cov(1, 1, 1);
+    ASSERT_TRUE(io::write_indexed_png(dir.file("i.png"), idx, &cov, pal, level).ok());
+    auto ib = test::read_png_indexed(dir.file("i.png"));
+    ASSERT_TRUE(ib.ok()) << ib.error().to_string();
+    EXPECT_EQ(ib->indices.at(0, 0), 0);
+    EXPECT_EQ(ib->alpha[0], 255);
+    EXPECT_EQ(ib->alpha[1], 0);
+  }
+  EXPECT_FALSE(io::encode_rgba_png(ImageRgba8()).ok());
+  EXPECT_FALSE(io::encode_indexed_png(ImageU8(), nullptr, pal).ok());
+  EXPECT_FALSE(io::write_rgba_png(dir.file("e.png"), ImageRgba8(0, 3)).ok());
+  EXPECT_FALSE(fs::exists(dir.file("e.png")));
+}
+
+// The chunk layout: IHDR, PLTE and tRNS for palettes, IDAT split at the
+// chunk limit (2^31 - 1 in files; lowered here), IEND; every CRC right.
+TEST(PngEncode, ChunksAndIdatSplit) {
+  TempDir dir;
+  const SheetLike s(120, 90);
+  auto rgba = io::encode_rgba_png(s.rgba, io::kPngFastLevel);
+  ASSERT_TRUE(rgba.ok());
+  EXPECT_EQ(chunk_types(*rgba), (std::vector<std::string>{"IHDR", "IDAT", "IEND"}));
+  auto idx = io::encode_indexed_png(s.index, &s.coverage, test_palette(), io::kPngFastLevel);
+  ASSERT_TRUE(idx.ok());
+  EXPECT_EQ(chunk_types(*idx), (std::vector<std::string>{"IHDR", "PLTE", "tRNS", "IDAT", "IEND"}));
+
+  io::PngEncodeInput in;
+  in.width = uint32_t(s.rgba.width());
+  in.height = uint32_t(s.rgba.height());
+  in.fill_ctx = &s.rgba;
+  in.fill_row = [](const void* ctx, uint32_t y, uint8_t* dst) {
+    const auto& img = *static_cast<const ImageRgba8*>(ctx);
+    std::memcpy(dst, img.row(int(y)), size_t(img.width()) * 4);
+  };
+  in.level = io::kPngFastLevel;
+  in.idat_max = 997;
+  auto split = io::encode_png(in);
+  ASSERT_TRUE(split.ok());
+  size_t largest = 0;
+  const auto types = chunk_types(*split, &largest);
+  EXPECT_GT(std::count(types.begin(), types.end(), "IDAT"), 2);
+  EXPECT_EQ(largest, 997u);
+  EXPECT_EQ(types.back(), "IEND");
+  write_bytes(dir.file("split.png"), *split);
+  auto back = test::read_png_rgba(dir.file("split.png"));
+  ASSERT_TRUE(back.ok()) << back.error().to_string();
+  EXPECT_TRUE(*back == s.rgba);
+
+  in.fill_row = nullptr;  // no pixel source: an error, not a crash
+  EXPECT_FALSE(io::encode_png(in).ok());
+  in.fill_row = [](const void*, uint32_t, uint8_t*) {};
+  in.width = io::kPngMaxSide + 1;
+  EXPECT_FALSE(io::encode_png(in).ok());
+}
+
+// A sheet larger than any buffer the encoder kept before (13 MB of RGBA
+// rows), then a small one on the same thread: both exact.
+TEST(PngEncode, LargeSheetThenSmall) {
+  TempDir dir;
+  const SheetLike big(4100, 800), small(50, 40);
+  for (const SheetLike* s : {&big, &small}) {
+    ASSERT_TRUE(io::write_rgba_png(dir.file("r.png"), s->rgba, io::kPngFastLevel).ok());
+    ASSERT_TRUE(io::write_indexed_png(dir.file("i.png"), s->index, &s->coverage, test_palette(),
+                                      io::kPngFastLevel).ok());
+    auto back = test::read_png_rgba(dir.file("r.png"));
+    ASSERT_TRUE(back.ok()) << back.error().to_string();
+    EXPECT_TRUE(*back == s->rgba);
+    auto idx = test::read_png_indexed(dir.file("i.png"));
+    ASSERT_TRUE(idx.ok()) << idx.error().to_string();
+    EXPECT_TRUE(idx->indices == s->expected_indices(0));
+  }
+}
+
 TEST(Png, RgbaReadMatchesOpenImageIoForEveryLayout) {
   TempDir dir;
   const int w = 7, h = 5;

@@ -1,0 +1,149 @@
+// Encoding PNG bytes (io/png_codec.h) without libpng: the chunks are
+// written here (PNG 1.2 / ISO 15948 section 5: length, type, data, CRC-32 of
+// type and data) and the whole IDAT stream is compressed at once by
+// libdeflate, which at equal size is several times faster than zlib on our
+// sheets (BENCHMARKS.md "PNG encoding"). Every row is written with filter
+// type 0 (none), as the libpng writer before it did: sprites are flat runs
+// on a transparent field, where the predictors only hurt (measured there).
+#include <libdeflate.h>
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <new>
+
+#include "io/png_codec.h"
+
+namespace cvrsplat::io {
+namespace {
+
+core::Error encode_error(std::string message) {
+  return core::make_error(core::ErrorKind::limit, {}, "PNG encode: " + std::move(message));
+}
+
+// A growable byte buffer that is never zero-filled (the filtered rows and
+// the compressed stream are written whole before they are read), kept per
+// thread so that a job writing thousands of sheets does not fault in fresh
+// pages for each one. Buffers above kKeepBytes are released after use.
+constexpr size_t kKeepBytes = size_t(64) << 20;
+
+struct Scratch {
+  std::unique_ptr<uint8_t[]> data;
+  size_t capacity = 0;
+
+  uint8_t* get(size_t n) {
+    if (n > capacity) {
+      data.reset();
+      capacity = 0;
+      data.reset(new (std::nothrow) uint8_t[n]);
+      if (!data) return nullptr;
+      capacity = n;
+    }
+    return data.get();
+  }
+  void trim() {
+    if (capacity > kKeepBytes) {
+      data.reset();
+      capacity = 0;
+    }
+  }
+};
+
+struct CompressorDeleter {
+  void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
+};
+
+// The thread's compressor for LEVEL (libdeflate's are not thread-safe and
+// cost ~0.1-1 MB each, so one per thread, replaced when the level changes).
+libdeflate_compressor* compressor_for(int level) {
+  thread_local std::unique_ptr<libdeflate_compressor, CompressorDeleter> c;
+  thread_local int c_level = -1;
+  if (!c || c_level != level) {
+    c.reset(libdeflate_alloc_compressor(level));
+    c_level = c ? level : -1;
+  }
+  return c.get();
+}
+
+void put32(uint8_t* p, uint32_t v) {
+  p[0] = uint8_t(v >> 24);
+  p[1] = uint8_t(v >> 16);
+  p[2] = uint8_t(v >> 8);
+  p[3] = uint8_t(v);
+}
+
+// Appends one chunk: big-endian length, the 4-letter type, DATA, and the
+// CRC-32 of type and data.
+void put_chunk(std::vector<uint8_t>& out, const char* type, const uint8_t* data, size_t n) {
+  const size_t at = out.size();
+  out.resize(at + 12 + n);
+  uint8_t* p = out.data() + at;
+  put32(p, uint32_t(n));
+  std::memcpy(p + 4, type, 4);
+  if (n) std::memcpy(p + 8, data, n);
+  put32(p + 8 + n, libdeflate_crc32(0, p + 4, n + 4));
+}
+
+}  // namespace
+
+core::Result<std::vector<uint8_t>> encode_png(const PngEncodeInput& in) {
+  if (!in.fill_row) return encode_error("no pixels given");
+  if (in.width == 0 || in.height == 0 || in.width > kPngMaxSide || in.height > kPngMaxSide)
+    return encode_error("the image is " + std::to_string(in.width) + "x" + std::to_string(in.height) +
+                        " px; PNG sides here are 1.." + std::to_string(kPngMaxSide));
+  const size_t bpp = in.palette ? 1 : 4;
+  const size_t row_bytes = size_t(in.width) * bpp;
+  const size_t raw_bytes = (row_bytes + 1) * in.height;  // at most 2^30 * 4 + 2^15: no overflow
+  const int level = std::clamp(in.level, 0, kPngMaxLevel);
+  const size_t idat_max = std::clamp<size_t>(in.idat_max, 1, kPngMaxChunk);
+
+  thread_local Scratch filtered, packed;
+  struct Trim {  // releases oversized scratch on every return
+    ~Trim() {
+      filtered.trim();
+      packed.trim();
+    }
+  } trim;
+
+  // Filter type 0 then the row's bytes, rows top to bottom (section 9).
+  uint8_t* raw = filtered.get(raw_bytes);
+  if (!raw) return encode_error("out of memory for " + std::to_string(raw_bytes) + " bytes of rows");
+  for (uint32_t y = 0; y < in.height; ++y) {
+    uint8_t* dst = raw + (row_bytes + 1) * y;
+    dst[0] = 0;
+    in.fill_row(in.fill_ctx, y, dst + 1);
+  }
+
+  libdeflate_compressor* c = compressor_for(level);
+  if (!c) return encode_error("cannot create a compressor at level " + std::to_string(level));
+  const size_t bound = libdeflate_zlib_compress_bound(c, raw_bytes);
+  uint8_t* z = packed.get(bound);
+  if (!z) return encode_error("out of memory for " + std::to_string(bound) + " compressed bytes");
+  const size_t z_bytes = libdeflate_zlib_compress(c, raw, raw_bytes, z, bound);
+  if (z_bytes == 0) return encode_error("the compressor overflowed its own bound");  // never, by its contract
+
+  const size_t idats = (z_bytes + idat_max - 1) / idat_max;
+  std::vector<uint8_t> out{137, 80, 78, 71, 13, 10, 26, 10};  // the signature (section 5.2)
+  out.reserve(8 + 25 + (12 + 768) + (12 + 256) + z_bytes + 12 * idats + 12);
+  uint8_t ihdr[13];
+  put32(ihdr, in.width);
+  put32(ihdr + 4, in.height);
+  ihdr[8] = 8;                       // bit depth
+  ihdr[9] = in.palette ? 3 : 6;      // colour type: palette, or RGBA
+  ihdr[10] = ihdr[11] = ihdr[12] = 0;  // deflate, adaptive filtering (method 0), no interlace
+  put_chunk(out, "IHDR", ihdr, sizeof ihdr);
+  if (in.palette) {
+    uint8_t plte[256 * 3];
+    for (int i = 0; i < 256; ++i) std::memcpy(plte + 3 * i, in.plte[i].data(), 3);
+    put_chunk(out, "PLTE", plte, sizeof plte);
+    const int n = std::clamp(in.num_trns, 0, 256);
+    if (n > 0) put_chunk(out, "tRNS", in.trns.data(), size_t(n));
+  }
+  for (size_t at = 0; at < z_bytes; at += idat_max)
+    put_chunk(out, "IDAT", z + at, std::min(idat_max, z_bytes - at));
+  put_chunk(out, "IEND", nullptr, 0);
+  return out;
+}
+
+}  // namespace cvrsplat::io
