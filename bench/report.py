@@ -101,9 +101,26 @@ def main(src, out_md, out_png):
         lines.extend(["## SIMD over scalar (same run)", "", "| case | simd / scalar |", "|---|---|"])
         lines.extend(f"| `{c}` | {r:.2f}× |" for c, r in ratios)
         lines.append("")
-    for title, prefix, cols in (("Sheets", "BM_Sheet/", ["views/s"]), ("PNG encoding (bytes = file size)", "BM_PngEncode/", ["bytes", "pixels/s"]),
-                                ("Encoding", "BM_Encode/", ["voxels/s"]), (".vox import (largest bundled model)", "BM_VoxImport", ["voxels/s"])):
-        section(title, prefix, cols)
+    section("Sheets", "BM_Sheet/", ["views/s"])
+    # PNG (bench/bench_png.cpp): each encoder against zlib 6 of the same image, same run
+    png = [(n[len("BM_Png/"):], b) for n, b in med.items() if n.startswith("BM_Png/")]
+    if png:
+        lines.extend(["## PNG encoding", "",
+                      "In memory, CPU time; MB/s of raw pixels (4 bytes a pixel RGBA, 1 indexed); "
+                      "`zlibL`: the libpng + zlib writer cvrsplat had before, `deflateL`: today's encoder "
+                      "at libdeflate level L; × and size against `zlib6` of the same image in the same run.", "",
+                      "| image | encoder | time | MB/s | bytes | speed × zlib6 | size vs zlib6 |",
+                      "|---|---|---|---|---|---|---|"])
+        for n, b in png:
+            image, enc = n.rsplit("/", 1)
+            ref = med.get(f"BM_Png/{image}/zlib6")
+            sp = f"{ref['cpu_time'] / b['cpu_time']:.2f}×" if ref else "–"
+            sz = f"{100 * (float(b['bytes']) / float(ref['bytes']) - 1):+.1f} %" if ref else "–"
+            lines.append(f"| `{image}` ({b.get('label', '')}) | `{enc}` | {fmt_time(b)} | {fmt_rate(rate(b, 'MB/s'))} | "
+                         f"{fmt_rate(rate(b, 'bytes'))} | {sp} | {sz} |")
+        lines.append("")
+    section("Encoding", "BM_Encode/", ["voxels/s"])
+    section(".vox import (largest bundled model)", "BM_VoxImport", ["voxels/s"])
     # scaling
     series = {}
     for n, b in med.items():
