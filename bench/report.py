@@ -104,6 +104,12 @@ def main(src, out_md, out_png):
     section("Sheets", "BM_Sheet/", ["views/s"])
     # PNG (bench/bench_png.cpp): each encoder against zlib 6 of the same image, same run
     png = [(n[len("BM_Png/"):], b) for n, b in med.items() if n.startswith("BM_Png/")]
+    images = list(dict.fromkeys(n.rsplit("/", 1)[0] for n, _ in png))  # first-seen order
+    def png_key(item):
+        image, enc = item[0].rsplit("/", 1)
+        m = re.match(r"([a-z]+)(\d+)$", enc)
+        return (images.index(image), m.group(1) != "zlib", int(m.group(2))) if m else (images.index(image), True, 99)
+    png.sort(key=png_key)
     if png:
         lines.extend(["## PNG encoding", "",
                       "In memory, CPU time; MB/s of raw pixels (4 bytes a pixel RGBA, 1 indexed); "

@@ -1,8 +1,8 @@
 // Encoding PNG bytes (io/png_codec.h) without libpng: the chunks are
 // written here (PNG 1.2 / ISO 15948 section 5: length, type, data, CRC-32 of
 // type and data) and the whole IDAT stream is compressed at once by
-// libdeflate, which at equal size is several times faster than zlib on our
-// sheets (BENCHMARKS.md "PNG encoding"). Every row is written with filter
+// libdeflate, which at zlib 6's size is 2-3x faster than zlib on our sheets
+// (BENCHMARKS.md "PNG encoding" and "PNG (io/png_encode.cpp)"). Every row is written with filter
 // type 0 (none), as the libpng writer before it did: sprites are flat runs
 // on a transparent field, where the predictors only hurt (measured there).
 #include <libdeflate.h>

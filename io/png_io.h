@@ -9,9 +9,9 @@
 // level is libdeflate's: 0 stored (no compression), 1 fastest .. 12
 // smallest (6 about zlib 6's size, several times faster; 10-12 are much
 // slower); other values are clamped. Pixels never depend on it.
-// kPngFastLevel is the batch commands' default (sheet, unit, units):
-// measured in BENCHMARKS.md "PNG encoding", as fast as zlib 1 was and
-// 10-25 % smaller; single images (render, diff -o) keep 6.
+// kPngFastLevel is the batch commands' default (sheet, unit, units),
+// chosen in BENCHMARKS.md "PNG (io/png_encode.cpp)": files 15 % smaller
+// than zlib 1's, at about its speed; single images (render, diff -o) keep 6.
 // Nothing here throws; unreadable or malformed files return an Error.
 //
 // Indexed PNGs are 8-bit with the given 256-entry PLTE and a tRNS chunk that
