@@ -1,15 +1,15 @@
 // Encoding PNG bytes (io/png_codec.h) without libpng: the chunks are
 // written here (PNG 1.2 / ISO 15948 section 5: length, type, data, CRC-32 of
 // type and data) and the whole IDAT stream is compressed at once by
-// libdeflate, which at zlib 6's size is 2-3x faster than zlib on our sheets
-// (BENCHMARKS.md "PNG encoding" and "PNG (io/png_encode.cpp)"). Every row is written with filter
-// type 0 (none), as the libpng writer before it did: sprites are flat runs
-// on a transparent field, where the predictors only hurt (measured there).
+// libdeflate, which at zlib 6's size is 2-3x faster than zlib on our
+// sheets (BENCHMARKS.md "PNG encoding" and "PNG (io/png_encode.cpp)").
+// Every row is written with filter type 0 (none), as the libpng writer
+// before it did: sprites are flat runs on a transparent field, where the
+// predictors only hurt (measured there: Sub and Up add 45-70 % of bytes).
 #include <libdeflate.h>
 
 #include <algorithm>
 #include <cstring>
-#include <limits>
 #include <memory>
 #include <new>
 
@@ -94,7 +94,7 @@ core::Result<std::vector<uint8_t>> encode_png(const PngEncodeInput& in) {
                         " px; PNG sides here are 1.." + std::to_string(kPngMaxSide));
   const size_t bpp = in.palette ? 1 : 4;
   const size_t row_bytes = size_t(in.width) * bpp;
-  const size_t raw_bytes = (row_bytes + 1) * in.height;  // at most 2^30 * 4 + 2^15: no overflow
+  const size_t raw_bytes = (row_bytes + 1) * in.height;  // at most (2^17 + 1) * 2^15: fits size_t
   const int level = std::clamp(in.level, 0, kPngMaxLevel);
   const size_t idat_max = std::clamp<size_t>(in.idat_max, 1, kPngMaxChunk);
 
