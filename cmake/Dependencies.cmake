@@ -5,7 +5,9 @@ find_package(nlohmann_json CONFIG REQUIRED)
 find_package(PNG REQUIRED)  # decoding; encoding is libdeflate's (io/png_encode.cpp)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_LIST_DIR})
 find_package(Libdeflate REQUIRED)  # cmake/FindLibdeflate.cmake: Debian's package has no CMake config
-find_package(OpenSSL REQUIRED)
+# SHA-256 through Nettle, not OpenSSL: as fast here (both use the SHA extensions), and
+# libnettle (0.3 MB) maps in a fraction of libcrypto's (4.7 MB, ~18k relocations) start-up.
+find_package(Nettle REQUIRED)  # cmake/FindNettle.cmake: no CMake config in Debian's package
 find_package(Threads REQUIRED)
 # OpenImageIO: only for cvrsplat-diff (non-PNG `diff`) and the tests' independent PNG reader
 # (io/image_read_oiio.h); no library of the package uses it.

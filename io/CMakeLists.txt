@@ -3,7 +3,7 @@
 cvrsplat_library(io
   SOURCES atomic_file.cpp png_codec.cpp png_encode.cpp png_indexed.cpp png_rgba.cpp png_write.cpp image_diff.cpp sha256.cpp
   PUBLIC cvrsplat::render
-  PRIVATE PNG::PNG Libdeflate::Libdeflate OpenSSL::Crypto)
+  PRIVATE PNG::PNG Libdeflate::Libdeflate Nettle::Nettle)
 
 # cvrsplat_io_oiio — any image format through OpenImageIO (io/image_read_oiio.h),
 # for cvrsplat-diff and the tests only: not installed, and the CLI never links it

@@ -1,11 +1,10 @@
 #include "io/sha256.h"
 
-#include <openssl/evp.h>
+#include <nettle/sha2.h>
 
 #include "core/file_read.h"
 
 #include <algorithm>
-#include <memory>
 #include <vector>
 
 namespace cvrsplat::io {
@@ -21,18 +20,15 @@ std::string to_hex(const unsigned char* d, unsigned n) {
   return s;
 }
 
-struct CtxFree {
-  void operator()(EVP_MD_CTX* c) const { EVP_MD_CTX_free(c); }
-};
-
 }  // namespace
 
 std::string sha256_hex(std::span<const uint8_t> bytes) {
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned len = 0;
-  // One-shot digest; it fails only on allocation failure inside OpenSSL.
-  if (!EVP_Digest(bytes.data(), bytes.size(), digest, &len, EVP_sha256(), nullptr)) return {};
-  return to_hex(digest, len);
+  sha256_ctx ctx;
+  sha256_init(&ctx);
+  sha256_update(&ctx, bytes.size(), bytes.data());
+  unsigned char digest[SHA256_DIGEST_SIZE];
+  sha256_digest(&ctx, sizeof digest, digest);
+  return to_hex(digest, sizeof digest);
 }
 
 std::string sha256_hex(std::string_view bytes) {
@@ -42,19 +38,17 @@ std::string sha256_hex(std::string_view bytes) {
 core::Result<std::string> sha256_file(const std::string& path) {
   auto f = core::open_input(path);  // a directory or FIFO fails here instead of blocking or reading garbage
   if (!f) return f.error();
-  std::unique_ptr<EVP_MD_CTX, CtxFree> ctx(EVP_MD_CTX_new());
-  if (!ctx || !EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr))
-    return core::Error{path, "", 0, "cannot start SHA-256"};
+  sha256_ctx ctx;
+  sha256_init(&ctx);
   std::vector<unsigned char> block(1 << 16);
   for (uint64_t at = 0; at < f->size(); at += block.size()) {
     const size_t n = size_t(std::min<uint64_t>(block.size(), f->size() - at));
     if (auto s = f->read_at(at, std::span<uint8_t>(block.data(), n)); !s) return s.error();
-    if (!EVP_DigestUpdate(ctx.get(), block.data(), n)) return core::Error{path, "", 0, "SHA-256 update failed"};
+    sha256_update(&ctx, n, block.data());
   }
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned len = 0;
-  if (!EVP_DigestFinal_ex(ctx.get(), digest, &len)) return core::Error{path, "", 0, "SHA-256 final failed"};
-  return to_hex(digest, len);
+  unsigned char digest[SHA256_DIGEST_SIZE];
+  sha256_digest(&ctx, sizeof digest, digest);
+  return to_hex(digest, sizeof digest);
 }
 
 }  // namespace cvrsplat::io

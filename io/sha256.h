@@ -1,6 +1,6 @@
 // cvrsplat::io — SHA-256 digests as lowercase hex (64 characters).
 //
-// Computed by OpenSSL's EVP interface. sha256_file streams the file in
+// Computed by GNU Nettle (SHA extensions where the CPU has them). sha256_file streams the file in
 // fixed-size blocks (constant memory) and returns an Error naming the path
 // when it cannot be opened or read. Used for the hash manifests of renders
 // (golden/ and engine-refs' manifest.json hash raw index buffers).
