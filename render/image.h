@@ -30,8 +30,8 @@ class Image {
  public:
   Image() = default;
   Image(int width, int height, const T& value = T{}) {
-    resize(width, height);
-    fill(value);
+    resize(width, height);  // a new buffer is value-initialised: T{} needs no second pass
+    if (!(value == T{})) fill(value);
   }
 
   int width() const { return width_; }

@@ -44,17 +44,37 @@ render::PreparedView& scratch() {
   return view;
 }
 
-// Calls FN(cell_x, cell_y, src_x, src_y) for every pixel of a frame that lies in the cell.
-template <class Fn>
-void each_in_cell(const render::Frame& f, const render::Canvas& cell, Fn&& fn) {
-  for (int y = 0; y < f.canvas.height; ++y) {
-    const int cy = y - f.canvas.ay + cell.ay;
-    if (cy < 0 || cy >= cell.height) continue;
-    for (int x = 0; x < f.canvas.width; ++x) {
-      const int cx = x - f.canvas.ax + cell.ax;
-      if (cx >= 0 && cx < cell.width) fn(cx, cy, x, y);
-    }
-  }
+// Where a frame's pixels go in the sheet: frame pixel (x, y) of the rectangle
+// [x0, x1) × [y0, y1) lands on sheet pixel (x + dx, y + dy). The rectangle is
+// the frame clipped to the cell and to the cell's sheet rectangle (its trim
+// when packed), so the copies below test only coverage: one range per frame
+// instead of a bounds test per pixel (those lambdas were ~5 % of a units job).
+struct Placement {
+  int x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  int dx = 0, dy = 0;
+};
+
+Placement place(const render::Frame& f, const render::Canvas& cell, const SheetCell& c) {
+  // frame → cell: + (cell.ax − f.ax); cell → sheet: − trim + (c.x, c.y).
+  const int fx = cell.ax - f.canvas.ax, fy = cell.ay - f.canvas.ay;
+  Placement p;
+  p.x0 = std::max({0, -fx, c.trim_x - fx});
+  p.x1 = std::min({f.canvas.width, cell.width - fx, c.trim_x + c.w - fx});
+  p.y0 = std::max({0, -fy, c.trim_y - fy});
+  p.y1 = std::min({f.canvas.height, cell.height - fy, c.trim_y + c.h - fy});
+  p.dx = fx - c.trim_x + c.x;
+  p.dy = fy - c.trim_y + c.y;
+  return p;
+}
+
+// DST[k] = SRC[k] (or VALUE) where COV[k] is set, for k < N.
+template <class T>
+void copy_row(const uint8_t* cov, const T* src, T* dst, int n) {
+  for (int k = 0; k < n; ++k) dst[k] = cov[k] ? src[k] : dst[k];
+}
+template <class T>
+void select_row(const uint8_t* cov, T value, T* dst, int n) {
+  for (int k = 0; k < n; ++k) dst[k] = cov[k] ? value : dst[k];
 }
 
 // The box, in cell coordinates, of F's covered pixels that lie in the cell:
@@ -308,36 +328,33 @@ core::Result<Sheet> SheetBuilder::finish() {
   if (spec_.composite) sheet.composite = render::ImageRgba8(W, H);
   const render::Rgba8 shade{0, 0, 0, spec_.shadow_alpha};
 
+  // Each copy is a select over a row (every destination pixel is read and
+  // written back unchanged where not covered), which the compiler vectorises.
   for (size_t i = 0; i < out_.size(); ++i) {
     const ViewOut& v = view_out(i);
     const SheetCell& c = sheet.cells[i];
-    // Cell pixel (cx, cy) goes to sheet (c.x + cx − trim_x, …) when inside the frame.
-    auto dest = [&](int cx, int cy, int& dx, int& dy) {
-      dx = cx - c.trim_x;
-      dy = cy - c.trim_y;
-      if (dx < 0 || dy < 0 || dx >= c.w || dy >= c.h) return false;
-      dx += c.x;
-      dy += c.y;
-      return true;
-    };
-    if (spec_.shadow)
-      each_in_cell(v.shadow, cell, [&](int cx, int cy, int x, int y) {
-        int dx, dy;
-        if (!v.shadow.coverage.at(x, y) || !dest(cx, cy, dx, dy)) return;
-        sheet.shadow.at(dx, dy) = shade;
-        if (spec_.composite) sheet.composite.at(dx, dy) = shade;
-      });
-    each_in_cell(v.unit, cell, [&](int cx, int cy, int x, int y) {
-      int dx, dy;
-      if (!v.unit.coverage.at(x, y) || !dest(cx, cy, dx, dy)) return;
-      sheet.rgba.at(dx, dy) = v.unit.rgba.at(x, y);
-      // The game draws the unit over its own shadow (engine-details §4).
-      if (spec_.composite) sheet.composite.at(dx, dy) = v.unit.rgba.at(x, y);
-      if (spec_.indexed) {
-        sheet.index.at(dx, dy) = v.unit.index.at(x, y);
-        sheet.coverage.at(dx, dy) = 1;
+    if (spec_.shadow) {
+      const Placement p = place(v.shadow, cell, c);
+      for (int y = p.y0; y < p.y1; ++y) {
+        const int n = p.x1 - p.x0, to = p.x0 + p.dx;
+        const uint8_t* cov = v.shadow.coverage.row(y) + p.x0;
+        select_row(cov, shade, sheet.shadow.row(y + p.dy) + to, n);
+        if (spec_.composite) select_row(cov, shade, sheet.composite.row(y + p.dy) + to, n);
       }
-    });
+    }
+    const Placement p = place(v.unit, cell, c);
+    for (int y = p.y0; y < p.y1; ++y) {
+      const int n = p.x1 - p.x0, to = p.x0 + p.dx;
+      const uint8_t* cov = v.unit.coverage.row(y) + p.x0;
+      const render::Rgba8* src = v.unit.rgba.row(y) + p.x0;
+      copy_row(cov, src, sheet.rgba.row(y + p.dy) + to, n);
+      // The game draws the unit over its own shadow (engine-details §4).
+      if (spec_.composite) copy_row(cov, src, sheet.composite.row(y + p.dy) + to, n);
+      if (spec_.indexed) {
+        copy_row(cov, v.unit.index.row(y) + p.x0, sheet.index.row(y + p.dy) + to, n);
+        select_row(cov, uint8_t(1), sheet.coverage.row(y + p.dy) + to, n);
+      }
+    }
   }
   return sheet;
 }
