@@ -3,7 +3,7 @@
 # dispatch), colour resolve, shadow, extent bounds and the warnings for a scene
 # that would draw wrongly. Pure functions; links no image, JSON or file
 # library. render/detail/ holds engine internals.
-set(_sources light.cpp light_table.cpp camera.cpp prepare.cpp splat_scalar.cpp render.cpp shadow.cpp extent_bound.cpp
+set(_sources light.cpp light_table.cpp camera.cpp prepare.cpp prepare_cache.cpp splat_scalar.cpp render.cpp shadow.cpp extent_bound.cpp
   screen_size.cpp stage_stats.cpp scene_warnings.cpp)
 if(NOT CVRSPLAT_FORCE_SCALAR)
   list(APPEND _sources splat_hwy.cpp)

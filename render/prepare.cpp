@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "render/camera.h"
+#include "render/prepare_cache.h"
 #include "render/detail/fixed_steps.h"
 
 namespace cvrsplat::render {
@@ -134,8 +135,82 @@ std::optional<ObjectPose> object_pose(const ScenePart& part, size_t oi, const Vi
   return pose;
 }
 
+namespace {
+
+// The fields of PO that follow from the object, its pose and the spec
+// (PrepareCache's key), its chain starts appended to CHAINS; false when the
+// projection is not finite. A NaN or infinite pose (or units per voxel) has
+// no place on screen: the object is left out of the frame
+// (render/scene_warnings.h says so) rather than cast to garbage positions
+// or a huge --fit canvas.
+bool prepare_object(const Camera& cam, const core::Object& obj, const ObjectPose& pose, const ViewSpec& spec,
+                    float scale, PreparedObject& po, std::vector<ChainStart>& chains) {
+  const core::Mat3f& M = pose.matrix;
+  const core::Vec3f& L = pose.location;
+  po.lod_index = choose_lod(obj, scale, spec.lod);
+  po.lod = &obj.lods[po.lod_index];
+  const float upp = po.lod->units_per_voxel;
+  po.small = double(upp) * double(scale) <= 0.5;  // engine-render §3
+  const Projection pr = project_object(cam, M, L, upp);
+  if (!std::all_of(pr.P, pr.P + 9, [](float v) { return std::isfinite(v); }) ||
+      !std::all_of(pr.t, pr.t + 3, [](float v) { return std::isfinite(v); }))
+    return false;
+  std::copy(pr.P, pr.P + 9, po.P);
+  std::copy(pr.t, pr.t + 3, po.t);
+  // engine-details §2: steps are exact integer sums of the rounded matrix.
+  detail::fixed_steps(pr.P, po.mr, po.step_x, po.step_y, po.step_z);
+  po.cover_half_x = 0.5f * (std::fabs(pr.P[0]) + std::fabs(pr.P[1]) + std::fabs(pr.P[2]));
+  po.cover_half_y = 0.5f * (std::fabs(pr.P[3]) + std::fabs(pr.P[4]) + std::fabs(pr.P[5]));
+  if (spec.light_model == LightModel::engine) {
+    po.light = object_light(cam, pr, upp, spec.light);
+    po.level_of_normal = light_row(po.light);
+  }
+  po.matrix = M;
+  po.location = L;
+  // engine-details §7: jump groups are drawn while the running entry sum
+  // is below the header's count; a plain chain is always drawn.
+  const size_t drawn = po.lod->chains_drawn_by_engine();
+  for (size_t ci = 0; ci < drawn; ++ci) {
+    const core::Chain& ch = po.lod->chains[ci];
+    ChainStart cs;
+    std::copy(ch.start.begin(), ch.start.end(), cs.pos);
+    const FixedStart fs = chain_start(pr, cs.pos);
+    cs.x = fs.x;
+    cs.y = fs.y;
+    cs.z = fs.z;
+    cs.first = ch.first;
+    cs.count = ch.count;
+    chains.push_back(cs);
+  }
+  return true;
+}
+
+// Every object of PART prepared at SPEC, from CACHE or computed into
+// SCRATCH and added (prepare_cache.h); SCRATCH itself when the cache is full.
+const PrepareCache::Entry* cached_part(PrepareCache& cache, const ScenePart& part, const ViewSpec& spec,
+                                       const Camera& cam, float scale, PrepareCache::Entry& scratch) {
+  const PrepareCache::Key key = PrepareCache::key(part, spec, scale);
+  if (const PrepareCache::Entry* e = cache.find(key)) return e;
+  scratch.objects.assign(part.model->objects.size(), PreparedObject{});
+  scratch.chains.clear();
+  for (size_t oi = 0; oi < scratch.objects.size(); ++oi) {
+    const std::optional<ObjectPose> pose = object_pose(part, oi, spec);
+    PreparedObject& po = scratch.objects[oi];
+    po.first_chain = uint32_t(scratch.chains.size());
+    if (!pose || !prepare_object(cam, part.model->objects[oi], *pose, spec, scale, po, scratch.chains)) {
+      po = PreparedObject{};  // lod == nullptr: not drawn
+      continue;
+    }
+    po.chain_count = uint32_t(scratch.chains.size()) - po.first_chain;
+  }
+  const PrepareCache::Entry* kept = cache.insert(key, scratch);
+  return kept ? kept : &scratch;
+}
+
+}  // namespace
+
 void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas,
-                  PreparedView& out, const std::vector<uint8_t>* only) {
+                  PreparedView& out, const PrepareHints& hints) {
   retarget_view(out, canvas);
   out.scale = view_scale(spec);
   out.splat = spec.splat;
@@ -144,9 +219,8 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
   out.chains.clear();
 
   const Camera cam = make_camera(spec.facing, out.scale);
-  // Used as stored, like the game's float32 copy of 0x68b9c0: normalising
-  // again would move the last bit (the engine rule takes acos of the raw z).
-  const core::Vec3f light = spec.light;
+  // spec.light is used as stored, like the game's float32 copy of 0x68b9c0:
+  // normalising again would move the last bit (the engine rule takes acos of the raw z).
   const bool per_object_levels = spec.light_model != LightModel::engine;
   const PaletteRgb& scene_rgb = scene.rgb();
 
@@ -171,68 +245,54 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
     std::fill(m + core::kLevels * core::kColours, m + kColourTable, 0);
   }
 
+  // With a cache, every part's entry first: the view's storage is then
+  // reserved once (a fresh view grew by doubling, copying every object).
+  thread_local std::vector<const PrepareCache::Entry*> cached;
+  thread_local std::vector<PrepareCache::Entry> scratch;  // per part, for a full cache
+  cached.assign(parts, nullptr);
+  if (hints.cache && scratch.size() < parts) scratch.resize(parts);
+  size_t objects = 0, chains = 0;
+  for (size_t pi = 0; pi < parts; ++pi) {
+    const ScenePart& part = scene.parts[pi];
+    if (!part.model) continue;
+    objects += part.model->objects.size();
+    if (!hints.cache) continue;
+    cached[pi] = cached_part(*hints.cache, part, spec, cam, out.scale, scratch[pi]);
+    chains += cached[pi]->chains.size();
+  }
+  out.objects.reserve(objects);
+  out.chains.reserve(chains);
+
   size_t level_tables = 0;
   uint32_t slot = 0;
   for (size_t pi = 0; pi < parts; ++pi) {
     const ScenePart& part = scene.parts[pi];
     if (!part.model) continue;
+    const PrepareCache::Entry* entry = cached[pi];
     for (size_t oi = 0; oi < part.model->objects.size(); ++oi, ++slot) {
-      if (only && !(*only)[slot]) continue;
-      const std::optional<ObjectPose> pose = object_pose(part, oi, spec);
-      if (!pose) continue;
-      const core::Object& obj = part.model->objects[oi];
-      const core::Mat3f& M = pose->matrix;
-      const core::Vec3f& L = pose->location;
-
-      PreparedObject po;
+      if (hints.only && !(*hints.only)[slot]) continue;
+      const uint32_t first_chain = uint32_t(out.chains.size());
+      if (entry) {
+        const PreparedObject& from = entry->objects[oi];
+        if (!from.lod) continue;
+        const auto c = entry->chains.begin() + ptrdiff_t(from.first_chain);
+        out.chains.insert(out.chains.end(), c, c + ptrdiff_t(from.chain_count));
+        out.objects.push_back(from);
+      } else {
+        const std::optional<ObjectPose> pose = hints.poses ? (*hints.poses)[slot] : object_pose(part, oi, spec);
+        PreparedObject po;
+        if (!pose || !prepare_object(cam, part.model->objects[oi], *pose, spec, out.scale, po, out.chains)) continue;
+        out.objects.push_back(po);
+      }
+      level_tables += per_object_levels;
+      PreparedObject& po = out.objects.back();
       po.part = int(pi);
       po.object = int(oi);
       po.slot = slot;
-      po.lod_index = choose_lod(obj, out.scale, spec.lod);
-      po.lod = &obj.lods[po.lod_index];
-      const float upp = po.lod->units_per_voxel;
-      po.small = double(upp) * double(out.scale) <= 0.5;  // engine-render §3
-      const Projection pr = project_object(cam, M, L, upp);
-      // A NaN or infinite pose (or units per voxel) has no place on screen:
-      // the object is left out of this frame (render/scene_warnings.h says so)
-      // rather than cast to garbage positions or a huge --fit canvas.
-      if (!std::all_of(pr.P, pr.P + 9, [](float v) { return std::isfinite(v); }) ||
-          !std::all_of(pr.t, pr.t + 3, [](float v) { return std::isfinite(v); }))
-        continue;
-      std::copy(pr.P, pr.P + 9, po.P);
-      std::copy(pr.t, pr.t + 3, po.t);
-      // engine-details §2: steps are exact integer sums of the rounded matrix.
-      detail::fixed_steps(pr.P, po.mr, po.step_x, po.step_y, po.step_z);
-      po.cover_half_x = 0.5f * (std::fabs(pr.P[0]) + std::fabs(pr.P[1]) + std::fabs(pr.P[2]));
-      po.cover_half_y = 0.5f * (std::fabs(pr.P[3]) + std::fabs(pr.P[4]) + std::fabs(pr.P[5]));
-      if (spec.light_model == LightModel::engine) {
-        po.light = object_light(cam, pr, upp, light);
-        po.level_of_normal = light_row(po.light);
-      } else {
-        ++level_tables;
-      }
-      po.matrix = M;
-      po.location = L;
-      // engine-details §7: jump groups are drawn while the running entry sum
-      // is below the header's count; a plain chain is always drawn.
-      po.first_chain = uint32_t(out.chains.size());
-      const size_t drawn = po.lod->chains_drawn_by_engine();
-      for (size_t ci = 0; ci < drawn; ++ci) {
-        const core::Chain& ch = po.lod->chains[ci];
-        ChainStart cs;
-        std::copy(ch.start.begin(), ch.start.end(), cs.pos);
-        const FixedStart fs = chain_start(pr, cs.pos);
-        cs.x = fs.x;
-        cs.y = fs.y;
-        cs.z = fs.z;
-        cs.first = ch.first;
-        cs.count = ch.count;
-        out.chains.push_back(cs);
-      }
-      po.chain_count = uint32_t(out.chains.size()) - po.first_chain;
+      po.first_chain = first_chain;
+      po.chain_count = uint32_t(out.chains.size()) - first_chain;
       po.colour_table = out.colour_tables.data() + pi * kColourTable;
       po.rgb555_table = out.want_rgb555 ? out.rgb555_tables.data() + pi * kColourTable : nullptr;
-      out.objects.push_back(po);
     }
   }
 
@@ -244,7 +304,7 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
     if (spec.light_model == LightModel::flat) {
       std::fill(t, t + 2048, uint8_t(std::clamp(spec.level, 0, 23)));
     } else {
-      lambert_levels(cam, po.matrix, light, spec.light_travels, t);
+      lambert_levels(cam, po.matrix, spec.light, spec.light_travels, t);
     }
     std::fill(t + 2048, t + kLevelTable, 0);
     po.level_of_normal = t;

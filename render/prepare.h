@@ -88,11 +88,22 @@ std::optional<ObjectPose> object_pose(const ScenePart& part, size_t object, cons
 // object I when it has one, else the model's own; nullptr for none.
 const core::Animation* part_animation(const ScenePart& part, size_t i);
 
+class PrepareCache;  // render/prepare_cache.h
+
+// What a caller that prepares many views of one scene may give prepare_view.
+struct PrepareHints {
+  const std::vector<uint8_t>* only = nullptr;  // one flag per slot: only the flagged objects are prepared
+  // object_pose of every slot at the spec, taken instead of computed (a
+  // sheet takes them once per column for all its rows).
+  const std::vector<std::optional<ObjectPose>>* poses = nullptr;
+  PrepareCache* cache = nullptr;  // objects found there are copied, the others prepared and added
+};
+
 // Fills OUT for SCENE under SPEC on CANVAS (the caller resolves the canvas:
-// see resolve_canvas in render.h). Parts without a model are skipped. With
-// ONLY (one flag per slot), only the objects whose flag is set are prepared.
+// see resolve_canvas in render.h). Parts without a model are skipped. The
+// hints change what is computed, never the result.
 void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas,
-                  PreparedView& out, const std::vector<uint8_t>* only = nullptr);
+                  PreparedView& out, const PrepareHints& hints = {});
 
 // Moves a prepared view (object or shadow pass) to another canvas. Only the
 // destination origin depends on the canvas (every position is prepared in

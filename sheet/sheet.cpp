@@ -169,7 +169,8 @@ SheetBuilder::SheetBuilder(const render::Scene& scene, const SheetSpec& spec)
   out_.resize(size_t(views()));
   if (spec_.compose && frames_.size() > 1)
     composer_ = render::timed(Stage::prepare, [&] {
-      return std::make_unique<FrameComposer>(scene_, spec_.view, spec_.facings, frames_, *boxes_, spec_.kernel);
+      return std::make_unique<FrameComposer>(scene_, spec_.view, spec_.facings, frames_, *boxes_, spec_.kernel,
+                                             spec_.prepare_cache);
     });
 }
 
@@ -216,7 +217,7 @@ core::Status SheetBuilder::admit(const render::PixelBox& box, bool record) {
 core::Status SheetBuilder::draw_alone(const render::ViewSpec& s, const render::Canvas& cell,
                                       render::PreparedView& pv, ViewOut& out) {
   std::optional<StageTimer> prepare(std::in_place, Stage::prepare);
-  render::prepare_view(scene_, s, cell, pv);
+  render::prepare_view(scene_, s, cell, pv, {.cache = spec_.prepare_cache});
   // One pass over the voxels when the extent can be bounded: on a canvas
   // that provably clips nothing the drawn pixels' box is the extent
   // (extent_bound.h), and the cell places frames by their anchors, so a

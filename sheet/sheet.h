@@ -38,7 +38,8 @@
 #include "render/view.h"
 
 namespace cvrsplat::render {
-class LodBoxes;  // render/extent_bound.h
+class LodBoxes;      // render/extent_bound.h
+class PrepareCache;  // render/prepare_cache.h
 }  // namespace cvrsplat::render
 
 namespace cvrsplat::sheet {
@@ -63,6 +64,10 @@ struct SheetSpec {
   bool compose = true;
   int max_size = render::kDefaultMaxSize;  // largest sheet side in pixels (`--max-size`)
   bool allow_empty = false;  // write a sheet with nothing drawn instead of failing (--allow-empty)
+  // Prepared objects shared with other sheets of the same models (the unit
+  // catalogue); null prepares every view's objects. It must not outlive the
+  // models it has seen (render/prepare_cache.h).
+  render::PrepareCache* prepare_cache = nullptr;
 };
 
 // One frame of the sheet.

@@ -101,20 +101,21 @@ struct FrameComposer::Row {
   Frame base;                        // the still objects: index, depth (and rgb555)
   ImageU16 rank;                     // the run of each pixel's winner
   std::vector<PreparedView> moving;  // per source column: its moving objects on the canvas
+  std::vector<std::vector<PixelBox>> bounds;  // per source column: each moving object's bound
 };
 
 FrameComposer::FrameComposer(const Scene& scene, const ViewSpec& spec, const std::vector<int>& facings,
-                             const std::vector<int>& frames, const LodBoxes& boxes, Kernel kernel)
-    : scene_(scene), spec_(spec), facings_(facings), frames_(frames), boxes_(boxes), kernel_(kernel) {
-  std::vector<Poses> poses;
+                             const std::vector<int>& frames, const LodBoxes& boxes, Kernel kernel,
+                             render::PrepareCache* cache)
+    : scene_(scene), spec_(spec), facings_(facings), frames_(frames), boxes_(boxes), kernel_(kernel), cache_(cache) {
   ViewSpec s = spec_;
   int distinct = 0;
   for (size_t c = 0; c < frames_.size(); ++c) {
     s.frame = frames_[c];
-    poses.push_back(poses_of(scene_, s));
+    poses_.push_back(poses_of(scene_, s));
     int src = int(c);
     for (size_t e = 0; e < c; ++e)
-      if (source_[e] == int(e) && same_poses(poses[e], poses[c])) {
+      if (source_[e] == int(e) && same_poses(poses_[e], poses_[c])) {
         src = int(e);
         break;
       }
@@ -122,10 +123,10 @@ FrameComposer::FrameComposer(const Scene& scene, const ViewSpec& spec, const std
     distinct += src == int(c);
   }
   if (frames_.empty()) return;
-  const size_t slots = poses[0].size();
+  const size_t slots = poses_[0].size();
   moving_.assign(slots, 0);
-  for (size_t c = 1; c < poses.size(); ++c)
-    for (size_t i = 0; i < slots; ++i) moving_[i] |= !same_pose(poses[0][i], poses[c][i]);
+  for (size_t c = 1; c < poses_.size(); ++c)
+    for (size_t i = 0; i < slots; ++i) moving_[i] |= !same_pose(poses_[0][i], poses_[c][i]);
   still_.resize(slots);
   run_.resize(slots);
   bool any_still = false, any_moving = false;
@@ -134,7 +135,7 @@ FrameComposer::FrameComposer(const Scene& scene, const ViewSpec& spec, const std
     still_[i] = !moving_[i];
     if (i > 0 && moving_[i] != moving_[i - 1]) ++run;
     run_[i] = uint16_t(std::min<size_t>(run, kNoRun));
-    any_still |= still_[i] && poses[0][i].has_value();
+    any_still |= still_[i] && poses_[0][i].has_value();
     any_moving |= bool(moving_[i]);
   }
   active_ = distinct > 1 && any_still && any_moving && run < kNoRun;
@@ -145,18 +146,33 @@ FrameComposer::~FrameComposer() = default;
 
 namespace {
 
+// The anchor-relative bound of each object of VIEW (object_extent_bound),
+// into OUT; false when one cannot be bounded. Bounds do not depend on the
+// canvas (positions are prepared in the scratch window), so a row takes them
+// once, on the cell, for its setup and for every draw.
+bool object_bounds(const PreparedView& view, const LodBoxes& boxes, std::vector<PixelBox>& out, PixelBox& all) {
+  out.clear();
+  for (const PreparedObject& o : view.objects) {
+    const auto b = render::object_extent_bound(view, o, boxes);
+    if (!b) return false;
+    out.push_back(*b);
+    all.add(*b);
+  }
+  return true;
+}
+
 // The runs of VIEW's objects (consecutive objects of one run) with the box
-// of the canvas pixels each plots, clipped to the canvas; calls
-// FN(first, last, box, run) in stream order.
+// of the canvas pixels each plots (BOUNDS: one per object, object_bounds),
+// clipped to the canvas; calls FN(first, last, box, run) in stream order.
 template <class Fn>
-void each_run(const PreparedView& view, const std::vector<uint16_t>& run_of, const LodBoxes& boxes, Fn&& fn) {
+void each_run(const PreparedView& view, const std::vector<PixelBox>& bounds, const std::vector<uint16_t>& run_of,
+              Fn&& fn) {
   const Canvas& c = view.canvas;
   size_t first = 0;
   PixelBox box;
   for (size_t i = 0; i < view.objects.size(); ++i) {
     const PreparedObject& o = view.objects[i];
-    // The row's setup proved every bound exists (extent_bound of the view).
-    const PixelBox b = render::object_extent_bound(view, o, boxes).value_or(PixelBox{});
+    const PixelBox& b = bounds[i];
     if (!b.empty()) box.add(PixelBox{b.x0 + c.ax, b.y0 + c.ay, b.x1 + c.ax, b.y1 + c.ay});
     const bool last = i + 1 == view.objects.size() || run_of[view.objects[i + 1].slot] != run_of[o.slot];
     if (!last) continue;
@@ -181,18 +197,17 @@ FrameComposer::Row* FrameComposer::row_state(int r) {
     s.frame = frames_[0];
     const Canvas cell = render::game_cell(s.zoom);
     PreparedView still;
-    render::prepare_view(scene_, s, cell, still, &still_);
-    const auto sb = render::extent_bound(still, boxes_);
-    if (!sb) return;
-    PixelBox all = *sb;
+    render::prepare_view(scene_, s, cell, still, {&still_, &poses_[0], cache_});
+    std::vector<PixelBox> still_bounds;
+    PixelBox all;
+    if (!object_bounds(still, boxes_, still_bounds, all)) return;
     row.moving.resize(frames_.size());
+    row.bounds.resize(frames_.size());
     for (size_t c = 0; c < frames_.size(); ++c) {
       if (source_[c] != int(c)) continue;
       s.frame = frames_[c];
-      render::prepare_view(scene_, s, cell, row.moving[c], &moving_);
-      const auto mb = render::extent_bound(row.moving[c], boxes_);
-      if (!mb) return;
-      all.add(*mb);
+      render::prepare_view(scene_, s, cell, row.moving[c], {&moving_, &poses_[c], cache_});
+      if (!object_bounds(row.moving[c], boxes_, row.bounds[c], all)) return;
     }
     // One canvas for the row that clips nothing in any column (extent_bound.h).
     row.canvas = render::tight_canvas(all);
@@ -202,7 +217,7 @@ FrameComposer::Row* FrameComposer::row_state(int r) {
     render::clear_frame(row.canvas, material, row.base);
     row.rank.resize(row.canvas.width, row.canvas.height);
     row.rank.fill(kNoRun);
-    each_run(still, run_, boxes_, [&](size_t first, size_t last, const PixelBox& box, uint16_t run) {
+    each_run(still, still_bounds, run_, [&](size_t first, size_t last, const PixelBox& box, uint16_t run) {
       draw_run(still, first, last, box, run, row.base, row.rank, kernel_);
     });
     row.ok = true;
@@ -223,12 +238,14 @@ bool FrameComposer::render(int r, int column, Frame& out, unsigned outputs) {
   out.index = row->base.index;
   out.depth = row->base.depth;
   if (moving.want_rgb555) out.rgb555 = row->base.rgb555;
-  each_run(moving, run_, boxes_, [&](size_t first, size_t last, const PixelBox& box, uint16_t run) {
-    draw_run(moving, first, last, box, run, out, rank, kernel_);
-  });
+  each_run(moving, row->bounds[size_t(column)], run_,
+           [&](size_t first, size_t last, const PixelBox& box, uint16_t run) {
+             draw_run(moving, first, last, box, run, out, rank, kernel_);
+           });
   render::resolve_frame(scene_.rgb(), moving.want_rgb555, out, outputs);
   render::count_views(1, 0);
   moving = PreparedView{};  // drawn once
+  row->bounds[size_t(column)] = {};
   return true;
 }
 

@@ -26,6 +26,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "render/extent_bound.h"
@@ -36,9 +37,11 @@ namespace cvrsplat::sheet {
 class FrameComposer {
  public:
   // FACINGS are the rows and FRAMES the columns of the sheet; SPEC's facing
-  // and frame are set per view. SCENE and BOXES must outlive the composer.
+  // and frame are set per view. SCENE, BOXES and CACHE (may be null,
+  // render/prepare_cache.h) must outlive the composer.
   FrameComposer(const render::Scene& scene, const render::ViewSpec& spec, const std::vector<int>& facings,
-                const std::vector<int>& frames, const render::LodBoxes& boxes, render::Kernel kernel);
+                const std::vector<int>& frames, const render::LodBoxes& boxes, render::Kernel kernel,
+                render::PrepareCache* cache = nullptr);
   ~FrameComposer();
   FrameComposer(const FrameComposer&) = delete;
   FrameComposer& operator=(const FrameComposer&) = delete;
@@ -61,10 +64,13 @@ class FrameComposer {
   std::vector<int> facings_, frames_;
   const render::LodBoxes& boxes_;
   render::Kernel kernel_;
+  render::PrepareCache* cache_;
   bool active_ = false;
   std::vector<int> source_;
   std::vector<uint8_t> moving_, still_;  // per slot: flags for prepare_view's ONLY
   std::vector<uint16_t> run_;            // per slot: its run in stream order
+  // Per column, per slot: object_pose at the column's frame (prepare_view takes them).
+  std::vector<std::vector<std::optional<render::ObjectPose>>> poses_;
   std::vector<std::unique_ptr<Row>> rows_;
 };
 

@@ -46,7 +46,7 @@ cvrsplat_test(test_image SOURCES test_image.cpp test_image_diff.cpp test_image_r
   LIBS cvrsplat_png_check cvrsplat::units PNG::PNG nlohmann_json::nlohmann_json)
 target_compile_definitions(test_image PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_image cvrsplat)  # the CLI smoke tests run the built binary
-cvrsplat_test(test_render SOURCES test_render.cpp test_render_refs.cpp test_render_simd.cpp test_extent_bound.cpp LIBS cvrsplat_png_check cvrsplat::units nlohmann_json::nlohmann_json)
+cvrsplat_test(test_render SOURCES test_render.cpp test_render_refs.cpp test_render_simd.cpp test_extent_bound.cpp test_prepare_cache.cpp LIBS cvrsplat_png_check cvrsplat::units nlohmann_json::nlohmann_json)
 # Writer: the synthetic golden inputs, their generator, the writer/import tests.
 add_library(cvrsplat_golden_inputs STATIC golden_inputs.cpp)
 target_link_libraries(cvrsplat_golden_inputs PUBLIC cvrsplat_flags cvrsplat::import)

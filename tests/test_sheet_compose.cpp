@@ -1,11 +1,14 @@
 // Composed sheet columns (sheet/sheet_compose.h) against every view drawn
 // alone by the scalar reference kernel: the same bytes in every layer, for
 // every real file with more than one frame and for animated unit sheets
-// (one design per chassis, and the natives), with the game's data.
+// (one design per chassis, and the natives), with the game's data; and unit
+// sheets whose views come from a PrepareCache shared between designs
+// (render/prepare_cache.h), as the units command draws them.
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "core/cvr_read.h"
 #include "sheet/sheet.h"
@@ -37,6 +40,7 @@ void check(const render::Scene& scene, sheet::SheetSpec spec, const std::string&
   ASSERT_TRUE(composed.ok()) << what << ": " << composed.error().to_string();
   spec.compose = false;
   spec.kernel = render::Kernel::scalar;
+  spec.prepare_cache = nullptr;  // the reference prepares every view itself
   const auto alone = sheet::make_sheet(scene, spec);
   ASSERT_TRUE(alone.ok()) << what << ": " << alone.error().to_string();
   expect_same_sheet(*composed, *alone, what);
@@ -91,6 +95,38 @@ TEST(SheetCompose, AnimatedUnitsEqualTheScalarViews) {
   }
   EXPECT_GT(units, 0);
   std::printf("%d animated unit sheets\n", units);
+}
+
+TEST(SheetCompose, UnitSheetsThroughASharedPrepareCacheEqualTheScalarViews) {
+  if (test::smac_dir().empty()) GTEST_SKIP() << "no game folder";
+  auto data = units::load_unit_data(test::smac_dir());
+  ASSERT_TRUE(data) << data.error().to_string();
+  units::ModelCache cache;
+  int sheets = 0;
+  std::vector<int> per_chassis;
+  for (const auto& s : units::unit_catalogue(data->components, {})) {
+    // Three designs of each chassis: the later ones find its parts prepared.
+    if (size_t(s.chassis) >= per_chassis.size()) per_chassis.resize(size_t(s.chassis) + 1);
+    if (per_chassis[size_t(s.chassis)] == 3) continue;
+    auto u = units::build_unit(data->components, s, data->offsets);
+    ASSERT_TRUE(u);
+    auto scene = units::unit_scene(*data, u.value(), cache, /*animate=*/true);
+    if (!scene) continue;  // a file the test folder lacks
+    ++per_chassis[size_t(s.chassis)];
+    for (bool animate : {true, false}) {
+      sheet::SheetSpec spec;
+      spec.view.scale_num = u->scale_num;
+      spec.view.scale_den = u->scale_den;
+      spec.prepare_cache = &cache.prepared();
+      spec.first_frame = 0;
+      spec.last_frame = animate ? scene->counter_frames - 1 : 0;  // one column: every view drawn alone
+      check(scene->scene, spec, u->name + (animate ? " animated" : ""));
+      ++sheets;
+    }
+  }
+  EXPECT_GT(sheets, 0);
+  EXPECT_GT(cache.prepared().bytes(), 0u);
+  std::printf("%d unit sheets through one prepare cache\n", sheets);
 }
 
 }  // namespace

@@ -24,6 +24,7 @@
 #include "units/game_text.h"
 #include "core/model.h"
 #include "core/result.h"
+#include "render/prepare_cache.h"
 #include "units/colour_tables.h"
 #include "units/components.h"
 #include "units/unit_builder.h"
@@ -61,11 +62,15 @@ class ModelCache {
   core::Result<std::shared_ptr<const core::Model>> get(const units::GameDir& dir, const std::string& file);
   // SHA-256 (hex) of the file at PATH, computed once.
   core::Result<std::string> sha256(const std::string& path);
+  // Prepared objects of these models, shared by every sheet of the run: the
+  // models are kept as long as the cache (render/prepare_cache.h).
+  render::PrepareCache& prepared() { return prepared_; }
 
  private:
   std::mutex mu_;
   std::map<std::string, std::shared_ptr<const core::Model>> models_;  // by lower-case name
   std::map<std::string, std::string> hashes_;                          // by path
+  render::PrepareCache prepared_;
 };
 
 struct ResolvedPart {

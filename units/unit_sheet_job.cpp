@@ -30,6 +30,7 @@ class UnitSheetJob final : public sheet::BatchJob {
     sheet_spec_ = opt_.spec;
     sheet_spec_.view.scale_num = unit_.scale_num;  // engine-units §2.4–2.5
     sheet_spec_.view.scale_den = unit_.scale_den;
+    sheet_spec_.prepare_cache = &cache_->prepared();  // the designs share parts, poses and facings
     if (animate_ && sheet_spec_.last_frame < 0) sheet_spec_.first_frame = 0, sheet_spec_.last_frame = scene_->counter_frames - 1;
     meta_.name = unit_.name;
     meta_.format = opt_.format;
