@@ -12,7 +12,7 @@
 namespace cvrsplat::render {
 namespace {
 
-constexpr size_t kPad = 4;  // 32-bit gathers may read 3 bytes past a table
+constexpr size_t kPad = kColourTablePad;
 constexpr size_t kLevelTable = 2048 + kPad;
 constexpr size_t kColourTable = size_t(core::kLevels) * core::kColours + kPad;
 
@@ -224,15 +224,27 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
   const bool per_object_levels = spec.light_model != LightModel::engine;
   const PaletteRgb& scene_rgb = scene.rgb();
 
-  // Per-part colour tables, copied with padding so the SIMD gathers stay inside.
+  // Per-part colour tables with padding so the SIMD gathers stay inside:
+  // the cache's copies on the palette path, else copied into the view.
   const size_t parts = scene.parts.size();
-  out.colour_tables.resize(parts * kColourTable);
-  out.rgb555_tables.resize(out.want_rgb555 ? parts * kColourTable : 0);
+  thread_local std::vector<const uint8_t*> tables;
+  tables.assign(parts, nullptr);
+  bool own_tables = false;
   for (size_t pi = 0; pi < parts; ++pi) {
     const ScenePart& part = scene.parts[pi];
     if (!part.model) continue;
+    if (hints.cache && !out.want_rgb555)
+      tables[pi] = hints.cache->colour_table(part.colour_table ? part.colour_table->data() : part.model->shade.data());
+    own_tables |= !tables[pi];
+  }
+  out.colour_tables.resize(own_tables ? parts * kColourTable : 0);
+  out.rgb555_tables.resize(out.want_rgb555 ? parts * kColourTable : 0);
+  for (size_t pi = 0; pi < parts && own_tables; ++pi) {
+    const ScenePart& part = scene.parts[pi];
+    if (!part.model || tables[pi]) continue;
     const uint8_t* src = part.colour_table ? part.colour_table->data() : part.model->shade.data();
     uint8_t* dst = out.colour_tables.data() + pi * kColourTable;
+    tables[pi] = dst;
     std::copy(src, src + core::kLevels * core::kColours, dst);
     std::fill(dst + core::kLevels * core::kColours, dst + kColourTable, 0);
     if (!out.want_rgb555) continue;
@@ -291,7 +303,7 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
       po.slot = slot;
       po.first_chain = first_chain;
       po.chain_count = uint32_t(out.chains.size()) - first_chain;
-      po.colour_table = out.colour_tables.data() + pi * kColourTable;
+      po.colour_table = tables[pi];
       po.rgb555_table = out.want_rgb555 ? out.rgb555_tables.data() + pi * kColourTable : nullptr;
     }
   }

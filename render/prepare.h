@@ -46,6 +46,9 @@ struct PreparedObject {
   float cover_half_x = 0, cover_half_y = 0;  // cover splat: half the projected cube, px
 };
 
+// Bytes a 32-bit gather may read past the end of a level or colour table.
+inline constexpr size_t kColourTablePad = 4;
+
 struct PreparedView {
   PreparedView() = default;
   PreparedView(PreparedView&&) noexcept = default;
@@ -63,7 +66,7 @@ struct PreparedView {
   std::vector<ChainStart> chains;
   // Storage the objects point into (padded by 4 bytes for 32-bit gathers).
   std::vector<uint8_t> level_tables;   // 2048 (+pad) per object, lambert/flat
-  std::vector<uint8_t> colour_tables;  // 6144 (+pad) per part
+  std::vector<uint8_t> colour_tables;  // 6144 (+pad) per part, unless a PrepareCache holds them
   std::vector<uint16_t> rgb555_tables; // 6144 (+pad) per part, material path
 };
 

@@ -56,6 +56,21 @@ const PrepareCache::Entry* PrepareCache::insert(const Key& key, const Entry& ent
   return &entries_.emplace(key, entry).first->second;
 }
 
+const uint8_t* PrepareCache::colour_table(const uint8_t* src) {
+  {
+    const std::shared_lock lock(mu_);
+    if (const auto it = tables_.find(src); it != tables_.end()) return it->second.data();
+  }
+  const size_t n = size_t(core::kLevels) * core::kColours;
+  const std::unique_lock lock(mu_);
+  if (const auto it = tables_.find(src); it != tables_.end()) return it->second.data();
+  if (bytes_ + n + kColourTablePad + 64 > max_bytes_) return nullptr;
+  bytes_ += n + kColourTablePad + 64;
+  std::vector<uint8_t> t(src, src + n);
+  t.resize(n + kColourTablePad, 0);
+  return tables_.emplace(src, std::move(t)).first->second.data();
+}
+
 size_t PrepareCache::bytes() const {
   const std::shared_lock lock(mu_);
   return bytes_;

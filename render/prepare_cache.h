@@ -9,7 +9,8 @@
 // object of a part prepared under exactly those inputs, bit for bit, so a
 // view whose part was already prepared so copies it: the chassis of every
 // design of a unit catalogue, whose designs differ in other parts and colour
-// tables but share the chassis' frames, facings and scale. One entry per
+// tables but share the chassis' frames, facings and scale (the colour
+// tables, copied with padding per view before, are kept once too). One entry per
 // part and view keeps lookups few and the copies contiguous (an entry per
 // object cost as much to find as to compute).
 //
@@ -58,6 +59,10 @@ class PrepareCache {
   // the key is present), or nullptr when the cache is full.
   const Entry* insert(const Key& key, const Entry& entry);
 
+  // A part's 6144-byte colour table (SRC) with the kernels' padding (prepare.h),
+  // copied once: views point at it instead of copying it. nullptr when full.
+  const uint8_t* colour_table(const uint8_t* src);
+
   size_t bytes() const;
 
  private:
@@ -66,6 +71,7 @@ class PrepareCache {
   };
   mutable std::shared_mutex mu_;
   std::unordered_map<Key, Entry, Hash> entries_;
+  std::unordered_map<const uint8_t*, std::vector<uint8_t>> tables_;
   size_t bytes_ = 0, max_bytes_;
 };
 

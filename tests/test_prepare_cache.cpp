@@ -21,8 +21,12 @@ bool same(const T (&a)[N], const T (&b)[N]) {
   return std::memcmp(a, b, sizeof a) == 0;
 }
 
-// Every field a kernel reads, bit for bit; table pointers as offsets into
-// their view's own tables (OWN_LEVELS: the light model fills level_tables).
+// A colour table as the kernels read it: 24 levels × 256 colours and the padding.
+constexpr size_t kTable = 24 * 256 + render::kColourTablePad;
+
+// Every field a kernel reads, bit for bit; colour tables by content (a
+// cache's view points at the cache's copies), level tables as offsets into
+// their view's own (OWN_LEVELS: the light model fills level_tables).
 bool same_view(const render::PreparedView& a, const render::PreparedView& b, bool own_levels, std::string& why) {
   if (a.objects.size() != b.objects.size() || a.chains.size() != b.chains.size()) {
     why = "object or chain count";
@@ -41,7 +45,7 @@ bool same_view(const render::PreparedView& a, const render::PreparedView& b, boo
         x.first_chain == y.first_chain &&
         x.chain_count == y.chain_count && std::memcmp(&x.cover_half_x, &y.cover_half_x, 4) == 0 &&
         std::memcmp(&x.cover_half_y, &y.cover_half_y, 4) == 0 &&
-        x.colour_table - a.colour_tables.data() == y.colour_table - b.colour_tables.data();
+        std::memcmp(x.colour_table, y.colour_table, kTable) == 0;
     if (!fields) {
       why = "object " + std::to_string(i);
       return false;
@@ -55,8 +59,8 @@ bool same_view(const render::PreparedView& a, const render::PreparedView& b, boo
       return false;
     }
   }
-  if (a.colour_tables != b.colour_tables || (own_levels && a.level_tables != b.level_tables)) {
-    why = "colour or level tables";
+  if (own_levels && a.level_tables != b.level_tables) {
+    why = "level tables";
     return false;
   }
   return true;
