@@ -53,7 +53,7 @@ struct PreparedView {
   PreparedView() = default;
   PreparedView(PreparedView&&) noexcept = default;
   PreparedView& operator=(PreparedView&&) noexcept = default;
-  // Not copyable: the objects point into this view's own tables below.
+  // Not copyable: the objects point into this view's own tables below (or a PrepareCache's).
   PreparedView(const PreparedView&) = delete;
   PreparedView& operator=(const PreparedView&) = delete;
 
