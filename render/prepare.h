@@ -46,11 +46,14 @@ struct PreparedObject {
   float cover_half_x = 0, cover_half_y = 0;  // cover splat: half the projected cube, px
 };
 
+// Bytes a 32-bit gather may read past the end of a level or colour table.
+inline constexpr size_t kColourTablePad = 4;
+
 struct PreparedView {
   PreparedView() = default;
   PreparedView(PreparedView&&) noexcept = default;
   PreparedView& operator=(PreparedView&&) noexcept = default;
-  // Not copyable: the objects point into this view's own tables below.
+  // Not copyable: the objects point into this view's own tables below (or a PrepareCache's).
   PreparedView(const PreparedView&) = delete;
   PreparedView& operator=(const PreparedView&) = delete;
 
@@ -63,7 +66,7 @@ struct PreparedView {
   std::vector<ChainStart> chains;
   // Storage the objects point into (padded by 4 bytes for 32-bit gathers).
   std::vector<uint8_t> level_tables;   // 2048 (+pad) per object, lambert/flat
-  std::vector<uint8_t> colour_tables;  // 6144 (+pad) per part
+  std::vector<uint8_t> colour_tables;  // 6144 (+pad) per part, unless a PrepareCache holds them
   std::vector<uint16_t> rgb555_tables; // 6144 (+pad) per part, material path
 };
 
@@ -88,11 +91,22 @@ std::optional<ObjectPose> object_pose(const ScenePart& part, size_t object, cons
 // object I when it has one, else the model's own; nullptr for none.
 const core::Animation* part_animation(const ScenePart& part, size_t i);
 
+class PrepareCache;  // render/prepare_cache.h
+
+// What a caller that prepares many views of one scene may give prepare_view.
+struct PrepareHints {
+  const std::vector<uint8_t>* only = nullptr;  // one flag per slot: only the flagged objects are prepared
+  // object_pose of every slot at the spec, taken instead of computed (a
+  // sheet takes them once per column for all its rows).
+  const std::vector<std::optional<ObjectPose>>* poses = nullptr;
+  PrepareCache* cache = nullptr;  // objects found there are copied, the others prepared and added
+};
+
 // Fills OUT for SCENE under SPEC on CANVAS (the caller resolves the canvas:
-// see resolve_canvas in render.h). Parts without a model are skipped. With
-// ONLY (one flag per slot), only the objects whose flag is set are prepared.
+// see resolve_canvas in render.h). Parts without a model are skipped. The
+// hints change what is computed, never the result.
 void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas,
-                  PreparedView& out, const std::vector<uint8_t>* only = nullptr);
+                  PreparedView& out, const PrepareHints& hints = {});
 
 // Moves a prepared view (object or shadow pass) to another canvas. Only the
 // destination origin depends on the canvas (every position is prepared in
