@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <unistd.h>
 
 #include "core/chunks.h"
 #include "core/walk.h"
@@ -481,7 +482,36 @@ Result<std::vector<ChunkNode>> chunk_tree(std::span<const uint8_t> bytes, const 
   return TreeLister(bytes, label).run();
 }
 
+namespace {
+
+// Standard input ("-", core/file_read.h): the FILE header is read first and
+// the rest only up to the size it declares (+1 to tell a longer stream), so
+// a stream that is not a .cvr, or runs on past its FILE chunk, is refused
+// without being read to its end.
+Result<Model> load_cvr_stdin(ReadStats* stats) {
+  CVR_TRY(claim_stdin());
+  std::vector<uint8_t> bytes;
+  CVR_TRY(read_stream_until(STDIN_FILENO, kStdinLabel, bytes, kChunkHeader));
+  if (stats) stats->bytes_read = bytes.size();
+  // A header that does not fit what it claims is refused by check_file_header
+  // below, as for a file of that size.
+  const bool header = bytes.size() == kChunkHeader && le32(bytes.data()) == kTagFile;
+  const uint32_t declared = header ? le32(bytes.data() + 4) : 0;
+  if (header && declared >= kChunkHeader) {
+    CVR_TRY(read_stream_until(STDIN_FILENO, kStdinLabel, bytes, uint64_t(declared) + 1));
+    if (stats) stats->bytes_read = bytes.size();
+    if (bytes.size() > declared)
+      return Error{kStdinLabel, "", declared, "more data than the " + std::to_string(declared) +
+                                                  " bytes the FILE chunk declares"};
+  }
+  CVR_TRY(check_file_header(bytes, bytes.size(), kStdinLabel));
+  return read_cvr(bytes, kStdinLabel);
+}
+
+}  // namespace
+
 Result<Model> load_cvr(const std::string& path, ReadStats* stats) {
+  if (is_stdin_path(path)) return load_cvr_stdin(stats);
   // Check the FILE header before reading the rest, so a large file that is
   // not a .cvr costs 8 bytes of reading, not its whole size.
   auto file = open_input(path);

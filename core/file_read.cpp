@@ -3,9 +3,12 @@
 #include "core/file_read.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <utility>
@@ -81,7 +84,56 @@ Result<std::vector<uint8_t>> InputFile::read_all() const {
   return bytes;
 }
 
+Status read_stream_until(int fd, const std::string& label, std::vector<uint8_t>& out, uint64_t want) {
+  // The buffer doubles from 64 KiB with what arrives, clamped to WANT: a
+  // stream that ends early never costs the cap's worth of memory.
+  constexpr uint64_t kFirstBlock = 64 * 1024;
+  while (out.size() < want) {
+    if (out.size() == out.capacity())
+      out.reserve(size_t(std::min<uint64_t>(want, std::max<uint64_t>(kFirstBlock, 2 * uint64_t(out.capacity())))));
+    const size_t at = out.size();
+    const size_t room = size_t(std::min<uint64_t>(want, out.capacity()) - at);
+    out.resize(at + room);
+    const ssize_t n = ::read(fd, out.data() + at, room);
+    const int err = errno;
+    out.resize(at + (n > 0 ? size_t(n) : 0));
+    if (n == 0) return Ok{};
+    if (n < 0 && err == EINTR) continue;
+    if (n < 0 && (err == EAGAIN || err == EWOULDBLOCK)) {  // a non-blocking stdin we inherited: wait
+      pollfd p{fd, POLLIN, 0};
+      if (::poll(&p, 1, -1) < 0 && errno != EINTR) return sys_error(label, "poll failed", errno);
+      continue;
+    }
+    if (n < 0) return make_error(ErrorKind::io, label, std::string("read failed: ") + std::strerror(err));
+  }
+  return Ok{};
+}
+
+Result<std::vector<uint8_t>> read_stream(int fd, const std::string& label, uint64_t max_bytes) {
+  std::vector<uint8_t> bytes;
+  // One byte past the cap tells a stream of exactly MAX_BYTES from a longer one.
+  if (auto s = read_stream_until(fd, label, bytes, max_bytes < UINT64_MAX ? max_bytes + 1 : max_bytes); !s) return s.error();
+  if (bytes.size() > max_bytes)
+    return make_error(ErrorKind::limit, label, "more than " + std::to_string(max_bytes) +
+                                                   " bytes, over the limit of " + std::to_string(max_bytes) +
+                                                   " bytes for this input");
+  return bytes;
+}
+
+Status claim_stdin() {
+  static std::atomic<bool> claimed{false};
+  if (claimed.exchange(true))
+    return make_error(ErrorKind::usage, kStdinLabel, "standard input is already read by another input (give - once)");
+  return Ok{};
+}
+
+Result<std::vector<uint8_t>> read_stdin(uint64_t max_bytes) {
+  if (auto s = claim_stdin(); !s) return s.error();
+  return read_stream(STDIN_FILENO, kStdinLabel, max_bytes);
+}
+
 Result<std::vector<uint8_t>> read_file_bytes(const std::string& path, uint64_t max_bytes) {
+  if (is_stdin_path(path)) return read_stdin(max_bytes);
   auto f = open_input(path, max_bytes);
   if (!f) return f.error();
   return f->read_all();

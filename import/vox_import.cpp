@@ -448,14 +448,19 @@ core::Result<core::Model> model_from_vox(const VoxScene& scene, const VoxImportO
   return model;
 }
 
+core::Result<core::Model> vox_model(std::span<const uint8_t> bytes, const std::string& label,
+                                    const VoxImportOptions& options) {
+  auto scene = parse_vox(bytes, label);
+  if (!scene) return scene.error();
+  auto model = model_from_vox(*scene, options);
+  if (!model) { core::Error e = model.error(); e.file = label; return e; }
+  return model;
+}
+
 core::Result<core::Model> load_vox(const std::string& path, const VoxImportOptions& options) {
   auto bytes = core::read_file_bytes(path);
   if (!bytes) return bytes.error();
-  auto scene = parse_vox(*bytes, path);
-  if (!scene) return scene.error();
-  auto model = model_from_vox(*scene, options);
-  if (!model) { core::Error e = model.error(); e.file = path; return e; }
-  return model;
+  return vox_model(*bytes, core::input_label(path), options);  // "<stdin>" for "-"
 }
 
 }  // namespace cvrsplat::import

@@ -82,6 +82,10 @@ const std::array<Rgb8, 256>& vox_default_palette();
 
 core::Result<VoxScene> parse_vox(std::span<const uint8_t> bytes, const std::string& label = {});
 core::Result<core::Model> model_from_vox(const VoxScene& scene, const VoxImportOptions& options);
+// parse_vox + model_from_vox; errors name LABEL.
+core::Result<core::Model> vox_model(std::span<const uint8_t> bytes, const std::string& label,
+                                    const VoxImportOptions& options);
+// read_file_bytes ("-" is standard input, labelled "<stdin>") + vox_model.
 core::Result<core::Model> load_vox(const std::string& path, const VoxImportOptions& options);
 
 }  // namespace cvrsplat::import

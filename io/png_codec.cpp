@@ -131,7 +131,7 @@ FileKind sniff_png_file(const std::string& path) {
 core::Result<PngDecoded> decode_png_file(const std::string& path, PngDecodeMode mode) {
   auto bytes = core::read_file_bytes(path);
   if (!bytes) return bytes.error();
-  return decode_png(*bytes, mode, path);
+  return decode_png(*bytes, mode, core::input_label(path));  // "<stdin>" for "-"
 }
 
 core::Result<PngDecoded> decode_png(std::span<const uint8_t> bytes, PngDecodeMode mode,

@@ -37,6 +37,7 @@ bool parse_float(const std::string& s, float& out) {
 // names the output files and is written into their JSON, which must agree,
 // so a Latin-1 file name gives U+FFFD in both.
 std::string sheet_name(const std::string& path) {
+  if (core::is_stdin_path(path)) return "stdin";  // `sheet -`: no file name (--name sets one)
   return core::valid_utf8(fs::path(path).stem().string());
 }
 
@@ -130,7 +131,7 @@ core::Result<SheetInput> read_recipe(const std::string& path) {
 
 SheetInput file_input(const std::string& path, const std::string& anim) {
   SheetInput in;
-  in.label = path;
+  in.label = core::input_label(path);
   in.name = sheet_name(path);
   PartInput p;
   p.file = path;

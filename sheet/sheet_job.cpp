@@ -82,11 +82,22 @@ class SheetJob final : public SheetBuilderJob {
   }
 
   core::Result<const core::Model*> load(const std::string& path, const std::string& role) {
-    auto model = render::timed(render::Stage::decode, [&] { return core::load_cvr(path); });
+    // Standard input ("-") can be read once: its bytes are hashed and decoded.
+    std::string hash;
+    auto model = render::timed(render::Stage::decode, [&]() -> core::Result<core::Model> {
+      if (!core::is_stdin_path(path)) return core::load_cvr(path);
+      auto bytes = core::read_file_bytes(path);
+      if (!bytes) return bytes.error();
+      hash = io::sha256_hex(*bytes);
+      return core::read_cvr(*bytes, core::kStdinLabel);
+    });
     if (!model) return model.error();
-    auto hash = io::sha256_file(path);
-    if (!hash) return hash.error();
-    meta_.sources.push_back(SheetSource{role, path, *hash});
+    if (hash.empty()) {
+      auto h = io::sha256_file(path);
+      if (!h) return h.error();
+      hash = std::move(*h);
+    }
+    meta_.sources.push_back(SheetSource{role, core::input_label(path), hash});
     models_.push_back(std::make_unique<core::Model>(std::move(*model)));
     return models_.back().get();
   }
