@@ -3,10 +3,13 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
+#include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <mutex>
@@ -83,18 +86,25 @@ core::Result<std::pair<std::string, int>> create_temp(const std::string& path) {
 }
 
 // Writes all of BYTES to FD, then fsync and close, each checked; closes FD in every case.
-core::Status write_sync_close(int fd, const std::string& path, std::span<const uint8_t> bytes) {
+// Every byte, through short writes and EINTR; the Error names PATH.
+core::Status write_all(int fd, const std::string& path, std::span<const uint8_t> bytes) {
   size_t done = 0;
   while (done < bytes.size()) {
     ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       if (n == 0) errno = EIO;
-      core::Error e = fail(path, errno_text("write"));
-      ::close(fd);
-      return e;
+      return fail(path, errno_text("write"));
     }
     done += static_cast<size_t>(n);
+  }
+  return core::Ok{};
+}
+
+core::Status write_sync_close(int fd, const std::string& path, std::span<const uint8_t> bytes) {
+  if (auto st = write_all(fd, path, bytes); !st) {
+    ::close(fd);
+    return st;
   }
   // The data must be on disk before the rename makes it the file (ext4
   // delayed allocation reports ENOSPC here, not in write).
@@ -190,6 +200,38 @@ core::Status check_not_input(const std::string& output, const std::string& input
     same = fs::equivalent(output, input, ec) && !ec;  // hard links, bind mounts
   }
   if (same) return fail(output, "refusing to overwrite the input file " + input);
+  return core::Ok{};
+}
+
+}  // namespace cvrsplat::io
+
+namespace cvrsplat::io {
+
+core::Status write_stdout(std::span<const uint8_t> bytes) {
+  // A reader that went away (`| head -c 10`) must give EPIPE, an error we
+  // report with exit 1, not a SIGPIPE that kills the process mid-file.
+  std::signal(SIGPIPE, SIG_IGN);
+  std::fflush(stdout);  // nothing of ours may be buffered ahead of the image
+  const std::string label = kStdoutLabel;
+  CVRSPLAT_RETURN_IF_ERROR(write_all(STDOUT_FILENO, label, bytes));
+  // Redirected to a file: its blocks are allocated at fsync (ext4's delayed
+  // allocation reports ENOSPC there). Pipes and terminals cannot be synced.
+  struct stat st {};
+  if (::fstat(STDOUT_FILENO, &st) == 0 && S_ISREG(st.st_mode) && ::fsync(STDOUT_FILENO) != 0)
+    return fail(label, errno_text("fsync"));
+  // close(2) is the last place a write error can show (NFS); /dev/null then
+  // takes fd 1, so a file opened later never receives what goes to stdout.
+  const int closed = ::close(STDOUT_FILENO);
+  const int close_errno = errno;
+  const int null_fd = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+  if (null_fd >= 0 && null_fd != STDOUT_FILENO) {
+    ::dup2(null_fd, STDOUT_FILENO);
+    ::close(null_fd);
+  }
+  if (closed != 0 && close_errno != EINTR) {
+    errno = close_errno;
+    return fail(label, errno_text("close"));
+  }
   return core::Ok{};
 }
 

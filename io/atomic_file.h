@@ -53,6 +53,17 @@ class AtomicGroup {
   std::vector<Pending> pending_;
 };
 
+// "-" as an output path (`render -o -`): the file goes to standard output.
+inline constexpr const char* kStdoutLabel = "<stdout>";
+inline bool is_stdout_path(const std::string& path) { return path == "-"; }
+
+// BYTES to standard output, unbuffered. SIGPIPE is ignored from then on, so
+// a reader that went away is EPIPE, an Error, not a kill; every write(2), an
+// fsync(2) when stdout is a regular file (a full disk: ENOSPC) and the final
+// close(2) are checked, and the Error names "<stdout>" and the errno text.
+// Standard output is then /dev/null: call it once, as the process's last output.
+core::Status write_stdout(std::span<const uint8_t> bytes);
+
 // Removes the temporaries of dead processes in DIR (see above); returns how
 // many were removed. Run once per folder and process by the writers; exposed
 // for tests.

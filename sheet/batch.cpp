@@ -152,7 +152,7 @@ class Runner {
   }
 
   void warn(size_t job) {
-    if (!opt_.errors_out) return;
+    if (!opt_.errors_out || !opt_.warnings) return;
     const std::vector<std::string> warnings = jobs_[job]->warnings();
     if (!warnings.empty()) clear_bar();
     for (const std::string& w : warnings)

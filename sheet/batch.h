@@ -14,9 +14,9 @@
 // Progress goes to BatchOptions::progress_out: a bar (files and views done,
 // rate, ETA) redrawn on one line when it is a terminal and progress is auto;
 // with Progress::lines one JSON line per finished job (machine-readable);
-// nothing with Progress::none. Failures always go to errors_out, and the
-// summary line too unless quiet. exit_code(): 0, 1 if any job failed, 130 if
-// interrupted.
+// nothing with Progress::none. Failures always go to errors_out; the summary
+// line too unless quiet, the jobs' warnings unless warnings is false.
+// exit_code(): 0, 1 if any job failed, 130 if interrupted.
 #pragma once
 
 #include <atomic>
@@ -50,6 +50,7 @@ struct BatchOptions {
   std::FILE* lines_out = stdout;
   std::FILE* errors_out = stderr;
   bool quiet = false;  // no summary line
+  bool warnings = true;  // print the jobs' warnings (false: --quiet)
   std::string what = "sheet";  // summary prefix
   // When it becomes true (e.g. from a SIGINT handler) no new work starts; the
   // tasks running finish, so every file written is whole, and run_batch
