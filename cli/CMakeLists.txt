@@ -12,6 +12,7 @@ add_executable(cvrsplat
   cmd_convert.cpp
   cmd_gallery.cpp
   help.cpp
+  console.cpp
 )
 target_link_libraries(cvrsplat PRIVATE cvrsplat_flags cvrsplat::units cvrsplat::import CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(cvrsplat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -13,8 +13,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "cli/commands.h"
+#include "cli/console.h"
 #include "core/cvr_read.h"
 #include "core/cvr_write.h"
 #include "core/text.h"
@@ -43,36 +45,41 @@ core::Status write_text(const std::string& path, const std::string& text) {
   return io::write_file_atomic(path, {reinterpret_cast<const uint8_t*>(text.data()), text.size()});
 }
 
+// The input, read once: "-" is standard input, which cannot be read twice
+// (core/file_read.h), so every path below decodes these bytes.
+struct Input {
+  std::string label;  // "<stdin>" for "-"
+  std::vector<uint8_t> bytes;
+};
+
 // .cvr → .vox and its sidecar.
-int export_vox(const std::string& in, const std::string& out, std::string meta) {
-  auto model = core::load_cvr(in);
+int export_vox(const Input& in, const std::string& out, std::string meta) {
+  auto model = core::read_cvr(in.bytes, in.label);
   if (!model) return fail(model.error());
   auto ex = import::export_vox(*model);
-  if (!ex) { ex.error().file = in; return fail(ex.error()); }
+  if (!ex) { ex.error().file = in.label; return fail(ex.error()); }
   auto text = import::meta_json(ex->meta);
-  if (!text) { text.error().file = in; return fail(text.error()); }
+  if (!text) { text.error().file = in.label; return fail(text.error()); }
   if (meta.empty()) meta = import::meta_path_for(out);
   if (auto st = io::write_file_atomic(out, ex->vox); !st) return fail(st.error());
   if (auto st = write_text(meta, *text); !st) return fail(st.error());
   size_t with_geometry = 0;
   for (const auto& o : model->objects) with_geometry += !o.lods.empty();
-  std::printf("%s: %zu objects with geometry as %zu models, %zu bytes; sidecar %s (%zu bytes)\n", out.c_str(),
-              with_geometry, ex->models, ex->vox.size(), meta.c_str(), text->size());
+  summary("%s: %zu objects with geometry as %zu models, %zu bytes; sidecar %s (%zu bytes)\n", out.c_str(),
+          with_geometry, ex->models, ex->vox.size(), meta.c_str(), text->size());
   return 0;
 }
 
 // .vox + sidecar → .cvr.
-core::Result<core::Model> rebuild(const std::string& in, const std::string& meta_path) {
+core::Result<core::Model> rebuild(const Input& in, const std::string& meta_path) {
   auto text = core::read_file_bytes(meta_path);
   if (!text) return text.error();
   auto meta = import::parse_meta(std::string(text->begin(), text->end()), meta_path);
   if (!meta) return meta.error();
-  auto bytes = core::read_file_bytes(in);
-  if (!bytes) return bytes.error();
-  auto scene = import::parse_vox(*bytes, in);
+  auto scene = import::parse_vox(in.bytes, in.label);
   if (!scene) return scene.error();
   auto model = import::rebuild_from_vox(*scene, *meta);
-  if (!model) model.error().file = in;
+  if (!model) model.error().file = in.label;
   return model;
 }
 
@@ -106,7 +113,7 @@ Command add_convert(CLI::App& root) {
     std::string meta;
   };
   auto args = std::make_shared<Args>();
-  app->add_option("input", args->in, "input .vox (versions 150/200) or .cvr")->required();
+  app->add_option("input", args->in, "input .vox (versions 150/200) or .cvr; - reads standard input (the format by its first bytes)")->required();
   app->add_option("output", args->out, "output .cvr, or .vox to export a .cvr")->required();
   app->add_option("--meta", args->meta,
                   "the sidecar: written by a .cvr -> .vox export (default OUTPUT.cvrmeta.json), "
@@ -145,35 +152,45 @@ Command add_convert(CLI::App& root) {
               return 2;
             }
             // Never rewrite the input, by name or through a link (same inode).
-            if (auto st = io::check_not_input(args->out, args->in); !st) {
+            const bool from_stdin = core::is_stdin_path(args->in);
+            if (auto st = from_stdin ? core::Status(core::Ok{}) : io::check_not_input(args->out, args->in); !st) {
               std::fprintf(stderr, "cvrsplat convert: %s\n", st.error().to_string().c_str());
               return 1;
             }
             core::Result<core::Model> model = core::Error{};
-            const std::string name =
-                args->name.empty() ? std::filesystem::path(args->in).stem().string() : args->name;
-            const bool in_cvr = lower_ext(args->in) == ".cvr", out_vox = lower_ext(args->out) == ".vox";
+            const std::string name = !args->name.empty() ? args->name
+                                     : from_stdin        ? std::string("stdin")
+                                                         : std::filesystem::path(args->in).stem().string();
+            const bool out_vox = lower_ext(args->out) == ".vox";
             const bool import_options = args->upp > 0 || args->span > 0 || args->size > 0 ||
                                         !args->like.empty() || args->lods != 1 || args->material ||
                                         !args->name.empty() || args->rotate != 0;
-            if (out_vox || !args->meta.empty()) {
-              if (import_options) {
-                std::fprintf(stderr, "cvrsplat convert: --units-per-voxel, --span, --size, --like, --lods, --material, --name "
-                                     "and --rotate "
-                                     "are for .vox imports without --meta\n");
-                return 2;
-              }
-              if (out_vox && !in_cvr) {
-                std::fprintf(stderr, "cvrsplat convert: a .vox output needs a .cvr input\n");
-                return 2;
-              }
+            if ((out_vox || !args->meta.empty()) && import_options) {
+              std::fprintf(stderr, "cvrsplat convert: --units-per-voxel, --span, --size, --like, --lods, --material, --name "
+                                   "and --rotate "
+                                   "are for .vox imports without --meta\n");
+              return 2;
             }
+            const auto needs_cvr = [] {
+              std::fprintf(stderr, "cvrsplat convert: a .vox output needs a .cvr input\n");
+              return 2;
+            };
+            if (out_vox && !from_stdin && lower_ext(args->in) != ".cvr") return needs_cvr();
+            auto read = core::read_file_bytes(args->in);
+            if (!read) return fail(read.error());
+            const Input in{core::input_label(args->in), std::move(*read)};
+            // Standard input has no extension: its first bytes say which format
+            // it is (a .cvr starts with the FILE tag "CVR\0", cvr-format §1.1).
+            const bool in_cvr = from_stdin ? in.bytes.size() >= 4 && std::equal(in.bytes.begin(), in.bytes.begin() + 4,
+                                                                                "CVR")
+                                           : lower_ext(args->in) == ".cvr";
+            if (out_vox && !in_cvr) return needs_cvr();
             const bool keep_chains = !out_vox && !args->meta.empty();
-            if (out_vox) return export_vox(args->in, args->out, args->meta);
+            if (out_vox) return export_vox(in, args->out, args->meta);
             if (keep_chains) {
-              model = rebuild(args->in, args->meta);
+              model = rebuild(in, args->meta);
             } else if (in_cvr) {
-              model = core::load_cvr(args->in);
+              model = core::read_cvr(in.bytes, in.label);
               if (model) core::add_lod_chain(*model, args->lods);
             } else {
               import::VoxImportOptions o;
@@ -182,7 +199,7 @@ Command add_convert(CLI::App& root) {
               o.material = args->material;
               o.name = name;
               o.rotate = args->rotate;
-              model = import::load_vox(args->in, o);
+              model = import::vox_model(in.bytes, in.label, o);
               if (model && args->span > 0) {
                 set_span(*model, args->span);
                 core::add_lod_chain(*model, args->lods);
@@ -199,8 +216,8 @@ Command add_convert(CLI::App& root) {
                 target = render::screen_size(*like);
               }
               auto got = render::fit_scale(*model, target);
-              if (!got) { got.error().file = args->in; return fail(got.error()); }
-              std::printf("scaled to %dx%d px at zoom 0 (target %dx%d): %.6g units per voxel\n", got->width,
+              if (!got) { got.error().file = in.label; return fail(got.error()); }
+              summary("scaled to %dx%d px at zoom 0 (target %dx%d): %.6g units per voxel\n", got->width,
                           got->height, target.width, target.height, model->objects.empty() || model->objects[0].lods.empty()
                                                                         ? 0.0 : double(model->objects[0].lods[0].units_per_voxel));
             }
@@ -214,8 +231,9 @@ Command add_convert(CLI::App& root) {
             if (!bytes) bytes.error().file = args->out;
             auto ok = bytes ? io::write_file_atomic(args->out, *bytes) : core::Status(bytes.error());
             if (!ok) return fail(ok.error());
-            std::printf("%s: %zu objects, %zu bytes\n", core::printable(args->out).c_str(), model->objects.size(), st.bytes);
+            summary("%s: %zu objects, %zu bytes\n", core::printable(args->out).c_str(), model->objects.size(), st.bytes);
             for (const auto& b : st.blocks) {
+              if (quiet()) break;  // the per-block lines belong to the summary
               std::printf("  object %zu lod %zu: %zu voxels, %s", b.object, b.lod, b.voxels,
                           b.groups ? (std::to_string(b.groups) + " jump groups").c_str() : "one chain");
               if (b.repeats) std::printf(", %zu plotted again by bridges", b.repeats);

@@ -17,6 +17,7 @@
 
 #include "cli/commands.h"
 #include "cli/diff_run.h"
+#include "core/file_read.h"
 #include "io/png_codec.h"
 #include "io/png_io.h"
 
@@ -55,8 +56,17 @@ Command add_diff(CLI::App& root) {
   add_diff_options(*app, *args);
   return {app, [args]() {
             using io::FileKind;
-            if (io::sniff_png_file(args->a) == FileKind::other ||
-                io::sniff_png_file(args->b) == FileKind::other) return exec_full_diff(*args);
+            // The report is on stdout, so the difference image cannot be.
+            if (args->out == "-") {
+              std::fprintf(stderr, "cvrsplat diff: -o - is not possible: the report goes to standard output\n");
+              return 2;
+            }
+            // "-" (standard input) is read here, as a PNG: it cannot be sniffed
+            // and then read again by cvrsplat-diff.
+            const auto kind = [](const std::string& p) {
+              return core::is_stdin_path(p) ? FileKind::png : io::sniff_png_file(p);
+            };
+            if (kind(args->a) == FileKind::other || kind(args->b) == FileKind::other) return exec_full_diff(*args);
             return run_diff(*args, io::read_rgba_png, "cvrsplat diff");
           }};
 }

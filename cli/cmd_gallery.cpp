@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/console.h"
 #include "sheet/gallery.h"
 
 namespace cvrsplat::cli {
@@ -16,8 +17,8 @@ int write_gallery_page(const char* cmd, const std::string& dir) {
     std::fprintf(stderr, "%s: gallery: %s\n", cmd, g.error().to_string().c_str());
     return 1;
   }
-  for (const std::string& s : g->skipped) std::fprintf(stderr, "%s: gallery: skipped %s\n", cmd, s.c_str());
-  std::fprintf(stderr, "%s: gallery of %d sheets: %s/index.html\n", cmd, g->sheets, dir.c_str());
+  for (const std::string& s : g->skipped) note("%s: gallery: skipped %s\n", cmd, s.c_str());
+  note("%s: gallery of %d sheets: %s/index.html\n", cmd, g->sheets, dir.c_str());
   return 0;
 }
 

@@ -147,15 +147,16 @@ Command add_info(CLI::App& root) {
     bool json = false, jsonl = false;
   };
   auto args = std::make_shared<Args>();
-  app->add_option("files", args->files, ".cvr files")->required();
+  app->add_option("files", args->files, ".cvr files (- reads standard input)")->required();
   auto* as_json = app->add_flag("--json", args->json, "JSON: one object, or one array for several files");
   app->add_flag("--jsonl", args->jsonl, "JSON Lines: one object per file and line")->excludes(as_json);
   return {app, [args]() -> int {
             int status = 0;
             const bool array = args->json && args->files.size() > 1;
             json all = json::array();
-            for (const auto& file : args->files) {
-              auto bytes = core::read_file_bytes(file);
+            for (const auto& path : args->files) {
+              const std::string file = core::input_label(path);  // "-" reads stdin: "<stdin>"
+              auto bytes = core::read_file_bytes(path);
               auto model = bytes ? core::read_cvr(*bytes, file) : core::Result<core::Model>(bytes.error());
               if (!model) {
                 std::fprintf(stderr, "cvrsplat info: %s\n", model.error().to_string().c_str());

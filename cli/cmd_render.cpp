@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/console.h"
 #include "cli/view_options.h"
 #include "core/cvr_read.h"
 #include "io/atomic_file.h"
@@ -45,7 +46,8 @@ int run_render(RenderArgs& a) {
     }
     spec.canvas = render::Canvas{int(a.canvas[0]), int(a.canvas[1]), int(a.canvas[2]), int(a.canvas[3])};
   }
-  if (auto st = io::check_not_input(a.output, a.input); !st.ok()) {
+  const bool to_stdout = io::is_stdout_path(a.output);
+  if (auto st = to_stdout ? core::Status(core::Ok{}) : io::check_not_input(a.output, a.input); !st) {
     std::fprintf(stderr, "render: %s\n", st.error().to_string().c_str());
     return 1;
   }
@@ -64,7 +66,7 @@ int run_render(RenderArgs& a) {
   }
   const render::Scene scene = render::Scene::of(*model, a.view.anim.empty() ? nullptr : &anim.value());
   for (const std::string& w : render::scene_warnings(scene))
-    std::fprintf(stderr, "render: %s: warning: %s\n", a.input.c_str(), w.c_str());
+    note("render: %s: warning: %s\n", core::input_label(a.input).c_str(), w.c_str());
   // The canvas (explicit, the cell, or --fit's) is sized and checked before
   // any pixel is allocated; rendering then takes it as given.
   render::PreparedView scratch;
@@ -79,17 +81,24 @@ int run_render(RenderArgs& a) {
   render::render_view(scene, spec, scratch, frame, a.indexed ? render::kOutIndex : render::kOutRgba);
   if (!a.allow_empty && !render::any_pixel(frame.coverage, [](uint8_t c) { return c != 0; })) {
     std::fprintf(stderr, "render: %s: nothing to draw: no voxel is visible in this view (an animation-only "
-                 "or empty model?); --allow-empty writes the empty image\n", a.input.c_str());
+                 "or empty model?); --allow-empty writes the empty image\n", core::input_label(a.input).c_str());
     return 1;
   }
   if (frame.clip.clipped > 0)
-    std::fprintf(stderr, "render: %llu of %llu voxels clipped by the %dx%d canvas (--fit grows it)\n",
+    note("render: %llu of %llu voxels clipped by the %dx%d canvas (--fit grows it)\n",
                  static_cast<unsigned long long>(frame.clip.clipped),
                  static_cast<unsigned long long>(frame.clip.voxels), frame.canvas.width,
                  frame.canvas.height);
-  const core::Status st =
-      a.indexed ? io::write_indexed_png(a.output, frame.index, &frame.coverage, scene.rgb())
-                : io::write_rgba_png(a.output, frame.rgba);
+  // `-o -`: the same PNG bytes as the file would hold, on stdout.
+  core::Status st = core::Ok{};
+  if (to_stdout) {
+    auto png = a.indexed ? io::encode_indexed_png(frame.index, &frame.coverage, scene.rgb())
+                         : io::encode_rgba_png(frame.rgba);
+    st = png ? io::write_stdout(*png) : core::Status(png.error());
+  } else {
+    st = a.indexed ? io::write_indexed_png(a.output, frame.index, &frame.coverage, scene.rgb())
+                   : io::write_rgba_png(a.output, frame.rgba);
+  }
   if (!st.ok()) {
     std::fprintf(stderr, "render: %s\n", st.error().to_string().c_str());
     return 1;
@@ -102,8 +111,9 @@ int run_render(RenderArgs& a) {
 Command add_render(CLI::App& root) {
   auto a = std::make_shared<RenderArgs>();
   CLI::App* app = root.add_subcommand("render", "Draw one view of a .cvr model the way the game does");
-  app->add_option("FILE", a->input, "the .cvr file")->required();
-  app->add_option("-o,--output", a->output, "output PNG (RGBA, or 8-bit with --indexed)")->required();
+  app->add_option("FILE", a->input, "the .cvr file (- reads standard input)")->required();
+  app->add_option("-o,--output", a->output, "output PNG (RGBA, or 8-bit with --indexed); - writes it to standard output")
+      ->required();
   app->add_option("--facing", a->view.spec.facing, "facing k: scene rotation Rz(k*45 deg), 0 shows +c1")
       ->capture_default_str();
   app->add_option("--frame", a->view.spec.frame, "animation frame (wraps)")->capture_default_str();

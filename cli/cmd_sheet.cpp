@@ -15,8 +15,10 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/console.h"
 #include "cli/rows_columns.h"
 #include "cli/view_options.h"
+#include "core/file_read.h"
 #include "core/text.h"
 #include "io/atomic_file.h"
 #include "io/png_io.h"
@@ -100,7 +102,7 @@ std::string depfile_text(const std::vector<sheet::SheetInput>& inputs, const She
     if (!in.recipe.empty()) deps.insert(fs::absolute(in.recipe).lexically_normal().string());
     for (const sheet::PartInput& p : in.parts)
       for (const std::string* f : {&p.file, &p.anim})
-        if (!f->empty()) deps.insert(fs::absolute(*f).lexically_normal().string());
+        if (!f->empty() && !core::is_stdin_path(*f)) deps.insert(fs::absolute(*f).lexically_normal().string());
     for (const std::string& out : sheet::sheet_file_names(a.job.spec, in.name))
       rule += make_path((fs::absolute(a.out_dir) / out).lexically_normal().string()) + " ";
   }
@@ -127,10 +129,13 @@ int run_sheet(SheetArgs& a) {
     std::fprintf(stderr, "sheet: nothing to do: give FILEs or folders, --part or --recipe\n");
     return 2;
   }
-  if (!a.name.empty() && a.parts.empty()) {
-    std::fprintf(stderr, "sheet: --name names the --part assembly; give --part too\n");
+  // --name names the --part assembly, else the sheet of standard input.
+  const bool stdin_input = std::find(a.inputs.begin(), a.inputs.end(), "-") != a.inputs.end();
+  if (!a.name.empty() && a.parts.empty() && !stdin_input) {
+    std::fprintf(stderr, "sheet: --name names the --part assembly or the sheet of - (standard input); give one\n");
     return 2;
   }
+  if (!folder_output_ok("sheet", a.out_dir)) return 2;
   a.job.out_dir = a.out_dir;
   std::error_code ec;
   fs::create_directories(a.out_dir, ec);
@@ -145,6 +150,7 @@ int run_sheet(SheetArgs& a) {
   std::vector<std::string> empty_dirs;
   for (const std::string& f : expand(a.inputs, a.recursive, empty_dirs)) {
     inputs.push_back(sheet::file_input(f, a.view.anim));
+    if (f == "-" && !a.name.empty() && a.parts.empty()) inputs.back().name = core::valid_utf8(a.name);
     if (has_ext(f, ".vox")) {  // a MagicaVoxel model: a sheet is drawn from its .cvr
       refusals.resize(inputs.size());
       refusals.back() = "a MagicaVoxel model; make a .cvr of it first: cvrsplat convert " + f + " " +
@@ -203,7 +209,7 @@ int run_sheet(SheetArgs& a) {
   print_stats(a.batch, report, "sheet");
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
-  if (report.ok > 0) std::fprintf(stderr, "sheet: wrote to %s\n", core::printable(a.out_dir).c_str());
+  if (report.ok > 0) note("sheet: wrote to %s\n", core::printable(a.out_dir).c_str());
   if (a.html && report.ok > 0 && write_gallery_page("sheet", a.out_dir) != 0) return 1;
   if (report.exit_code() != 0) return report.exit_code();
   if (!a.depfile.empty()) {
@@ -221,7 +227,7 @@ int run_sheet(SheetArgs& a) {
 Command add_sheet(CLI::App& root) {
   auto a = std::make_shared<SheetArgs>();
   CLI::App* app = root.add_subcommand("sheet", "Sprite sheets (PNG + JSON) of .cvr models, on all cores");
-  app->add_option("FILE", a->inputs, ".cvr files and folders (their .cvr files, any case)");
+  app->add_option("FILE", a->inputs, ".cvr files and folders (their .cvr files, any case); - reads standard input");
   app->add_flag("-r,--recursive", a->recursive, "folders: also the .cvr files of every folder below");
   app->add_option("-o,--output", a->out_dir, "output folder (created if missing)")->required();
   app->add_option("--facings", a->facings, "rows: all, or a list such as 0,2,4")->capture_default_str();
@@ -246,7 +252,8 @@ Command add_sheet(CLI::App& root) {
   app->add_option("--shadow-alpha", a->shadow_alpha, "alpha of shadow pixels (black)")
       ->capture_default_str()->check(CLI::Range(1, 255));
   app->add_option("--part", a->parts, "FILE[,anim=FILE][,offset=x:y:z][,frame=N]: one part of an assembly");
-  app->add_option("--name", a->name, "sheet name of the --part assembly (default: the first part)");
+  app->add_option("--name", a->name,
+                  "sheet name of the --part assembly (default: the first part), or of - (default: stdin)");
   app->add_option("--recipe", a->recipes, "unit.json listing the parts (docs/sheets.md)");
   add_batch_options(*app, a->batch, "file");
   app->add_option("--depfile", a->depfile, "also write a Make-style depfile: the outputs and every file read");

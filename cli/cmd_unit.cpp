@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/console.h"
 #include "cli/rows_columns.h"
 #include "cli/view_options.h"
 #include "core/text.h"
@@ -71,7 +72,9 @@ int fail(const char* cmd, const std::string& what, int code = 1) {
 
 // The common options' checks beyond CLI11's (facings and frames are checked
 // by sheet_options: parse_facings refuses a facing twice).
-bool finish_common(UnitCommon& c, const char* cmd) { return finish_view_options(c.view, cmd); }
+bool finish_common(UnitCommon& c, const char* cmd) {
+  return folder_output_ok(cmd, c.out) && finish_view_options(c.view, cmd);
+}
 
 void add_common(CLI::App& app, UnitCommon& c) {
   app.add_option("--smac", c.smac, "game folder: the .cvr files, alpha.txt, palette.pcx, system.txt (any case)")
@@ -144,12 +147,12 @@ core::Result<units::UnitData> prepare(const char* cmd, UnitCommon& c, bool listi
   if (c.out.empty() && !listing) return core::Error{{}, {}, 0, "-o/--output OUTDIR is required"};
   auto data = units::load_unit_data(c.smac);
   if (!data) return data.error();
-  for (const auto& w : data->warnings) std::fprintf(stderr, "%s: warning: %s\n", cmd, core::printable(w).c_str());
+  for (const auto& w : data->warnings) note("%s: warning: %s\n", cmd, core::printable(w).c_str());
   if (!light_given(c.view)) {
     std::string note;
     auto light = units::system_light(data.value(), note);
     if (!light) return light.error();
-    if (!note.empty()) std::fprintf(stderr, "%s: note: %s\n", cmd, note.c_str());
+    if (!note.empty()) cli::note("%s: note: %s\n", cmd, note.c_str());
     c.view.spec.light = light.value();
   }
   if (listing) return data;
@@ -239,8 +242,7 @@ int write_views(const units::UnitData& data, const units::Unit& unit, const Unit
   const std::string path = c.out + "/" + unit.name + ".unit.json";
   if (auto st = io::write_file_atomic(path, {reinterpret_cast<const uint8_t*>(json.data()), json.size()}); !st)
     return fail("unit", st.error().to_string());
-  std::printf("%s: %zu parts, %zu views in %s\n", unit.name.c_str(), unit.parts.size(), images.size(),
-              c.out.c_str());
+  summary("%s: %zu parts, %zu views in %s\n", unit.name.c_str(), unit.parts.size(), images.size(), c.out.c_str());
   return 0;
 }
 
@@ -254,10 +256,10 @@ int run_unit(UnitArgs& a) {
   if (!unit) return fail("unit", unit.error().to_string());
   if (!unit->spec.native)
     if (auto ok = units::design_allowed(data->components, unit->spec); !ok)
-      std::fprintf(stderr, "unit: warning: %s: the game does not allow this design: %s\n", unit->name.c_str(),
-                   ok.error().message.c_str());
+      note("unit: warning: %s: the game does not allow this design: %s\n", unit->name.c_str(),
+           ok.error().message.c_str());
   if (!unit->overlay.empty() && !a.views)
-    std::fprintf(stderr, "unit: warning: the Probability Sheath overlay is drawn only with --views\n");
+    note("unit: warning: the Probability Sheath overlay is drawn only with --views\n");
   if (a.views) return write_views(data.value(), unit.value(), a.c);
   sheet::SheetJobOptions opt;
   if (!sheet_options("unit", a.c, opt)) return 2;
@@ -306,7 +308,7 @@ int run_units(UnitsArgs& a) {
   if (specs.empty()) return fail("units", "no design the game allows matches the filter", 2);
   if (a.list) {  // --list / --dry-run: the names, nothing drawn or written
     for (const auto& s : specs) std::printf("%s\n", units::unit_name(comp, s).c_str());
-    std::fprintf(stderr, "units: %zu designs\n", specs.size());
+    note("units: %zu designs\n", specs.size());
     return 0;
   }
 

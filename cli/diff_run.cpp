@@ -46,8 +46,8 @@ void print_report(const DiffArgs& args, const io::DiffStats& s) {
 }  // namespace
 
 void add_diff_options(CLI::App& app, DiffArgs& args) {
-  app.add_option("a", args.a, "first image")->required();
-  app.add_option("b", args.b, "second image")->required();
+  app.add_option("a", args.a, "first image (- reads a PNG from standard input)")->required();
+  app.add_option("b", args.b, "second image (or -)")->required();
   app.add_option("--fail", args.threshold,
                  "a pixel fails when a channel differs by more than this (0..255)")
       ->check(CLI::Range(0, 255));

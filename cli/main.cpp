@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/console.h"
 
 int main(int argc, char** argv) {
   using namespace cvrsplat::cli;
@@ -22,7 +23,10 @@ int main(int argc, char** argv) {
       add_gallery(root),
       add_help(root),
   };
-  for (auto& c : commands) c.app->set_version_flag("--version", CVRSPLAT_VERSION);
+  for (auto& c : commands) {
+    c.app->set_version_flag("--version", CVRSPLAT_VERSION);
+    add_quiet_flag(*c.app);
+  }
   try {
     root.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 
+#include "cli/console.h"
 #include "render/stage_stats.h"
 
 namespace cvrsplat::cli {
@@ -92,11 +93,15 @@ sheet::BatchOptions batch_options(const BatchArgs& a, const char* cmd) {
   render::enable_stage_stats(a.stats);
   const int cores = sheet::batch_threads(0);
   if (bo.jobs > cores) {
-    std::fprintf(stderr, "%s: -j %d: using the %d core%s\n", cmd, bo.jobs, cores, cores == 1 ? "" : "s");
+    note("%s: -j %d: using the %d core%s\n", cmd, bo.jobs, cores, cores == 1 ? "" : "s");
     bo.jobs = cores;
   }
-  bo.progress = a.progress ? sheet::Progress::lines
-                           : a.no_progress ? sheet::Progress::none : sheet::Progress::automatic;
+  // --quiet: no bar, summary or warnings; --progress lines were asked for.
+  bo.progress = a.progress                   ? sheet::Progress::lines
+                : a.no_progress || quiet() ? sheet::Progress::none
+                                           : sheet::Progress::automatic;
+  bo.quiet = quiet();
+  bo.warnings = !quiet();
   return bo;
 }
 

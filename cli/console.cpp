@@ -1,0 +1,44 @@
+#include "cli/console.h"
+
+#include <cstdarg>
+#include <cstdio>
+
+namespace cvrsplat::cli {
+namespace {
+
+bool g_quiet = false;  // set once while parsing, before any command runs
+
+}  // namespace
+
+void add_quiet_flag(CLI::App& app) {
+  app.add_flag("-q,--quiet", g_quiet, "no progress, notes, warnings or summaries; errors still print");
+}
+
+bool quiet() { return g_quiet; }
+
+void note(const char* format, ...) {
+  if (g_quiet) return;
+  va_list args;
+  va_start(args, format);
+  std::vfprintf(stderr, format, args);
+  va_end(args);
+}
+
+void summary(const char* format, ...) {
+  if (g_quiet) return;
+  va_list args;
+  va_start(args, format);
+  std::vprintf(format, args);
+  va_end(args);
+}
+
+bool folder_output_ok(const char* cmd, const std::string& out) {
+  if (out != "-") return true;
+  std::fprintf(stderr,
+               "%s: -o takes a folder: a sheet is a PNG and its JSON (and layers), which one stream cannot "
+               "hold; cvrsplat render -o - writes one view's PNG to standard output\n",
+               cmd);
+  return false;
+}
+
+}  // namespace cvrsplat::cli
