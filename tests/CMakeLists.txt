@@ -104,6 +104,11 @@ add_dependencies(test_limits cvrsplat)  # the CLI tests run the built binary
 cvrsplat_test(test_cli SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_cli cvrsplat)
+# `-` as stdin, `-o -` as stdout, --quiet: the binary run with pipes; the stdin cap by allocation count.
+cvrsplat_test(test_stdio SOURCES test_stdio.cpp alloc_counter.cpp)
+target_compile_options(test_stdio PRIVATE -Wno-free-nonheap-object -Wno-mismatched-new-delete)  # as test_robust
+target_compile_definitions(test_stdio PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
+add_dependencies(test_stdio cvrsplat)
 # Browser tests: the gallery and Phaser's Aseprite loader in headless Chromium,
 # driven by node over the DevTools pipe (tests/browser/). They skip (77) with a message when
 # chromium or Phaser is missing, unless CI is set (.ci/setup installs both).
