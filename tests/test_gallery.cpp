@@ -32,9 +32,8 @@ void write_sheet(const fs::path& dir, const std::string& name, bool layers) {
   sheet::SheetSpec spec;
   spec.last_frame = 0;
   spec.composite = layers, spec.indexed = layers;
-  auto made = sheet::make_sheet(render::Scene::of(*model), spec);
-  ASSERT_TRUE(made.ok()) << made.error().to_string();
-  const sheet::Sheet& s = *made;
+  const sheet::Sheet s = test::made_sheet(render::Scene::of(*model), spec, name);
+  ASSERT_FALSE(::testing::Test::HasFailure());
   sheet::SheetMeta meta;
   meta.name = name;
   ASSERT_TRUE(sheet::write_sheet_files(s, spec, meta, dir.string(), 1).ok());

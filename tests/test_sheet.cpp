@@ -25,16 +25,10 @@ namespace {
 namespace fs = std::filesystem;
 using sheet::Sheet;
 using sheet::SheetSpec;
+using test::made_sheet;
 
 std::string golden(const std::string& name) {
   return test::source_dir() + "/golden/inputs/" + name;
-}
-
-// make_sheet of a spec within every limit (a test failure otherwise).
-Sheet made_sheet(const render::Scene& scene, const SheetSpec& spec) {
-  auto s = sheet::make_sheet(scene, spec);
-  EXPECT_TRUE(s.ok()) << s.error().to_string();
-  return s.ok() ? std::move(s).value() : Sheet{};
 }
 
 core::Model load(const std::string& name) {

@@ -36,14 +36,13 @@ void expect_same_sheet(const sheet::Sheet& a, const sheet::Sheet& b, const std::
 void check(const render::Scene& scene, sheet::SheetSpec spec, const std::string& what) {
   spec.compose = true;
   spec.kernel = render::Kernel::best;
-  const auto composed = sheet::make_sheet(scene, spec);
-  ASSERT_TRUE(composed.ok()) << what << ": " << composed.error().to_string();
+  const sheet::Sheet composed = test::made_sheet(scene, spec, what);
   spec.compose = false;
   spec.kernel = render::Kernel::scalar;
   spec.prepare_cache = nullptr;  // the reference prepares every view itself
-  const auto alone = sheet::make_sheet(scene, spec);
-  ASSERT_TRUE(alone.ok()) << what << ": " << alone.error().to_string();
-  expect_same_sheet(*composed, *alone, what);
+  const sheet::Sheet alone = test::made_sheet(scene, spec, what);
+  if (::testing::Test::HasFailure()) return;  // made_sheet reported it
+  expect_same_sheet(composed, alone, what);
 }
 
 sheet::SheetSpec all_layers() {

@@ -2,6 +2,8 @@
 
 #include "units/game_dir.h"
 
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -51,6 +53,12 @@ std::vector<std::string> sampled_cvr_files() {
   for (size_t i = 0; i < all.size(); ++i)
     if (in_sample(i)) out.push_back(all[i]);
   return out;
+}
+
+sheet::Sheet made_sheet(const render::Scene& scene, const sheet::SheetSpec& spec, const std::string& what) {
+  auto s = sheet::make_sheet(scene, spec);
+  EXPECT_TRUE(s.ok()) << what << (what.empty() ? "" : ": ") << s.error().to_string();
+  return s.ok() ? std::move(s).value() : sheet::Sheet{};
 }
 
 std::vector<std::string> smac_cvr_files() {

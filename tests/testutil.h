@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "sheet/sheet.h"
+
 namespace cvrsplat::test {
 
 // Real-data folders: env CVRSPLAT_SMAC / CVRSPLAT_REFS / CVRSPLAT_VOXELS, else
@@ -42,6 +44,10 @@ struct CommandRun {
   std::string out;
 };
 CommandRun run_command(const std::string& command);
+
+// sheet::make_sheet of a spec within every limit: a test failure naming WHAT
+// (and an empty Sheet) otherwise.
+sheet::Sheet made_sheet(const render::Scene& scene, const sheet::SheetSpec& spec, const std::string& what = {});
 
 // Little-endian byte builder for hand-made fixtures.
 struct Bytes {
