@@ -85,28 +85,49 @@ Result<std::vector<uint8_t>> InputFile::read_all() const {
 }
 
 Status read_stream_until(int fd, const std::string& label, std::vector<uint8_t>& out, uint64_t want) {
-  // The buffer doubles from 64 KiB with what arrives, clamped to WANT: a
-  // stream that ends early never costs the cap's worth of memory.
-  constexpr uint64_t kFirstBlock = 64 * 1024;
-  while (out.size() < want) {
-    if (out.size() == out.capacity())
-      out.reserve(size_t(std::min<uint64_t>(want, std::max<uint64_t>(kFirstBlock, 2 * uint64_t(out.capacity())))));
-    const size_t at = out.size();
-    const size_t room = size_t(std::min<uint64_t>(want, out.capacity()) - at);
-    out.resize(at + room);
-    const ssize_t n = ::read(fd, out.data() + at, room);
+  // Blocks of 64 KiB doubling to 8 MiB, each zero-filled once and joined at
+  // the end: no byte is cleared or copied twice (growing one vector by
+  // resize clears its free room on every short pipe read, quadratic), and
+  // memory follows what arrived, never the cap.
+  struct Block {
+    std::vector<uint8_t> bytes;
+    size_t used = 0;
+  };
+  std::vector<Block> blocks;
+  uint64_t total = out.size();
+  size_t next = 64 * 1024;
+  Status status = Ok{};
+  while (total < want) {
+    if (blocks.empty() || blocks.back().used == blocks.back().bytes.size()) {
+      blocks.push_back(Block{std::vector<uint8_t>(size_t(std::min<uint64_t>(next, want - total))), 0});
+      next = std::min<size_t>(2 * next, 8u << 20);
+    }
+    Block& b = blocks.back();
+    const ssize_t n = ::read(fd, b.bytes.data() + b.used, b.bytes.size() - b.used);
     const int err = errno;
-    out.resize(at + (n > 0 ? size_t(n) : 0));
-    if (n == 0) return Ok{};
-    if (n < 0 && err == EINTR) continue;
-    if (n < 0 && (err == EAGAIN || err == EWOULDBLOCK)) {  // a non-blocking stdin we inherited: wait
-      pollfd p{fd, POLLIN, 0};
-      if (::poll(&p, 1, -1) < 0 && errno != EINTR) return sys_error(label, "poll failed", errno);
+    if (n > 0) {
+      b.used += size_t(n), total += uint64_t(n);
       continue;
     }
-    if (n < 0) return make_error(ErrorKind::io, label, std::string("read failed: ") + std::strerror(err));
+    if (n == 0) break;
+    if (err == EINTR) continue;
+    if (err == EAGAIN || err == EWOULDBLOCK) {  // a non-blocking stdin we inherited: wait
+      pollfd p{fd, POLLIN, 0};
+      if (::poll(&p, 1, -1) >= 0 || errno == EINTR) continue;
+      status = make_error(ErrorKind::io, label, std::string("poll failed: ") + std::strerror(errno));
+    } else {
+      status = make_error(ErrorKind::io, label, std::string("read failed: ") + std::strerror(err));
+    }
+    break;
   }
-  return Ok{};
+  // Each block is freed once copied (the large ones are mmap'd, so the
+  // memory goes back at once): the join peaks near what arrived, not twice it.
+  out.reserve(size_t(total));
+  for (Block& b : blocks) {
+    out.insert(out.end(), b.bytes.begin(), b.bytes.begin() + ptrdiff_t(b.used));
+    std::vector<uint8_t>().swap(b.bytes);
+  }
+  return status;
 }
 
 Result<std::vector<uint8_t>> read_stream(int fd, const std::string& label, uint64_t max_bytes) {
