@@ -218,8 +218,9 @@ Command add_convert(CLI::App& root) {
               auto got = render::fit_scale(*model, target);
               if (!got) { got.error().file = in.label; return fail(got.error()); }
               summary("scaled to %dx%d px at zoom 0 (target %dx%d): %.6g units per voxel\n", got->width,
-                          got->height, target.width, target.height, model->objects.empty() || model->objects[0].lods.empty()
-                                                                        ? 0.0 : double(model->objects[0].lods[0].units_per_voxel));
+                      got->height, target.width, target.height,
+                      model->objects.empty() || model->objects[0].lods.empty()
+                          ? 0.0 : double(model->objects[0].lods[0].units_per_voxel));
             }
             core::WriteStats st;
             core::WriteOptions wo;

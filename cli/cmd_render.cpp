@@ -86,9 +86,8 @@ int run_render(RenderArgs& a) {
   }
   if (frame.clip.clipped > 0)
     note("render: %llu of %llu voxels clipped by the %dx%d canvas (--fit grows it)\n",
-                 static_cast<unsigned long long>(frame.clip.clipped),
-                 static_cast<unsigned long long>(frame.clip.voxels), frame.canvas.width,
-                 frame.canvas.height);
+         static_cast<unsigned long long>(frame.clip.clipped), static_cast<unsigned long long>(frame.clip.voxels),
+         frame.canvas.width, frame.canvas.height);
   // `-o -`: the same PNG bytes as the file would hold, on stdout.
   core::Status st = core::Ok{};
   if (to_stdout) {
