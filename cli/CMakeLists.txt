@@ -16,6 +16,9 @@ add_executable(cvrsplat
 )
 target_link_libraries(cvrsplat PRIVATE cvrsplat_flags cvrsplat::units cvrsplat::import CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(cvrsplat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+# CLI11 is header-only and every command's file includes it (cli/commands.h): one precompiled
+# header instead of parsing it in each of the files, which was most of the CLI's compile time.
+target_precompile_headers(cvrsplat PRIVATE <CLI/CLI.hpp>)
 add_executable(cvrsplat::cvrsplat ALIAS cvrsplat)
 # `cvrsplat diff` of non-PNG formats (cli/cmd_diff.cpp runs it): the only
 # executable that links OpenImageIO, so the CLI starts without its libraries.
