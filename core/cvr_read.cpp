@@ -16,12 +16,6 @@
 #include "core/chunks.h"
 #include "core/walk.h"
 
-#define CVR_TRY(expr)            \
-  do {                           \
-    auto _s = (expr);            \
-    if (!_s) return _s.error();  \
-  } while (0)
-
 namespace cvrsplat::core {
 namespace {
 
@@ -32,18 +26,19 @@ uint32_t le32(const uint8_t* p) {
 // §1.1: the file is one FILE chunk whose size equals the file length.
 Status check_file_header(std::span<const uint8_t> head, uint64_t file_size, const std::string& label) {
   if (head.size() < kChunkHeader)
-    return Error{label, "", 0, "file of " + std::to_string(file_size) +
-                                   " bytes is shorter than a chunk header"};
+    return make_error(ErrorKind::format, label,
+                      "file of " + std::to_string(file_size) + " bytes is shorter than a chunk header");
   if (le32(head.data()) != kTagFile)
-    return Error{label, "", 0, "expected the FILE tag 0x00525643 (\"CVR\\0\")"};
+    return make_error(ErrorKind::format, label, "expected the FILE tag 0x00525643 (\"CVR\\0\")");
   const uint32_t size = le32(head.data() + 4);
-  if (size < kChunkHeader) return Error{label, "FILE", 4, "FILE size under 8"};
+  if (size < kChunkHeader) return make_error(ErrorKind::format, label, "FILE", 4, "FILE size under 8");
   if (size > file_size)
-    return Error{label, "FILE", 4, "FILE chunk claims " + std::to_string(size) +
-                                       " bytes, the file has " + std::to_string(file_size)};
+    return make_error(
+        ErrorKind::format, label, "FILE", 4,
+        "FILE chunk claims " + std::to_string(size) + " bytes, the file has " + std::to_string(file_size));
   if (size < file_size)
-    return Error{label, "", size, std::to_string(file_size - size) +
-                                      " bytes of data past the FILE chunk"};
+    return make_error(ErrorKind::format, label, {}, size,
+                      std::to_string(file_size - size) + " bytes of data past the FILE chunk");
   return Ok{};
 }
 
@@ -56,7 +51,9 @@ class Reader {
  public:
   Reader(std::span<const uint8_t> b, const std::string& label) : b_(b), label_(label) {}
 
-  Error error(uint64_t offset, std::string message) const {
+  // make_error with the chunk path of the scopes entered (a thin wrapper: the
+  // path is the context it adds). Bad bytes unless KIND says otherwise.
+  Error error(uint64_t offset, std::string message, ErrorKind kind = ErrorKind::format) const {
     std::string path;
     for (size_t i = 0; i < std::min(depth_, kMaxDepth); ++i) {
       if (!path.empty()) path += '/';
@@ -67,7 +64,7 @@ class Reader {
         path += ']';
       }
     }
-    return Error{label_, path, offset, std::move(message)};
+    return make_error(kind, label_, std::move(path), offset, std::move(message));
   }
 
   uint8_t u8(uint64_t o) const { return b_[o]; }
@@ -162,12 +159,12 @@ class ModelDecoder {
   ModelDecoder(std::span<const uint8_t> b, const std::string& label, Model& out) : r_(b, label), m_(out) {}
 
   Status run() {
-    CVR_TRY(check_file_header(r_.header_bytes(), r_.file_size(), r_.label()));
+    CVRSPLAT_RETURN_IF_ERROR(check_file_header(r_.header_bytes(), r_.file_size(), r_.label()));
     const uint32_t size = r_.u32(4);
     m_.has_palette = false;  // until PALETTE_DATA is read
     Reader::Scope scope(r_, "FILE");
-    CVR_TRY(r_.children(Span{kChunkHeader, size},
-                        [&](uint32_t tag, uint64_t at, Span s) { return file_child(tag, at, s); }));
+    CVRSPLAT_RETURN_IF_ERROR(r_.children(
+        Span{kChunkHeader, size}, [&](uint32_t tag, uint64_t at, Span s) { return file_child(tag, at, s); }));
     return Ok{};
   }
 
@@ -176,7 +173,7 @@ class ModelDecoder {
     Reader::Scope scope(r_, tag_name(tag));
     switch (tag) {
       case kTagVersion:
-        CVR_TRY(r_.need(s, 4, "VERSION"));
+        CVRSPLAT_RETURN_IF_ERROR(r_.need(s, 4, "VERSION"));
         m_.version = r_.f32(s.begin);
         return Ok{};
       case kTagDbName: m_.db_name = r_.text(s); return Ok{};
@@ -200,7 +197,7 @@ class ModelDecoder {
       case kTagPaletteName: m_.palette_name = r_.text(s); return Ok{};
       case kTagPaletteData: {
         // §1.1: u8 first; u8 last; u8 rgb[256][3]; u8 shade[24][256] at +0x302.
-        CVR_TRY(r_.need(s, kPaletteDataSize, "PALETTE_DATA"));
+        CVRSPLAT_RETURN_IF_ERROR(r_.need(s, kPaletteDataSize, "PALETTE_DATA"));
         m_.first_index = r_.u8(s.begin);
         m_.last_index = r_.u8(s.begin + 1);
         std::memcpy(m_.palette.data(), r_.data() + s.begin + 2, sizeof m_.palette);
@@ -210,7 +207,7 @@ class ModelDecoder {
       }
       case kTagMaterial: {
         // §1.1: 4-byte prefix (u16 count, u16 unknown) + u16[24][256].
-        CVR_TRY(r_.need(s, kMaterialSize, "MATERIAL"));
+        CVRSPLAT_RETURN_IF_ERROR(r_.need(s, kMaterialSize, "MATERIAL"));
         Material& mat = m_.material.emplace();
         mat.count = r_.u16(s.begin);
         mat.unknown = r_.u16(s.begin + 2);
@@ -231,7 +228,7 @@ class ModelDecoder {
     switch (tag) {
       case kTagSceneName: m_.scene_name = r_.text(s); return Ok{};
       case kTagObjectCounter:
-        CVR_TRY(r_.need(s, 4, "OBJECT_COUNTER"));
+        CVRSPLAT_RETURN_IF_ERROR(r_.need(s, 4, "OBJECT_COUNTER"));
         m_.declared_objects = r_.u32(s.begin);
         // Each object needs at least an 8-byte container header, so a count the
         // file cannot hold is not trusted for the reservation.
@@ -239,7 +236,7 @@ class ModelDecoder {
           m_.objects.reserve(m_.declared_objects);
         return Ok{};
       case kTagFrameCounter:
-        CVR_TRY(r_.need(s, 4, "FRAME_COUNTER"));
+        CVRSPLAT_RETURN_IF_ERROR(r_.need(s, 4, "FRAME_COUNTER"));
         m_.frames = r_.u32(s.begin);
         have_frames_ = true;
         return Ok{};
@@ -351,7 +348,7 @@ class ModelDecoder {
                                           " entries (" + std::to_string(uint64_t(c.entries) * 3) +
                                           " bytes), only " + std::to_string(data_end - q) +
                                           " bytes are left before the padding");
-          CVR_TRY(walk(blk, c, q));
+          CVRSPLAT_RETURN_IF_ERROR(walk(blk, c, q));
           blk.chains.push_back(c);
           p = q + 3 * uint64_t(c.entries);
         }
@@ -365,7 +362,7 @@ class ModelDecoder {
           return r_.error(h + 0x26, "VOXEL_HEADER claims " + std::to_string(c.entries) +
                                         " entries, only " + std::to_string((data_end - p) / 3) +
                                         " fit before the padding");
-        CVR_TRY(walk(blk, c, p));
+        CVRSPLAT_RETURN_IF_ERROR(walk(blk, c, p));
         blk.chains.push_back(c);
       }
       blk.voxels.resize(used_);
@@ -443,7 +440,7 @@ class TreeLister {
 
   Result<std::vector<ChunkNode>> run() {
     if (r_.file_size() < kChunkHeader) return r_.error(0, "file is shorter than a chunk header");
-    CVR_TRY(list(Span{0, r_.file_size()}, 0));
+    CVRSPLAT_RETURN_IF_ERROR(list(Span{0, r_.file_size()}, 0));
     return std::move(out_);
   }
 
@@ -457,8 +454,10 @@ class TreeLister {
       out_.push_back(std::move(n));
       if (!is_container(tag)) return Ok{};
       if (depth + 1 >= kMaxChunkDepth && s.size() > 0)
-        return r_.error(at, "containers nest deeper than " + std::to_string(kMaxChunkDepth) +
-                                " levels (the limit; the game's files nest 5 deep)");
+        return r_.error(at,
+                        "containers nest deeper than " + std::to_string(kMaxChunkDepth) +
+                            " levels (the limit; the game's files nest 5 deep)",
+                        ErrorKind::limit);
       Reader::Scope scope(r_, tag_name(tag));
       return list(s, depth + 1);
     });
@@ -514,16 +513,14 @@ Result<Model> load_cvr(const std::string& path, ReadStats* stats) {
   if (is_stdin_path(path)) return load_cvr_stdin(stats);
   // Check the FILE header before reading the rest, so a large file that is
   // not a .cvr costs 8 bytes of reading, not its whole size.
-  auto file = open_input(path);
-  if (!file) return file.error();
+  CVRSPLAT_TRY(file, open_input(path));
   uint8_t head[8] = {};
-  const size_t got = file->size() >= 8 && file->read_at(0, head) ? 8 : 0;
+  const size_t got = file.size() >= 8 && file.read_at(0, head) ? 8 : 0;
   if (stats) stats->bytes_read = got;
-  CVR_TRY(check_file_header(std::span<const uint8_t>(head, got), file->size(), path));
-  auto bytes = file->read_all();
-  if (!bytes) return bytes.error();
-  if (stats) stats->bytes_read = bytes->size();
-  return read_cvr(*bytes, path);
+  CVRSPLAT_RETURN_IF_ERROR(check_file_header(std::span<const uint8_t>(head, got), file.size(), path));
+  CVRSPLAT_TRY(bytes, file.read_all());
+  if (stats) stats->bytes_read = bytes.size();
+  return read_cvr(bytes, path);
 }
 
 }  // namespace cvrsplat::core

@@ -35,7 +35,8 @@ class Sink {
   std::vector<size_t> open_;
 };
 
-Error fail(const std::string& where, const std::string& msg) { return Error{{}, where, 0, msg}; }
+// The chunk every voxel-array error below is about.
+constexpr const char* kVoxelObject = "VOXEL_OBJECT";
 
 uint64_t key(int x, int y, int z) {
   return (uint64_t(uint16_t(x)) << 32) | (uint64_t(uint16_t(y)) << 16) | uint64_t(uint16_t(z));
@@ -370,9 +371,10 @@ Result<LodBlock> chain_block(const LodBlock& in, bool stop_entries, int bridge_s
   const Voxels& v = in.voxels;
   const size_t n = v.size();
   if (v.y.size() != n || v.z.size() != n || v.normal.size() != n || v.colour.size() != n)
-    return fail("VOXEL_OBJECT", "voxel arrays of different lengths");
+    return make_error(ErrorKind::format, {}, kVoxelObject, 0, "voxel arrays of different lengths");
   for (size_t i = 0; i < n; ++i)
-    if (v.normal[i] > 2047) return fail("VOXEL_OBJECT", "normal code above 2047");
+    if (v.normal[i] > 2047)
+      return make_error(ErrorKind::format, {}, kVoxelObject, 0, "normal code above 2047");
   const ChainPlan plan = plan_chains(v.x, v.y, v.z, bridge_steps);
 
   LodBlock out;
@@ -403,7 +405,8 @@ Result<LodBlock> chain_block(const LodBlock& in, bool stop_entries, int bridge_s
       if (k == 0) {
         const int s[3] = {p[0] - steps[d].dx, p[1] - steps[d].dy, p[2] - steps[d].dz};
         for (int a = 0; a < 3; ++a)
-          if (!in_i16(s[a])) return fail("VOXEL_OBJECT", "chain start outside int16");
+          if (!in_i16(s[a]))
+            return make_error(ErrorKind::format, {}, kVoxelObject, 0, "chain start outside int16");
         c.start = Vec3s{int16_t(s[0]), int16_t(s[1]), int16_t(s[2])};
       }
       for (int a = 0; a < 3; ++a) { lo[a] = std::min(lo[a], p[a]); hi[a] = std::max(hi[a], p[a]); }
@@ -416,7 +419,8 @@ Result<LodBlock> chain_block(const LodBlock& in, bool stop_entries, int bridge_s
     }
     // The group origin G is the group's minimum corner, so its bbox starts at 0.
     for (int a = 0; a < 3; ++a) {
-      if (hi[a] - lo[a] + 1 > 32767) return fail("VOXEL_OBJECT", "group extent above int16");
+      if (hi[a] - lo[a] + 1 > 32767)
+        return make_error(ErrorKind::format, {}, kVoxelObject, 0, "group extent above int16");
       c.origin[a] = int16_t(lo[a]);
       c.bbox_extent[a] = int16_t(hi[a] - lo[a] + 1);
     }
@@ -431,7 +435,8 @@ Result<LodBlock> chain_block(const LodBlock& in, bool stop_entries, int bridge_s
       auto [mn, mx] = std::minmax_element(axis.begin(), axis.end());
       lo[a] = *mn;
       hi[a] = *mx;
-      if (hi[a] - lo[a] + 1 > 32767) return fail("VOXEL_OBJECT", "block extent above int16");
+      if (hi[a] - lo[a] + 1 > 32767)
+        return make_error(ErrorKind::format, {}, kVoxelObject, 0, "block extent above int16");
     }
   for (int a = 0; a < 3; ++a) {
     out.bbox_min[a] = int16_t(lo[a]);
@@ -483,23 +488,28 @@ Status check_walk(const LodBlock& b) {
   size_t expect_first = 0;
   for (const Chain& c : b.chains) {
     if (c.first != expect_first || uint64_t(c.first) + c.count > b.voxels.size())
-      return fail("VOXEL_OBJECT", "chains do not cover the voxels in order");
+      return make_error(ErrorKind::format, {}, kVoxelObject, 0, "chains do not cover the voxels in order");
     if (c.entries != c.count + (stop ? 1u : 0u))
-      return fail("VOXEL_OBJECT", "chain entry count does not match its voxels");
+      return make_error(ErrorKind::format, {}, kVoxelObject, 0,
+                        "chain entry count does not match its voxels");
     int p[3] = {c.start[0], c.start[1], c.start[2]};
     for (uint32_t k = c.first; k < c.first + c.count; ++k) {
-      if (b.voxels.dir[k] >= 26) return fail("VOXEL_OBJECT", "direction code above 25");
+      if (b.voxels.dir[k] >= 26)
+        return make_error(ErrorKind::format, {}, kVoxelObject, 0, "direction code above 25");
       const Step s = steps[b.voxels.dir[k]];
       p[0] += s.dx; p[1] += s.dy; p[2] += s.dz;
       if (p[0] != b.voxels.x[k] || p[1] != b.voxels.y[k] || p[2] != b.voxels.z[k])
-        return fail("VOXEL_OBJECT", "direction codes do not walk onto the voxels");
-      if (b.voxels.normal[k] > 2047) return fail("VOXEL_OBJECT", "normal code above 2047");
+        return make_error(ErrorKind::format, {}, kVoxelObject, 0,
+                          "direction codes do not walk onto the voxels");
+      if (b.voxels.normal[k] > 2047)
+        return make_error(ErrorKind::format, {}, kVoxelObject, 0, "normal code above 2047");
     }
     expect_first += c.count;
   }
-  if (expect_first != b.voxels.size()) return fail("VOXEL_OBJECT", "voxels outside every chain");
+  if (expect_first != b.voxels.size())
+    return make_error(ErrorKind::format, {}, kVoxelObject, 0, "voxels outside every chain");
   if (!b.jump_groups() && b.chains.size() != 1)
-    return fail("VOXEL_OBJECT", "a block without jump groups holds one chain");
+    return make_error(ErrorKind::format, {}, kVoxelObject, 0, "a block without jump groups holds one chain");
   return Ok{};
 }
 
@@ -579,14 +589,20 @@ Result<std::vector<uint8_t>> write_cvr(const Model& model, const WriteOptions& o
       bs.lod = l;
       if (options.keep_chains) {
         Status ok = check_walk(obj.lods[l]);
-        if (!ok) return fail(where, ok.error().message);
+        if (!ok) {
+          ok.error().chunk_path = where;
+          return ok.error();
+        }
         blocks[o].push_back(obj.lods[l]);
         bs.voxels = obj.lods[l].voxels.size();
         bs.groups = obj.lods[l].jump_groups() ? obj.lods[l].chains.size() : 0;
         bs.declared = obj.lods[l].declared_count;
       } else {
         auto b = chain_block(obj.lods[l], stops, options.bridge_steps, &bs);
-        if (!b) return fail(where, b.error().message);
+        if (!b) {
+          b.error().chunk_path = where;
+          return b.error();
+        }
         blocks[o].push_back(std::move(b.value()));
       }
       if (stats) stats->blocks.push_back(bs);
@@ -595,7 +611,7 @@ Result<std::vector<uint8_t>> write_cvr(const Model& model, const WriteOptions& o
       const Animation& a = obj.anim;
       if (a.flags.size() < model.frames || a.location.size() < model.frames ||
           a.matrix.size() < model.frames)
-        return fail(where, "animation track shorter than the frame count");
+        return make_error(ErrorKind::format, {}, where, 0, "animation track shorter than the frame count");
     }
   }
 

@@ -1,3 +1,4 @@
+#include <cerrno>
 #include <cstdio>
 
 #include "core/result.h"
@@ -14,6 +15,10 @@ const char* kind_name(ErrorKind kind) {
     case ErrorKind::usage: return "usage";
   }
   return "format";
+}
+
+ErrorKind errno_kind(int err) {
+  return err == ENOENT || err == ENOTDIR ? ErrorKind::not_found : ErrorKind::io;
 }
 
 std::string Error::to_string() const {

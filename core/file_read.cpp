@@ -16,8 +16,9 @@
 namespace cvrsplat::core {
 namespace {
 
+// make_error for a failed system call: adds errno's text (the context this wrapper adds).
 Error sys_error(const std::string& path, const char* what, int err) {
-  return Error{path, "", 0, std::string(what) + ": " + std::strerror(err)};
+  return make_error(errno_kind(err), path, std::string(what) + ": " + std::strerror(err));
 }
 
 const char* kind_of(mode_t mode) {
@@ -55,11 +56,13 @@ Result<InputFile> open_input(const std::string& path, uint64_t max_bytes) {
   InputFile file(fd, path, 0);
   struct stat st {};
   if (::fstat(fd, &st) != 0) return sys_error(path, "cannot stat", errno);
-  if (S_ISDIR(st.st_mode)) return Error{path, "", 0, "is a directory"};
-  if (!S_ISREG(st.st_mode)) return Error{path, "", 0, std::string("not a regular file (") + kind_of(st.st_mode) + ")"};
+  if (S_ISDIR(st.st_mode)) return make_error(ErrorKind::io, path, "is a directory");
+  if (!S_ISREG(st.st_mode))
+    return make_error(ErrorKind::io, path, std::string("not a regular file (") + kind_of(st.st_mode) + ")");
   if (st.st_size < 0 || uint64_t(st.st_size) > max_bytes)
-    return Error{path, "", 0, "file of " + std::to_string(st.st_size) + " bytes is over the limit of " +
-                                  std::to_string(max_bytes) + " bytes for this input"};
+    return make_error(ErrorKind::limit, path,
+                      "file of " + std::to_string(st.st_size) + " bytes is over the limit of " +
+                          std::to_string(max_bytes) + " bytes for this input");
   file.size_ = uint64_t(st.st_size);
   return file;
 }
@@ -71,8 +74,9 @@ Status InputFile::read_at(uint64_t offset, std::span<uint8_t> out) const {
     if (n < 0 && errno == EINTR) continue;
     if (n < 0) return sys_error(path_, "read failed", errno);
     if (n == 0)
-      return Error{path_, "", offset + done, "file ended after " + std::to_string(offset + done) +
-                                                 " bytes, " + std::to_string(offset + out.size()) + " expected (it shrank while read)"};
+      return make_error(ErrorKind::io, path_, {}, offset + done,
+                        "file ended after " + std::to_string(offset + done) + " bytes, " +
+                            std::to_string(offset + out.size()) + " expected (it shrank while read)");
     done += size_t(n);
   }
   return Ok{};
@@ -80,7 +84,7 @@ Status InputFile::read_at(uint64_t offset, std::span<uint8_t> out) const {
 
 Result<std::vector<uint8_t>> InputFile::read_all() const {
   std::vector<uint8_t> bytes(size_);
-  if (auto s = read_at(0, bytes); !s) return s.error();
+  CVRSPLAT_RETURN_IF_ERROR(read_at(0, bytes));
   return bytes;
 }
 
@@ -133,7 +137,7 @@ Status read_stream_until(int fd, const std::string& label, std::vector<uint8_t>&
 Result<std::vector<uint8_t>> read_stream(int fd, const std::string& label, uint64_t max_bytes) {
   std::vector<uint8_t> bytes;
   // One byte past the cap tells a stream of exactly MAX_BYTES from a longer one.
-  if (auto s = read_stream_until(fd, label, bytes, max_bytes < UINT64_MAX ? max_bytes + 1 : max_bytes); !s) return s.error();
+  CVRSPLAT_RETURN_IF_ERROR(read_stream_until(fd, label, bytes, max_bytes < UINT64_MAX ? max_bytes + 1 : max_bytes));
   if (bytes.size() > max_bytes)
     return make_error(ErrorKind::limit, label, "more than " + std::to_string(max_bytes) +
                                                    " bytes, over the limit of " + std::to_string(max_bytes) +
@@ -149,15 +153,14 @@ Status claim_stdin() {
 }
 
 Result<std::vector<uint8_t>> read_stdin(uint64_t max_bytes) {
-  if (auto s = claim_stdin(); !s) return s.error();
+  CVRSPLAT_RETURN_IF_ERROR(claim_stdin());
   return read_stream(STDIN_FILENO, kStdinLabel, max_bytes);
 }
 
 Result<std::vector<uint8_t>> read_file_bytes(const std::string& path, uint64_t max_bytes) {
   if (is_stdin_path(path)) return read_stdin(max_bytes);
-  auto f = open_input(path, max_bytes);
-  if (!f) return f.error();
-  return f->read_all();
+  CVRSPLAT_TRY(f, open_input(path, max_bytes));
+  return f.read_all();
 }
 
 }  // namespace cvrsplat::core

@@ -29,6 +29,10 @@ enum class ErrorKind : uint8_t {
 // "format", "io", "limit", "not_found", "usage".
 const char* kind_name(ErrorKind kind);
 
+// The kind of a failed system call's errno: not_found when the path (or a
+// folder on it) does not exist (ENOENT, ENOTDIR), else io.
+ErrorKind errno_kind(int err);
+
 struct Error {
   std::string file;        // path or label of the input; may be empty
   std::string chunk_path;  // slash-separated chunk names; may be empty
@@ -79,6 +83,11 @@ inline Error make_error(ErrorKind kind, std::string file, std::string chunk_path
 }
 inline Error make_error(ErrorKind kind, std::string file, std::string message) {
   return make_error(kind, std::move(file), {}, 0, std::move(message));
+}
+// No file: the input has no name here (bytes in memory, arguments); a caller
+// that knows the file sets Error::file on the way up.
+inline Error make_error(ErrorKind kind, std::string message) {
+  return make_error(kind, {}, {}, 0, std::move(message));
 }
 
 // CVRSPLAT_TRY(var, expr): evaluates EXPR (a Result<T>); when it failed,
