@@ -382,17 +382,18 @@ core::Result<std::string> meta_json(const CvrMeta& meta) {
     j["objects"] = std::move(objects);
     return layout(j);
   } catch (const std::exception& e) {  // Bad (a non-finite float) or an out-of-range .at()
-    return core::Error{{}, {}, 0, e.what()};
+    return core::make_error(core::ErrorKind::format, e.what());
   }
 }
 
 core::Result<CvrMeta> parse_meta(const std::string& text, const std::string& label) {
   const json j = json::parse(text, nullptr, false);
-  if (j.is_discarded()) return core::Error{label, {}, 0, "the sidecar is not valid JSON"};
+  if (j.is_discarded())
+    return core::make_error(core::ErrorKind::format, label, "the sidecar is not valid JSON");
   try {
     return parse(j);
   } catch (const std::exception& e) {
-    return core::Error{label, {}, 0, e.what()};
+    return core::make_error(core::ErrorKind::format, label, e.what());
   }
 }
 

@@ -102,7 +102,8 @@ core::Result<Placement> placement_of(const core::Object& obj) {
   for (int i = 0; i < 3; ++i) {
     const double t = upp > 0 ? double(s[i]) * obj.anim.location[0][i] / upp : 0.0;
     if (!std::isfinite(t) || std::fabs(t) > double(1 << 24))
-      return core::Error{{}, "OBJECT_CONTAINER/" + obj.name, 0, "frame-0 location beyond 2^24 voxels"};
+      return core::make_error(core::ErrorKind::limit, {}, "OBJECT_CONTAINER/" + obj.name, 0,
+                              "frame-0 location beyond 2^24 voxels");
     pl.translation[i] = int(std::lround(t));
   }
   return pl;
@@ -149,7 +150,8 @@ core::Result<VoxExport> export_vox(const core::Model& model) {
       auto [it, fresh] = first.emplace(key(v.x[i], v.y[i], v.z[i]), i);
       if (!fresh) {
         if (v.normal[it->second] != v.normal[i] || v.colour[it->second] != v.colour[i])
-          return core::Error{{}, where, 0, "a repeated LOD 0 position with another normal or colour"};
+          return core::make_error(core::ErrorKind::format, {}, where, 0,
+                                  "a repeated LOD 0 position with another normal or colour");
         continue;
       }
       uint8_t index = uint8_t(v.colour[i] + 1);
@@ -217,7 +219,9 @@ core::Result<VoxExport> export_vox(const core::Model& model) {
     out.meta.objects.push_back(std::move(om));
   }
   nodes[0].rotation = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  if (models.empty()) return core::Error{{}, {}, 0, "no object has geometry: a .vox needs at least one model"};
+  if (models.empty())
+    return core::make_error(core::ErrorKind::format,
+                            "no object has geometry: a .vox needs at least one model");
 
   VoxSink s;
   s.b.insert(s.b.end(), {'V', 'O', 'X', ' '});

@@ -69,9 +69,6 @@ class Reader {
     if (!ok_ || n > end_ - at_) ok_ = false;
     return ok_;
   }
-  core::Error error(const std::string& chunk, const std::string& msg) const {
-    return core::Error{label_, chunk, at_, msg};
-  }
 
  private:
   std::span<const uint8_t> b_;
@@ -125,12 +122,15 @@ class GraphWalk {
     auto it = nodes_.find(id);
     if (it == nodes_.end()) return core::Ok{};  // a dangling reference draws nothing, as in MagicaVoxel
     if (std::find(path_.begin(), path_.end(), id) != path_.end())
-      return fail("node " + std::to_string(id) + " contains itself (a cycle in the scene graph)");
+      return fail(core::ErrorKind::format,
+                  "node " + std::to_string(id) + " contains itself (a cycle in the scene graph)");
     if (path_.size() >= size_t(kMaxVoxDepth))
-      return fail("the scene graph is deeper than " + std::to_string(kMaxVoxDepth) + " levels (the limit)");
+      return fail(core::ErrorKind::limit,
+                  "the scene graph is deeper than " + std::to_string(kMaxVoxDepth) + " levels (the limit)");
     if (++visits_ > kMaxVoxNodeVisits)
-      return fail("the scene graph expands to more than " + std::to_string(kMaxVoxNodeVisits) +
-                  " node visits (the limit; shared nodes count once per use)");
+      return fail(core::ErrorKind::limit, "the scene graph expands to more than " +
+                                              std::to_string(kMaxVoxNodeVisits) +
+                                              " node visits (the limit; shared nodes count once per use)");
     path_.push_back(id);
     core::Status s = visit(it->second, r, t, name);
     path_.pop_back();
@@ -147,8 +147,8 @@ class GraphWalk {
         t2[a] = t[a] + int64_t(r[a * 3]) * n.translation[0] + int64_t(r[a * 3 + 1]) * n.translation[1] +
                 int64_t(r[a * 3 + 2]) * n.translation[2];
         if (t2[a] > kMaxVoxTranslation || t2[a] < -kMaxVoxTranslation)
-          return fail("node translation adds up to " + std::to_string(t2[a]) + ", beyond ±" +
-                      std::to_string(kMaxVoxTranslation));
+          return fail(core::ErrorKind::limit, "node translation adds up to " + std::to_string(t2[a]) +
+                                                  ", beyond ±" + std::to_string(kMaxVoxTranslation));
       }
       for (int c : n.children)
         if (core::Status s = collect(c, mul(r, n.rotation), t2, n.name.empty() ? name : n.name); !s) return s;
@@ -158,14 +158,18 @@ class GraphWalk {
     } else if (n.kind == 'S') {
       for (int m : n.children) {
         if (out_.instances.size() >= size_t(kMaxVoxInstances))
-          return fail("more than " + std::to_string(kMaxVoxInstances) + " shape instances (the limit)");
+          return fail(core::ErrorKind::limit,
+                      "more than " + std::to_string(kMaxVoxInstances) + " shape instances (the limit)");
         out_.instances.push_back(VoxInstance{m, r, {int(t[0]), int(t[1]), int(t[2])}, name});
       }
     }
     return core::Ok{};
   }
 
-  core::Error fail(const std::string& message) const { return core::Error{label_, "nTRN/nGRP/nSHP", 0, message}; }
+  // make_error with the walk's chunk path (the context this wrapper adds).
+  core::Error fail(core::ErrorKind kind, std::string message) const {
+    return core::make_error(kind, label_, "nTRN/nGRP/nSHP", 0, std::move(message));
+  }
 
   const std::map<int, Node>& nodes_;
   const std::string& label_;
@@ -237,14 +241,15 @@ ModelSurface model_surface(const VoxModel& vm, const VoxBox& box, int radius) {
 core::Result<VoxScene> parse_vox(std::span<const uint8_t> bytes, const std::string& label) {
   Reader r(bytes, 0, bytes.size(), label);
   if (!r.need(8) || std::memcmp(bytes.data(), "VOX ", 4) != 0)
-    return core::Error{label, {}, 0, "expected the magic 'VOX '"};
+    return core::make_error(core::ErrorKind::format, label, "expected the magic 'VOX '");
   r.u32();
   VoxScene scene;
   scene.version = r.i32();
   if (scene.version != 150 && scene.version != 200)
-    return core::Error{label, {}, 4, "unsupported .vox version " + std::to_string(scene.version) + " (150 or 200)"};
+    return core::make_error(core::ErrorKind::format, label, {}, 4,
+                            "unsupported .vox version " + std::to_string(scene.version) + " (150 or 200)");
   if (!r.need(12) || std::memcmp(bytes.data() + 8, "MAIN", 4) != 0)
-    return core::Error{label, {}, 8, "expected the MAIN chunk"};
+    return core::make_error(core::ErrorKind::format, label, {}, 8, "expected the MAIN chunk");
   r.u32();
   const uint32_t main_n = r.u32(), main_m = r.u32();
   size_t at = 20 + size_t(main_n);
@@ -259,25 +264,28 @@ core::Result<VoxScene> parse_vox(std::span<const uint8_t> bytes, const std::stri
     const uint32_t n = h.u32(), m = h.u32();
     const size_t content = at + 12;
     if (size_t(n) > end - content || size_t(m) > end - content - n)
-      return core::Error{label, id, at, "chunk runs past MAIN"};
+      return core::make_error(core::ErrorKind::format, label, id, at, "chunk runs past MAIN");
     Reader c(bytes, content, content + n, label);
     if (id == "SIZE") {
       cur = VoxModel{};
       cur.sx = c.i32(); cur.sy = c.i32(); cur.sz = c.i32();
       if (!c.ok() || cur.sx <= 0 || cur.sy <= 0 || cur.sz <= 0 || cur.sx > 2048 || cur.sy > 2048 || cur.sz > 2048)
-        return core::Error{label, id, at, "bad model size"};
+        return core::make_error(core::ErrorKind::format, label, id, at, "bad model size");
       pending_size = true;
     } else if (id == "XYZI") {
-      if (!pending_size) return core::Error{label, id, at, "XYZI without a SIZE before it"};
+      if (!pending_size)
+        return core::make_error(core::ErrorKind::format, label, id, at, "XYZI without a SIZE before it");
       const uint32_t count = c.u32();
-      if (!c.ok() || count > (n - 4) / 4) return core::Error{label, id, at, "voxel count exceeds the chunk"};
+      if (!c.ok() || count > (n - 4) / 4)
+        return core::make_error(core::ErrorKind::format, label, id, at, "voxel count exceeds the chunk");
       cur.voxels.resize(count);
       if (count > 0)  // an empty model has no data() to copy into
         std::memcpy(cur.voxels.data(), bytes.data() + content + 4, size_t(count) * 4);
       scene.models.push_back(std::move(cur));
       pending_size = false;
     } else if (id == "RGBA") {
-      if (n < 1024) return core::Error{label, id, at, "palette shorter than 1024 bytes"};
+      if (n < 1024)
+        return core::make_error(core::ErrorKind::format, label, id, at, "palette shorter than 1024 bytes");
       for (int i = 0; i < 255; ++i)  // colour i → palette index i+1 (spec §7)
         scene.palette[i + 1] = Rgb8{bytes[content + 4 * i], bytes[content + 4 * i + 1], bytes[content + 4 * i + 2]};
       scene.has_rgba = true;
@@ -299,8 +307,9 @@ core::Result<VoxScene> parse_vox(std::span<const uint8_t> bytes, const std::stri
           ts >> t[0] >> t[1] >> t[2];
           for (int a = 0; a < 3; ++a) {
             if (t[a] > kMaxVoxTranslation || t[a] < -kMaxVoxTranslation)
-              return core::Error{label, id, at, "translation \"" + f["_t"] + "\" is beyond ±" +
-                                              std::to_string(kMaxVoxTranslation)};
+              return core::make_error(
+                  core::ErrorKind::limit, label, id, at,
+                  "translation \"" + f["_t"] + "\" is beyond ±" + std::to_string(kMaxVoxTranslation));
             node.translation[a] = int(t[a]);
           }
         }
@@ -311,24 +320,29 @@ core::Result<VoxScene> parse_vox(std::span<const uint8_t> bytes, const std::stri
         const uint32_t k = c.u32();
         for (uint32_t i = 0; i < k && c.ok(); ++i) { node.children.push_back(c.i32()); c.dict(); }
       }
-      if (!c.ok()) return core::Error{label, id, at, "scene-graph node runs past its chunk"};
+      if (!c.ok())
+        return core::make_error(core::ErrorKind::format, label, id, at,
+                                "scene-graph node runs past its chunk");
       nodes[nid] = std::move(node);
     }
     // Anything else (PACK, MATL, MATT, LAYR, rOBJ, rCAM, NOTE, IMAP, ...) is skipped by size.
     at = content + n + m;
   }
-  if (scene.models.empty()) return core::Error{label, "MAIN", 0, "no SIZE/XYZI model"};
+  if (scene.models.empty())
+    return core::make_error(core::ErrorKind::format, label, "MAIN", 0, "no SIZE/XYZI model");
   if (nodes.count(0))
-    if (core::Status s = GraphWalk(nodes, label, scene).collect(0, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, 0, 0}, {}); !s)
-      return s.error();
+    CVRSPLAT_RETURN_IF_ERROR(
+        GraphWalk(nodes, label, scene).collect(0, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0, 0, 0}, {}));
   if (scene.instances.empty() && scene.models.size() > size_t(kMaxVoxInstances))
-    return core::Error{label, "MAIN", 0, std::to_string(scene.models.size()) + " models: at most " +
-                                             std::to_string(kMaxVoxInstances) + " (the instance limit)"};
+    return core::make_error(core::ErrorKind::limit, label, "MAIN", 0,
+                            std::to_string(scene.models.size()) + " models: at most " +
+                                std::to_string(kMaxVoxInstances) + " (the instance limit)");
   if (scene.instances.empty())
     for (size_t i = 0; i < scene.models.size(); ++i) scene.instances.push_back(VoxInstance{int(i), {1, 0, 0, 0, 1, 0, 0, 0, 1}, {}, {}});
   for (const VoxInstance& in : scene.instances)
     if (in.model < 0 || size_t(in.model) >= scene.models.size())
-      return core::Error{label, "nSHP", 0, "shape refers to model " + std::to_string(in.model) + " which does not exist"};
+      return core::make_error(core::ErrorKind::format, label, "nSHP", 0,
+                              "shape refers to model " + std::to_string(in.model) + " which does not exist");
   return scene;
 }
 
@@ -346,8 +360,9 @@ core::Result<core::Model> model_from_vox(const VoxScene& scene, const VoxImportO
   // The caps (vox_import.h) are checked before the work they bound: the grid
   // cells of every model in use, then the voxels all instances place.
   if (scene.instances.size() > size_t(kMaxVoxInstances))
-    return core::Error{{}, {}, 0, std::to_string(scene.instances.size()) + " shape instances: at most " +
-                                std::to_string(kMaxVoxInstances)};
+    return core::make_error(core::ErrorKind::limit, std::to_string(scene.instances.size()) +
+                                                        " shape instances: at most " +
+                                                        std::to_string(kMaxVoxInstances));
   std::vector<VoxBox> boxes(scene.models.size());
   std::vector<bool> used(scene.models.size(), false);
   uint64_t cells = 0;
@@ -358,8 +373,9 @@ core::Result<core::Model> model_from_vox(const VoxScene& scene, const VoxImportO
     cells += boxes[in.model].cells();
   }
   if (cells > kMaxVoxCells)
-    return core::Error{{}, {}, 0, "the models' voxels span " + std::to_string(cells) + " grid cells: at most " +
-                                std::to_string(kMaxVoxCells) + " (the limit)"};
+    return core::make_error(core::ErrorKind::limit, "the models' voxels span " + std::to_string(cells) +
+                                                        " grid cells: at most " +
+                                                        std::to_string(kMaxVoxCells) + " (the limit)");
   uint64_t placed_voxels = 0;
   for (const VoxInstance& in : scene.instances) {
     auto& surface = surfaces[in.model];  // instances of one model share its surface
@@ -367,8 +383,9 @@ core::Result<core::Model> model_from_vox(const VoxScene& scene, const VoxImportO
     placed_voxels += surface->voxels.size();
   }
   if (placed_voxels > kMaxVoxVoxels)
-    return core::Error{{}, {}, 0, "the instances place " + std::to_string(placed_voxels) +
-                                " surface voxels: at most " + std::to_string(kMaxVoxVoxels) + " (the limit)"};
+    return core::make_error(core::ErrorKind::limit, "the instances place " + std::to_string(placed_voxels) +
+                                                        " surface voxels: at most " +
+                                                        std::to_string(kMaxVoxVoxels) + " (the limit)");
   int lo[3] = {INT32_MAX, INT32_MAX, INT32_MAX}, hi[3] = {INT32_MIN, INT32_MIN, INT32_MIN};
   for (size_t k = 0; k < scene.instances.size(); ++k) {
     const VoxInstance& in = scene.instances[k];
@@ -393,7 +410,7 @@ core::Result<core::Model> model_from_vox(const VoxScene& scene, const VoxImportO
     }
     placed.push_back(std::move(p));
   }
-  if (lo[0] > hi[0]) return core::Error{{}, {}, 0, "the .vox file holds no voxels"};
+  if (lo[0] > hi[0]) return core::make_error(core::ErrorKind::format, "the .vox file holds no voxels");
   // Centre c0/c1 (min = −floor(extent/2)), stand on c2 = 0.
   int shift[3];
   int max_extent = 1;
@@ -402,7 +419,7 @@ core::Result<core::Model> model_from_vox(const VoxScene& scene, const VoxImportO
     max_extent = std::max(max_extent, extent);
     shift[a] = a < 2 ? -(extent / 2) - lo[a] : -lo[a];
     if (extent > 32767 || hi[a] + shift[a] > 32767 || lo[a] + shift[a] < -32768)
-      return core::Error{{}, {}, 0, "the scene does not fit int16 voxel coordinates"};
+      return core::make_error(core::ErrorKind::limit, "the scene does not fit int16 voxel coordinates");
   }
 
   core::Model model;
@@ -450,17 +467,15 @@ core::Result<core::Model> model_from_vox(const VoxScene& scene, const VoxImportO
 
 core::Result<core::Model> vox_model(std::span<const uint8_t> bytes, const std::string& label,
                                     const VoxImportOptions& options) {
-  auto scene = parse_vox(bytes, label);
-  if (!scene) return scene.error();
-  auto model = model_from_vox(*scene, options);
+  CVRSPLAT_TRY(scene, parse_vox(bytes, label));
+  auto model = model_from_vox(scene, options);
   if (!model) { core::Error e = model.error(); e.file = label; return e; }
   return model;
 }
 
 core::Result<core::Model> load_vox(const std::string& path, const VoxImportOptions& options) {
-  auto bytes = core::read_file_bytes(path);
-  if (!bytes) return bytes.error();
-  return vox_model(*bytes, core::input_label(path), options);  // "<stdin>" for "-"
+  CVRSPLAT_TRY(bytes, core::read_file_bytes(path));
+  return vox_model(bytes, core::input_label(path), options);  // "<stdin>" for "-"
 }
 
 }  // namespace cvrsplat::import

@@ -12,7 +12,6 @@
 namespace cvrsplat::import {
 namespace {
 
-using core::Error;
 using core::Vec3s;
 
 uint64_t key(int x, int y, int z) {
@@ -74,9 +73,9 @@ core::Result<std::unordered_map<uint64_t, uint16_t>> new_normals(const Placed& p
   VoxelGrid grid{hi[0] - lo[0] + 1, hi[1] - lo[1] + 1, hi[2] - lo[2] + 1, {}};
   const uint64_t cells = uint64_t(grid.sx) * uint64_t(grid.sy) * uint64_t(grid.sz);
   if (cells > kMaxEditCells)
-    return core::make_error(core::ErrorKind::limit, {}, {}, 0,
-                            "the edited object spans " + std::to_string(cells) + " cells (at most " +
-                                std::to_string(kMaxEditCells) + ")");
+    return core::make_error(core::ErrorKind::limit, "the edited object spans " + std::to_string(cells) +
+                                                        " cells (at most " + std::to_string(kMaxEditCells) +
+                                                        ")");
   grid.filled.assign(size_t(cells), 0);
   for (const auto& [k, c] : placed) {
     const Vec3s p = unkey(k);
@@ -139,8 +138,7 @@ core::Result<core::LodBlock> edit_block(const core::LodBlock& b0, const Placed& 
   for (const auto& [k, c] : placed)
     if (!orig.count(k)) fresh.push_back(k);
   if (!fresh.empty()) {
-    auto normals = new_normals(placed, fresh, orig);
-    if (!normals) return normals.error();
+    CVRSPLAT_TRY(normals, new_normals(placed, fresh, orig));
     core::LodBlock added;
     added.units_per_voxel = b0.units_per_voxel;
     for (uint64_t k : fresh) {
@@ -148,14 +146,13 @@ core::Result<core::LodBlock> edit_block(const core::LodBlock& b0, const Placed& 
       added.voxels.x.push_back(p[0]);
       added.voxels.y.push_back(p[1]);
       added.voxels.z.push_back(p[2]);
-      added.voxels.normal.push_back(normals->at(k));
+      added.voxels.normal.push_back(normals.at(k));
       added.voxels.colour.push_back(placed.at(k));
     }
-    auto walks = core::chain_block(added, bb.stop != 0);
-    if (!walks) return walks.error();
-    for (const core::Chain& c : walks->chains) {
+    CVRSPLAT_TRY(walks, core::chain_block(added, bb.stop != 0));
+    for (const core::Chain& c : walks.chains) {
       for (uint32_t k = c.first; k < c.first + c.count; ++k) {
-        const core::Voxels& w = walks->voxels;
+        const core::Voxels& w = walks.voxels;
         bb.voxel({w.x[k], w.y[k], w.z[k]}, w.normal[k], w.colour[k], w.dir[k]);
       }
       bb.close(c.start);
@@ -199,8 +196,11 @@ std::array<uint8_t, 256> colour_map(const std::unordered_map<uint64_t, Original>
 }  // namespace
 
 core::Result<core::Model> rebuild_from_vox(const VoxScene& scene, const CvrMeta& meta) {
-  if (!scene.has_rgba) return Error{{}, "RGBA", 0, "the .vox has no palette (RGBA chunk) to take the colours from"};
-  if (meta.objects.size() != meta.model.objects.size()) return Error{{}, {}, 0, "sidecar objects and their metadata differ in number"};
+  if (!scene.has_rgba)
+    return core::make_error(core::ErrorKind::not_found, {}, "RGBA", 0,
+                            "the .vox has no palette (RGBA chunk) to take the colours from");
+  if (meta.objects.size() != meta.model.objects.size())
+    return core::make_error(core::ErrorKind::format, "sidecar objects and their metadata differ in number");
   core::Model model = meta.model;
   for (int c = 0; c < 255; ++c) model.palette[c] = scene.palette[c + 1];  // .vox index c + 1 = colour c
 
@@ -225,7 +225,9 @@ core::Result<core::Model> rebuild_from_vox(const VoxScene& scene, const CvrMeta&
     for (const Vec3s& p : meta.objects[o].colour255) c255.insert(key(p[0], p[1], p[2]));
     const int64_t centre[3] = {vm.sx / 2, vm.sy / 2, vm.sz / 2};
     for (const auto& q : vm.voxels) {
-      if (q[3] == 0) return Error{{}, "XYZI", 0, "a voxel of colour index 0 (reserved by the format)"};
+      if (q[3] == 0)
+        return core::make_error(core::ErrorKind::format, {}, "XYZI", 0,
+                                "a voxel of colour index 0 (reserved by the format)");
       // world = R_in·(v − centre) + t_in; the object's point p = Rᵀ·(world − T).
       int64_t w[3], d[3];
       for (int a = 0; a < 3; ++a) d[a] = int64_t(q[a]) - centre[a];
@@ -237,7 +239,8 @@ core::Result<core::Model> rebuild_from_vox(const VoxScene& scene, const CvrMeta&
       const int64_t c[3] = {p[0], -p[1], p[2]};
       for (int64_t x : c)
         if (x < -32768 || x > 32767)
-          return Error{{}, "nTRN", 0, "a voxel of \"" + in.name + "\" lands outside the int16 grid"};
+          return core::make_error(core::ErrorKind::limit, {}, "nTRN", 0,
+                                  "a voxel of \"" + in.name + "\" lands outside the int16 grid");
       const uint64_t k = key(int(c[0]), int(c[1]), int(c[2]));
       placed[o][k] = q[3] == 255 && c255.count(k) ? 255 : uint8_t(q[3] - 1);
     }
