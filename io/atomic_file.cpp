@@ -23,12 +23,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Every failure here is the file system's (kind io).
-core::Error fail(const std::string& path, std::string what) {
-  return core::make_error(core::ErrorKind::io, path, std::move(what));
+// make_error for a failed system call: adds errno's text (the context this
+// wrapper adds); the file system refused, so the kind is io.
+core::Error errno_error(const std::string& path, const char* what) {
+  return core::make_error(core::ErrorKind::io, path, std::string(what) + ": " + std::strerror(errno));
 }
-
-std::string errno_text(const char* what) { return std::string(what) + ": " + std::strerror(errno); }
 
 std::string folder_of(const std::string& path) {
   const std::string dir = fs::path(path).parent_path().string();
@@ -70,7 +69,7 @@ core::Result<std::pair<std::string, int>> create_temp(const std::string& path) {
   const fs::path target(path);
   const std::string name = target.filename().string();
   if (name.empty() || name == "." || name == "..")
-    return fail(path, "output path does not name a file");
+    return core::make_error(core::ErrorKind::usage, path, "output path does not name a file");
   const std::string dir = folder_of(path);
   clean_folder_once(dir);
   for (int attempt = 0; attempt < 16; ++attempt) {
@@ -80,9 +79,9 @@ core::Result<std::pair<std::string, int>> create_temp(const std::string& path) {
     // 0666 and the umask, as for any file the user creates (mkstemp would force 0600).
     int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
     if (fd >= 0) return std::pair<std::string, int>(temp, fd);
-    if (errno != EEXIST) return fail(path, errno_text("cannot create a temporary file in its folder"));
+    if (errno != EEXIST) return errno_error(path, "cannot create a temporary file in its folder");
   }
-  return fail(path, "cannot find a free temporary file name in its folder");
+  return core::make_error(core::ErrorKind::io, path, "cannot find a free temporary file name in its folder");
 }
 
 // Writes all of BYTES to FD, then fsync and close, each checked; closes FD in every case.
@@ -94,7 +93,7 @@ core::Status write_all(int fd, const std::string& path, std::span<const uint8_t>
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       if (n == 0) errno = EIO;
-      return fail(path, errno_text("write"));
+      return errno_error(path, "write");
     }
     done += static_cast<size_t>(n);
   }
@@ -109,24 +108,24 @@ core::Status write_sync_close(int fd, const std::string& path, std::span<const u
   // The data must be on disk before the rename makes it the file (ext4
   // delayed allocation reports ENOSPC here, not in write).
   if (::fsync(fd) != 0) {
-    core::Error e = fail(path, errno_text("fsync"));
+    core::Error e = errno_error(path, "fsync");
     ::close(fd);
     return e;
   }
-  if (::close(fd) != 0) return fail(path, errno_text("close"));
+  if (::close(fd) != 0) return errno_error(path, "close");
   return core::Ok{};
 }
 
 // The rename itself is durable once the folder's entry is on disk.
 core::Status sync_folder(const std::string& dir, const std::string& path) {
   int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) return fail(path, errno_text("cannot open its folder to sync it"));
+  if (fd < 0) return errno_error(path, "cannot open its folder to sync it");
   const int r = ::fsync(fd);
   const int saved = errno;
   ::close(fd);
   errno = saved;
   // Some filesystems cannot sync a directory (EINVAL); the rename is then as durable as they allow.
-  if (r != 0 && errno != EINVAL) return fail(path, errno_text("fsync of its folder"));
+  if (r != 0 && errno != EINVAL) return errno_error(path, "fsync of its folder");
   return core::Ok{};
 }
 
@@ -153,9 +152,8 @@ AtomicGroup::~AtomicGroup() {
 
 core::Status AtomicGroup::add(const std::string& path, std::span<const uint8_t> bytes) {
   const render::StageTimer io(render::Stage::io);  // --stats: writes, syncs and renames are the io stage
-  auto temp = create_temp(path);
-  if (!temp) return temp.error();
-  auto [name, fd] = std::move(*temp);
+  CVRSPLAT_TRY(temp, create_temp(path));
+  auto [name, fd] = std::move(temp);
   if (auto st = write_sync_close(fd, path, bytes); !st) {
     ::unlink(name.c_str());
     return st;
@@ -172,7 +170,7 @@ core::Status AtomicGroup::commit() {
   for (; i < pending_.size(); ++i) {
     const Pending& p = pending_[i];
     if (::rename(p.temp.c_str(), p.path.c_str()) != 0) {
-      result = fail(p.path, errno_text("cannot rename the temporary file into place"));
+      result = errno_error(p.path, "cannot rename the temporary file into place");
       break;
     }
     folders.insert(folder_of(p.path));
@@ -199,7 +197,8 @@ core::Status check_not_input(const std::string& output, const std::string& input
     std::error_code ec;
     same = fs::equivalent(output, input, ec) && !ec;  // hard links, bind mounts
   }
-  if (same) return fail(output, "refusing to overwrite the input file " + input);
+  if (same)
+    return core::make_error(core::ErrorKind::usage, output, "refusing to overwrite the input file " + input);
   return core::Ok{};
 }
 
@@ -218,7 +217,7 @@ core::Status write_stdout(std::span<const uint8_t> bytes) {
   // allocation reports ENOSPC there). Pipes and terminals cannot be synced.
   struct stat st {};
   if (::fstat(STDOUT_FILENO, &st) == 0 && S_ISREG(st.st_mode) && ::fsync(STDOUT_FILENO) != 0)
-    return fail(label, errno_text("fsync"));
+    return errno_error(label, "fsync");
   // close(2) is the last place a write error can show (NFS); /dev/null then
   // takes fd 1, so a file opened later never receives what goes to stdout.
   const int closed = ::close(STDOUT_FILENO);
@@ -230,7 +229,7 @@ core::Status write_stdout(std::span<const uint8_t> bytes) {
   }
   if (closed != 0 && close_errno != EINTR) {
     errno = close_errno;
-    return fail(label, errno_text("close"));
+    return errno_error(label, "close");
   }
   return core::Ok{};
 }

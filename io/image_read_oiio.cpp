@@ -7,6 +7,8 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <filesystem>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -17,8 +19,6 @@ namespace cvrsplat::io {
 namespace {
 
 constexpr int kMaxSide = 1 << 15;  // as for PNGs (io/png_codec.h): bounds memory on hostile headers
-
-core::Error fail(const std::string& path, std::string what) { return {path, {}, 0, std::move(what)}; }
 
 // OIIO keeps a per-thread error string; take it so the next call starts clean.
 std::string oiio_error() {
@@ -32,16 +32,22 @@ core::Result<render::ImageRgba8> read_image_oiio(const std::string& path) {
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);
   auto in = OIIO::ImageInput::open(path, &config);
-  if (!in) return fail(path, oiio_error());
+  if (!in) {
+    // OIIO's message does not say why; a path that is not there is not_found.
+    std::error_code ec;
+    const bool there = std::filesystem::exists(path, ec);
+    return core::make_error(there ? core::ErrorKind::format : core::ErrorKind::not_found, path, oiio_error());
+  }
   const OIIO::ImageSpec& spec = in->spec();
   const int w = spec.width, h = spec.height, n = spec.nchannels;
   if (w <= 0 || h <= 0 || w > kMaxSide || h > kMaxSide || spec.depth != 1)
-    return fail(path, "unsupported image size " + std::to_string(w) + "x" + std::to_string(h));
-  if (n < 1) return fail(path, "image without channels");
+    return core::make_error(w > kMaxSide || h > kMaxSide ? core::ErrorKind::limit : core::ErrorKind::format,
+                            path, "unsupported image size " + std::to_string(w) + "x" + std::to_string(h));
+  if (n < 1) return core::make_error(core::ErrorKind::format, path, "image without channels");
   const int used = n > 4 ? 4 : n;
   std::vector<uint8_t> buf(static_cast<size_t>(w) * h * used);
   if (!in->read_image(0, 0, 0, used, OIIO::TypeDesc::UINT8, buf.data()))
-    return fail(path, in->geterror());
+    return core::make_error(core::ErrorKind::format, path, in->geterror());
   in->close();
 
   render::ImageRgba8 img(w, h);

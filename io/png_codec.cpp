@@ -21,10 +21,6 @@
 namespace cvrsplat::io {
 namespace {
 
-core::Error fail(const std::string& what, std::string message) {
-  return {what, {}, 0, std::move(message)};
-}
-
 // Shared by the libpng callbacks: where bytes come from, and the last
 // error message (a fixed buffer: filled inside libpng, read after longjmp).
 struct IoState {
@@ -129,31 +125,32 @@ FileKind sniff_png_file(const std::string& path) {
 }
 
 core::Result<PngDecoded> decode_png_file(const std::string& path, PngDecodeMode mode) {
-  auto bytes = core::read_file_bytes(path);
-  if (!bytes) return bytes.error();
-  return decode_png(*bytes, mode, core::input_label(path));  // "<stdin>" for "-"
+  CVRSPLAT_TRY(bytes, core::read_file_bytes(path));
+  return decode_png(bytes, mode, core::input_label(path));  // "<stdin>" for "-"
 }
 
 core::Result<PngDecoded> decode_png(std::span<const uint8_t> bytes, PngDecodeMode mode,
                                     const std::string& what) {
-  if (!has_png_signature(bytes)) return fail(what, "not a PNG file");
+  if (!has_png_signature(bytes)) return core::make_error(core::ErrorKind::format, what, "not a PNG file");
   IoState st;
   st.in = bytes.data();
   st.in_size = bytes.size();
   PngGuard g(&st);
-  if (!g.info) return fail(what, "cannot create a libpng reader");
+  if (!g.info) return core::make_error(core::ErrorKind::io, what, "cannot create a libpng reader");
   png_set_read_fn(g.png, &st, on_read);
   Header h{};
-  if (!read_header(g.png, g.info, mode, &h)) return fail(what, std::string("PNG: ") + st.message);
+  if (!read_header(g.png, g.info, mode, &h))
+    return core::make_error(core::ErrorKind::format, what, std::string("PNG: ") + st.message);
   if (mode == PngDecodeMode::indices && h.colour_type != PNG_COLOR_TYPE_PALETTE)
-    return fail(what, "not a palette PNG (colour type " + std::to_string(h.colour_type) +
-                          "); use an RGBA read");
+    return core::make_error(
+        core::ErrorKind::format, what,
+        "not a palette PNG (colour type " + std::to_string(h.colour_type) + "); use an RGBA read");
   PngDecoded out;
   out.width = h.width;
   out.height = h.height;
   out.channels = mode == PngDecodeMode::indices ? 1 : 4;
   if (png_get_rowbytes(g.png, g.info) != size_t(h.width) * size_t(out.channels))
-    return fail(what, "unexpected PNG row layout");
+    return core::make_error(core::ErrorKind::format, what, "unexpected PNG row layout");
   if (mode == PngDecodeMode::indices) {
     out.trns.fill(255);
     for (int i = 0; i < std::min(h.num_plte, 256); ++i)
@@ -164,7 +161,8 @@ core::Result<PngDecoded> decode_png(std::span<const uint8_t> bytes, PngDecodeMod
   out.pixels.resize(row_bytes * h.height);
   std::vector<png_bytep> rows(h.height);
   for (png_uint_32 y = 0; y < h.height; ++y) rows[y] = out.pixels.data() + row_bytes * y;
-  if (!read_rows(g.png, g.info, rows.data())) return fail(what, std::string("PNG: ") + st.message);
+  if (!read_rows(g.png, g.info, rows.data()))
+    return core::make_error(core::ErrorKind::format, what, std::string("PNG: ") + st.message);
   return out;
 }
 

@@ -18,8 +18,9 @@
 namespace cvrsplat::io {
 namespace {
 
-core::Error encode_error(std::string message) {
-  return core::make_error(core::ErrorKind::limit, {}, "PNG encode: " + std::move(message));
+// make_error with the "PNG encode: " prefix (the context this thin wrapper adds).
+core::Error encode_error(core::ErrorKind kind, std::string message) {
+  return core::make_error(kind, "PNG encode: " + std::move(message));
 }
 
 // A growable byte buffer that is never zero-filled (the filtered rows and
@@ -88,10 +89,11 @@ void put_chunk(std::vector<uint8_t>& out, const char* type, const uint8_t* data,
 }  // namespace
 
 core::Result<std::vector<uint8_t>> encode_png(const PngEncodeInput& in) {
-  if (!in.fill_row) return encode_error("no pixels given");
+  if (!in.fill_row) return encode_error(core::ErrorKind::usage, "no pixels given");
   if (in.width == 0 || in.height == 0 || in.width > kPngMaxSide || in.height > kPngMaxSide)
-    return encode_error("the image is " + std::to_string(in.width) + "x" + std::to_string(in.height) +
-                        " px; PNG sides here are 1.." + std::to_string(kPngMaxSide));
+    return encode_error(core::ErrorKind::limit,
+                        "the image is " + std::to_string(in.width) + "x" + std::to_string(in.height) +
+                            " px; PNG sides here are 1.." + std::to_string(kPngMaxSide));
   const size_t bpp = in.palette ? 1 : 4;
   const size_t row_bytes = size_t(in.width) * bpp;
   const size_t raw_bytes = (row_bytes + 1) * in.height;  // at most (2^17 + 1) * 2^15: fits size_t
@@ -108,7 +110,9 @@ core::Result<std::vector<uint8_t>> encode_png(const PngEncodeInput& in) {
 
   // Filter type 0 then the row's bytes, rows top to bottom (section 9).
   uint8_t* raw = filtered.get(raw_bytes);
-  if (!raw) return encode_error("out of memory for " + std::to_string(raw_bytes) + " bytes of rows");
+  if (!raw)
+    return encode_error(core::ErrorKind::limit,
+                        "out of memory for " + std::to_string(raw_bytes) + " bytes of rows");
   for (uint32_t y = 0; y < in.height; ++y) {
     uint8_t* dst = raw + (row_bytes + 1) * y;
     dst[0] = 0;
@@ -116,12 +120,17 @@ core::Result<std::vector<uint8_t>> encode_png(const PngEncodeInput& in) {
   }
 
   libdeflate_compressor* c = compressor_for(level);
-  if (!c) return encode_error("cannot create a compressor at level " + std::to_string(level));
+  if (!c)
+    return encode_error(core::ErrorKind::io, "cannot create a compressor at level " + std::to_string(level));
   const size_t bound = libdeflate_zlib_compress_bound(c, raw_bytes);
   uint8_t* z = packed.get(bound);
-  if (!z) return encode_error("out of memory for " + std::to_string(bound) + " compressed bytes");
+  if (!z)
+    return encode_error(core::ErrorKind::limit,
+                        "out of memory for " + std::to_string(bound) + " compressed bytes");
   const size_t z_bytes = libdeflate_zlib_compress(c, raw, raw_bytes, z, bound);
-  if (z_bytes == 0) return encode_error("the compressor overflowed its own bound");  // never, by its contract
+  if (z_bytes == 0)
+    return encode_error(core::ErrorKind::io,
+                        "the compressor overflowed its own bound");  // never, by its contract
 
   const size_t idats = (z_bytes + idat_max - 1) / idat_max;
   std::vector<uint8_t> out{137, 80, 78, 71, 13, 10, 26, 10};  // the signature (section 5.2)

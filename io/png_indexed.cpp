@@ -73,9 +73,9 @@ int pick_transparent_index(const render::ImageU8& indices, const render::ImageU8
 core::Result<std::vector<uint8_t>> encode_indexed_png(const ImageU8& indices, const ImageU8* coverage,
                                                       const Palette& palette, int level) {
   const int w = indices.width(), h = indices.height();
-  if (indices.empty()) return core::Error{{}, {}, 0, "cannot write an empty image as PNG"};
+  if (indices.empty()) return core::make_error(core::ErrorKind::usage, "cannot write an empty image as PNG");
   if (coverage && (coverage->width() != w || coverage->height() != h))
-    return core::Error{{}, {}, 0, "coverage mask size differs from the index image"};
+    return core::make_error(core::ErrorKind::usage, "coverage mask size differs from the index image");
 
   // Background index and the remap for drawn index-0 pixels (png_io.h).
   int transparent = 0;

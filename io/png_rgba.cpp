@@ -13,7 +13,7 @@ using render::ImageRgba8;
 using render::ImageU8;
 
 core::Result<std::vector<uint8_t>> encode_rgba_png(const ImageRgba8& image, int level) {
-  if (image.empty()) return core::Error{{}, {}, 0, "cannot write an empty image as PNG"};
+  if (image.empty()) return core::make_error(core::ErrorKind::usage, "cannot write an empty image as PNG");
   PngEncodeInput in;
   in.width = static_cast<uint32_t>(image.width());
   in.height = static_cast<uint32_t>(image.height());

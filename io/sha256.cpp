@@ -36,14 +36,14 @@ std::string sha256_hex(std::string_view bytes) {
 }
 
 core::Result<std::string> sha256_file(const std::string& path) {
-  auto f = core::open_input(path);  // a directory or FIFO fails here instead of blocking or reading garbage
-  if (!f) return f.error();
+  // A directory or FIFO fails here instead of blocking or reading garbage.
+  CVRSPLAT_TRY(f, core::open_input(path));
   sha256_ctx ctx;
   sha256_init(&ctx);
   std::vector<unsigned char> block(1 << 16);
-  for (uint64_t at = 0; at < f->size(); at += block.size()) {
-    const size_t n = size_t(std::min<uint64_t>(block.size(), f->size() - at));
-    if (auto s = f->read_at(at, std::span<uint8_t>(block.data(), n)); !s) return s.error();
+  for (uint64_t at = 0; at < f.size(); at += block.size()) {
+    const size_t n = size_t(std::min<uint64_t>(block.size(), f.size() - at));
+    CVRSPLAT_RETURN_IF_ERROR(f.read_at(at, std::span<uint8_t>(block.data(), n)));
     sha256_update(&ctx, n, block.data());
   }
   unsigned char digest[SHA256_DIGEST_SIZE];
