@@ -121,10 +121,10 @@ int64_t distinct_frames(const Scene& scene) {
 
 core::Status check_image_size(const char* what, int64_t w, int64_t h, int max_size) {
   if (w <= max_size && h <= max_size) return core::Ok{};
-  return core::make_error(core::ErrorKind::limit, {},
-                          std::string(what) + " would be " + std::to_string(w) + "x" + std::to_string(h) +
-                              " px, over the limit of " + std::to_string(max_size) +
-                              " px a side (--max-size raises it)");
+  return core::make_error(core::ErrorKind::limit, std::string(what) + " would be " + std::to_string(w) + "x" +
+                                                      std::to_string(h) + " px, over the limit of " +
+                                                      std::to_string(max_size) +
+                                                      " px a side (--max-size raises it)");
 }
 
 Canvas resolve_canvas(const Scene& scene, const ViewSpec& spec, PreparedView& scratch) {
@@ -141,7 +141,7 @@ Canvas resolve_canvas(const Scene& scene, const ViewSpec& spec, PreparedView& sc
 core::Result<Canvas> resolve_canvas_within(const Scene& scene, const ViewSpec& spec, int max_size,
                                            PreparedView& scratch) {
   const Canvas c = resolve_canvas(scene, spec, scratch);
-  if (auto st = check_image_size("the canvas", c.width, c.height, max_size); !st) return st.error();
+  CVRSPLAT_RETURN_IF_ERROR(check_image_size("the canvas", c.width, c.height, max_size));
   return c;
 }
 

@@ -37,24 +37,26 @@ core::Result<ScreenSize> fit_scale(core::Model& model, ScreenSize target) {
     for (auto& l : o.lods) {
       base.back().push_back(l.units_per_voxel);
       if (!l.chains.empty()) continue;
-      auto chained = core::chain_block(l, work.version > 10.05f);
-      if (!chained) return chained.error();
-      l = std::move(chained.value());
+      CVRSPLAT_TRY(chained, core::chain_block(l, work.version > 10.05f));
+      l = std::move(chained);
     }
   }
   const ScreenSize now = screen_size(work);
-  if (now.width <= 0) return core::Error{{}, {}, 0, "the model draws nothing at zoom 0"};
+  if (now.width <= 0) return core::make_error(core::ErrorKind::usage, "the model draws nothing at zoom 0");
   // Bisection on log k: lo fits, hi does not. The size grows with k (up to a
   // pixel of rounding), so this finds the largest fitting scale to 2^-24.
   double lo = std::log2(std::min(double(target.width) / now.width, double(target.height) / now.height));
   double hi = lo;
   auto size_at = [&](double e) { scale_upp(work, std::exp2(e), base); return screen_size(work); };
   for (int i = 0; !fits(size_at(lo), target); ++i) {
-    if (i > 20) return core::Error{{}, {}, 0, "no scale makes the model fit the target size"};
+    if (i > 20)
+      return core::make_error(core::ErrorKind::usage, "no scale makes the model fit the target size");
     lo -= 1;
   }
   for (int i = 0; fits(size_at(hi), target); ++i) {
-    if (i > 20) return core::Error{{}, {}, 0, "the model stays smaller than the target at every scale"};
+    if (i > 20)
+      return core::make_error(core::ErrorKind::usage,
+                              "the model stays smaller than the target at every scale");
     hi += 1;
   }
   while (hi - lo > 0x1p-24) {

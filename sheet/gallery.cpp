@@ -31,21 +31,25 @@ bool ends_with(const std::string& s, const char* tail) {
 // The whole file, or why not (errno text); at most kGalleryMaxJsonBytes.
 core::Result<std::string> read_small(const fs::path& p) {
   std::FILE* f = std::fopen(p.c_str(), "rb");
-  if (!f) return core::Error{p.string(), {}, 0, std::string("cannot open: ") + std::strerror(errno)};
+  if (!f)
+    return core::make_error(core::errno_kind(errno), p.string(),
+                            std::string("cannot open: ") + std::strerror(errno));
   std::string out;
   char buf[1 << 16];
   size_t n = 0;
   while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) {
     if (out.size() + n > kGalleryMaxJsonBytes) {
       std::fclose(f);
-      return core::Error{p.string(), {}, 0, "larger than the gallery reads (64 MiB)"};
+      return core::make_error(core::ErrorKind::limit, p.string(), "larger than the gallery reads (64 MiB)");
     }
     out.append(buf, n);
   }
   const bool bad = std::ferror(f);
   const int err = errno;
   std::fclose(f);
-  if (bad) return core::Error{p.string(), {}, 0, std::string("cannot read: ") + std::strerror(err)};
+  if (bad)
+    return core::make_error(core::ErrorKind::io, p.string(),
+                            std::string("cannot read: ") + std::strerror(err));
   return out;
 }
 
@@ -113,14 +117,17 @@ struct Found {
 
 core::Result<Gallery> gallery_page(const std::string& dir) {
   std::error_code ec;
-  if (!fs::is_directory(dir, ec))
-    return core::Error{dir, {}, 0, ec ? "not a folder: " + ec.message() : std::string("not a folder")};
+  const fs::file_status status = fs::status(dir, ec);
+  if (!fs::is_directory(status))
+    return core::make_error(
+        status.type() == fs::file_type::not_found ? core::ErrorKind::not_found : core::ErrorKind::io, dir,
+        ec ? "not a folder: " + ec.message() : std::string("not a folder"));
   std::vector<fs::path> files;
   for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
     const std::string n = it->path().filename().string();
     if (ends_with(n, ".json") && !ends_with(n, ".unit.json") && it->is_regular_file(ec)) files.push_back(it->path());
   }
-  if (ec) return core::Error{dir, {}, 0, "cannot list the folder: " + ec.message()};
+  if (ec) return core::make_error(core::ErrorKind::io, dir, "cannot list the folder: " + ec.message());
   std::sort(files.begin(), files.end());
 
   Gallery g;
@@ -195,18 +202,18 @@ core::Result<Gallery> gallery_page(const std::string& dir) {
 
   std::string page = kGalleryPage;
   const size_t at = page.find(kDataMarker);
-  if (at == std::string::npos) return core::Error{{}, {}, 0, "the gallery template has no data marker"};
+  if (at == std::string::npos)
+    return core::make_error(core::ErrorKind::format, "the gallery template has no data marker");
   page.replace(at, std::strlen(kDataMarker), data);
   g.html = std::move(page);
   return g;
 }
 
 core::Result<Gallery> write_gallery(const std::string& dir) {
-  auto g = gallery_page(dir);
-  if (!g) return g;
+  CVRSPLAT_TRY(g, gallery_page(dir));
   const std::string path = (fs::path(dir) / "index.html").string();
-  if (auto st = io::write_file_atomic(path, {reinterpret_cast<const uint8_t*>(g->html.data()), g->html.size()}); !st)
-    return st.error();
+  CVRSPLAT_RETURN_IF_ERROR(
+      io::write_file_atomic(path, {reinterpret_cast<const uint8_t*>(g.html.data()), g.html.size()}));
   return g;
 }
 

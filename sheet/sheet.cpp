@@ -140,7 +140,7 @@ std::vector<int> sheet_frames(const render::Scene& scene, const SheetSpec& spec)
 
 core::Result<std::unique_ptr<SheetBuilder>> SheetBuilder::make(const render::Scene& scene,
                                                                const SheetSpec& spec) {
-  if (auto st = check_sheet_frames(scene, spec); !st) return st.error();
+  CVRSPLAT_RETURN_IF_ERROR(check_sheet_frames(scene, spec));
   // A facing twice would draw a row the metadata cannot name apart (frame
   // names are NAME_FACING_FRAME): the PNG and its JSON would disagree.
   bool seen[8] = {};
@@ -155,7 +155,7 @@ core::Result<std::unique_ptr<SheetBuilder>> SheetBuilder::make(const render::Sce
   const int pad = std::max(spec.padding, 0);
   const auto [w, h] = grid_size(sheet_frame_count(scene, spec), int64_t(spec.facings.size()), 1, 1, pad);
   if (spec.layout == SheetLayout::grid)
-    if (auto st = render::check_image_size("the sheet", w, h, spec.max_size); !st) return st.error();
+    CVRSPLAT_RETURN_IF_ERROR(render::check_image_size("the sheet", w, h, spec.max_size));
   return std::unique_ptr<SheetBuilder>(new SheetBuilder(scene, spec));
 }
 
@@ -316,8 +316,7 @@ core::Result<Sheet> SheetBuilder::finish() {
     if (spec_.shadow) trims[i].add(covered_in_cell(v.shadow, cell));
   }
   layout_sheet(spec_.layout, spec_.padding, cell, trims, sheet);
-  if (auto st = render::check_image_size("the sheet", sheet.width, sheet.height, spec_.max_size); !st)
-    return st.error();
+  CVRSPLAT_RETURN_IF_ERROR(render::check_image_size("the sheet", sheet.width, sheet.height, spec_.max_size));
 
   const int W = sheet.width, H = sheet.height;
   sheet.rgba = render::ImageRgba8(W, H);
@@ -361,11 +360,9 @@ core::Result<Sheet> SheetBuilder::finish() {
 }
 
 core::Result<Sheet> make_sheet(const render::Scene& scene, const SheetSpec& spec) {
-  auto b = SheetBuilder::make(scene, spec);
-  if (!b) return b.error();
-  for (int i = 0; i < (*b)->views(); ++i)
-    if (auto st = (*b)->render(i); !st) return st.error();
-  return (*b)->finish();
+  CVRSPLAT_TRY(b, SheetBuilder::make(scene, spec));
+  for (int i = 0; i < b->views(); ++i) CVRSPLAT_RETURN_IF_ERROR(b->render(i));
+  return b->finish();
 }
 
 }  // namespace cvrsplat::sheet

@@ -22,7 +22,7 @@ class SheetJob final : public SheetBuilderJob {
   std::vector<std::string> warnings() const override { return warnings_; }
 
   core::Result<int> open() override {
-    if (!refuse_.empty()) return error(refuse_);
+    if (!refuse_.empty()) return core::make_error(core::ErrorKind::usage, refuse_);
     meta_.name = in_.name;
     meta_.format = opt_.format;
     meta_.recipe = in_.recipe;
@@ -36,34 +36,31 @@ class SheetJob final : public SheetBuilderJob {
     }
     for (const std::string& out : sheet_file_names(opt_.spec, in_.name))
       for (const std::string& input : inputs)
-        if (auto st = io::check_not_input((fs::path(opt_.out_dir) / out).string(), input); !st)
-          return st.error();
+        CVRSPLAT_RETURN_IF_ERROR(io::check_not_input((fs::path(opt_.out_dir) / out).string(), input));
 
     const bool several = in_.parts.size() > 1 || !in_.recipe.empty();
     for (size_t i = 0; i < in_.parts.size(); ++i) {
       const PartInput& p = in_.parts[i];
       const std::string role = several ? "part " + std::to_string(i) : "model";
-      auto model = load(p.file, role);
-      if (!model) return model.error();
+      CVRSPLAT_TRY(model, load(p.file, role));
       render::ScenePart part;
-      part.model = *model;
+      part.model = model;
       if (!p.anim.empty()) {
-        auto anim = load(p.anim, several ? role + " anim" : "anim");
-        if (!anim) return anim.error();
-        part.anim = *anim;
+        CVRSPLAT_TRY(anim, load(p.anim, several ? role + " anim" : "anim"));
+        part.anim = anim;
       }
       part.offset = p.offset;
       part.frame = p.frame;
       scene_.parts.push_back(part);
     }
     warnings_ = scene_warnings(scene_);
-    auto builder = SheetBuilder::make(scene_, opt_.spec);
-    if (!builder) return builder.error();
-    builder_ = std::move(*builder);
+    CVRSPLAT_TRY(builder, SheetBuilder::make(scene_, opt_.spec));
+    builder_ = std::move(builder);
     if (builder_->views() == 0)
-      return error("frames " + std::to_string(opt_.spec.first_frame) + "-" +
-                   std::to_string(opt_.spec.last_frame) + " are outside the scene's " +
-                   std::to_string(render::scene_frames(scene_)) + " frame(s)");
+      return core::make_error(core::ErrorKind::usage,
+                              "frames " + std::to_string(opt_.spec.first_frame) + "-" +
+                                  std::to_string(opt_.spec.last_frame) + " are outside the scene's " +
+                                  std::to_string(render::scene_frames(scene_)) + " frame(s)");
     return builder_->views();
   }
 
@@ -75,12 +72,6 @@ class SheetJob final : public SheetBuilderJob {
   }
 
  private:
-  core::Error error(const std::string& message) const {
-    core::Error e;
-    e.message = message;
-    return e;
-  }
-
   core::Result<const core::Model*> load(const std::string& path, const std::string& role) {
     // Standard input ("-") can be read once: its bytes are hashed and decoded.
     std::string hash;

@@ -191,9 +191,9 @@ core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
   // hidden model, non-finite poses) is an error unless asked for: writing it
   // and reporting "ok" hid the problem.
   if (!spec.allow_empty && !render::any_pixel(sheet.rgba, [](const render::Rgba8& p) { return p.a != 0; }))
-    return core::Error{meta.name, {}, 0,
-                       "nothing to draw: no voxel is visible in any cell (an animation-only or empty "
-                       "model?); --allow-empty writes the empty sheet"};
+    return core::make_error(core::ErrorKind::usage, meta.name,
+                            "nothing to draw: no voxel is visible in any cell (an animation-only or empty "
+                            "model?); --allow-empty writes the empty sheet");
   auto path = [&](const std::string& file) { return (std::filesystem::path(dir) / file).string(); };
   // Every PNG encoded first, so each JSON can name every layer's hash.
   struct Layer {
@@ -225,7 +225,7 @@ core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
   std::vector<std::string> written;
   for (size_t i = 0; i < layers.size(); ++i) {
     const std::string png = path(layer_name(meta.name, layers[i].suffix, ".png"));
-    if (auto st = group.add(png, pngs[i]); !st) return st.error();
+    CVRSPLAT_RETURN_IF_ERROR(group.add(png, pngs[i]));
     written.push_back(png);
   }
   for (const Layer& l : layers) {
@@ -234,38 +234,39 @@ core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
     const std::string text = sheet_json(sheet, spec, hashed, layer_name(meta.name, l.suffix, ".png"),
                                         l.rgba ? "RGBA8888" : "INDEXED");
     const std::string json = path(layer_name(meta.name, l.suffix, ".json"));
-    if (auto st = group.add(json, std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size()));
-        !st)
-      return st.error();
+    CVRSPLAT_RETURN_IF_ERROR(
+        group.add(json, std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size())));
     written.push_back(json);
   }
-  if (auto st = group.commit(); !st) return st.error();
+  CVRSPLAT_RETURN_IF_ERROR(group.commit());
   return written;
 }
 
 core::Status verify_sheet_json(const std::string& json_path) {
-  auto bytes = core::read_file_bytes(json_path);
-  if (!bytes) return bytes.error();
-  const Json doc = Json::parse(bytes->begin(), bytes->end(), nullptr, false);
-  auto fail = [&](const std::string& what) { return core::Error{json_path, {}, 0, what}; };
-  if (doc.is_discarded() || !doc.is_object()) return fail("not a JSON object");
+  CVRSPLAT_TRY(bytes, core::read_file_bytes(json_path));
+  const Json doc = Json::parse(bytes.begin(), bytes.end(), nullptr, false);
+  if (doc.is_discarded() || !doc.is_object())
+    return core::make_error(core::ErrorKind::format, json_path, "not a JSON object");
   const auto meta = doc.find("meta");
-  if (meta == doc.end() || !meta->is_object() || !meta->contains("cvrsplat")) return fail("no meta.cvrsplat");
+  if (meta == doc.end() || !meta->is_object() || !meta->contains("cvrsplat"))
+    return core::make_error(core::ErrorKind::not_found, json_path, "no meta.cvrsplat");
   const Json& block = (*meta)["cvrsplat"];
-  if (!block.contains("layers") || !block["layers"].is_object()) return fail("no meta.cvrsplat.layers");
+  if (!block.contains("layers") || !block["layers"].is_object())
+    return core::make_error(core::ErrorKind::not_found, json_path, "no meta.cvrsplat.layers");
   if (!block.contains("layers_sha256") || !block["layers_sha256"].is_object())
-    return fail("names no layer SHA-256 (meta.cvrsplat.layers_sha256)");
+    return core::make_error(core::ErrorKind::not_found, json_path,
+                            "names no layer SHA-256 (meta.cvrsplat.layers_sha256)");
   const Json& hashes = block["layers_sha256"];
   const std::filesystem::path dir = std::filesystem::path(json_path).parent_path();
   for (const auto& [role, file] : block["layers"].items()) {
     if (!file.is_string() || !hashes.contains(role) || !hashes[role].is_string())
-      return fail("layer " + role + " has no SHA-256");
+      return core::make_error(core::ErrorKind::not_found, json_path, "layer " + role + " has no SHA-256");
     const std::string png = (dir / file.get<std::string>()).string();
-    auto got = io::sha256_file(png);
-    if (!got) return got.error();
-    if (*got != hashes[role].get<std::string>())
-      return fail(png + " does not match this JSON (SHA-256 " + *got + ", the JSON names " +
-                  hashes[role].get<std::string>() + "): the two are from different runs");
+    CVRSPLAT_TRY(got, io::sha256_file(png));
+    if (got != hashes[role].get<std::string>())
+      return core::make_error(core::ErrorKind::format, json_path,
+                              png + " does not match this JSON (SHA-256 " + got + ", the JSON names " +
+                                  hashes[role].get<std::string>() + "): the two are from different runs");
   }
   return core::Ok{};
 }
