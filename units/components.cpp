@@ -33,8 +33,9 @@ core::Result<int> find_in(const std::vector<Row>& rows, std::string_view what, s
     for (const auto& n : row_names(rows[i])) {
       if (normalise_name(n) != want) continue;
       if (found >= 0 && found != static_cast<int>(i))
-        return core::Error{{}, {}, 0, std::string(what) + " \"" + std::string(name) + "\" is ambiguous: " +
-                                          rows[found].name + " or " + rows[i].name};
+        return core::make_error(core::ErrorKind::usage, std::string(what) + " \"" + std::string(name) +
+                                                            "\" is ambiguous: " + rows[found].name + " or " +
+                                                            rows[i].name);
       found = static_cast<int>(i);
     }
   }
@@ -50,7 +51,8 @@ core::Result<int> find_in(const std::vector<Row>& rows, std::string_view what, s
   if (partial.size() == 1) return partial[0];
   std::string valid;
   for (const auto& r : rows) valid += (valid.empty() ? "" : ", ") + display(r.name);
-  return core::Error{{}, {}, 0, "unknown " + std::string(what) + " \"" + std::string(name) + "\"; one of: " + valid};
+  return core::make_error(core::ErrorKind::not_found, "unknown " + std::string(what) + " \"" +
+                                                          std::string(name) + "\"; one of: " + valid);
 }
 
 template <class Row>

@@ -18,13 +18,17 @@ std::string lower(std::string s) {
 
 core::Result<GameDir> GameDir::open(const std::string& folder) {
   std::error_code ec;
-  if (!fs::is_directory(folder, ec)) return core::Error{folder, {}, 0, "not a folder (expected the game installation)"};
+  const fs::file_status status = fs::status(folder, ec);
+  if (!fs::is_directory(status))
+    return core::make_error(
+        status.type() == fs::file_type::not_found ? core::ErrorKind::not_found : core::ErrorKind::io, folder,
+        "not a folder (expected the game installation)");
   GameDir out;
   out.folder_ = folder;
   fs::directory_iterator it(folder, ec), end;
-  if (ec) return core::Error{folder, {}, 0, "cannot list the folder: " + ec.message()};
+  if (ec) return core::make_error(core::ErrorKind::io, folder, "cannot list the folder: " + ec.message());
   for (; it != end; it.increment(ec)) {
-    if (ec) return core::Error{folder, {}, 0, "cannot list the folder: " + ec.message()};
+    if (ec) return core::make_error(core::ErrorKind::io, folder, "cannot list the folder: " + ec.message());
     const std::string name = it->path().filename().string();
     auto [pos, inserted] = out.by_lower_.emplace(lower(name), name);
     if (!inserted && name < pos->second) pos->second = name;  // same name up to case: first wins
@@ -48,14 +52,15 @@ std::vector<std::string> GameDir::with_extension(const std::string& ext) const {
 
 core::Result<std::string> GameDir::require(const std::string& name, const std::string& what) const {
   std::string p = find(name);
-  if (p.empty()) return core::Error{folder_, {}, 0, (what.empty() ? "" : what + ": ") + "file " + name + " not found"};
+  if (p.empty())
+    return core::make_error(core::ErrorKind::not_found, folder_,
+                            (what.empty() ? "" : what + ": ") + "file " + name + " not found");
   return p;
 }
 
 core::Result<std::vector<uint8_t>> GameDir::read(const std::string& name, const std::string& what) const {
-  auto p = require(name, what);
-  if (!p) return p.error();
-  auto bytes = core::read_file_bytes(p.value());
+  CVRSPLAT_TRY(p, require(name, what));
+  auto bytes = core::read_file_bytes(p);
   if (!bytes && !what.empty()) bytes.error().message = what + ": " + bytes.error().message;
   return bytes;
 }

@@ -43,11 +43,16 @@ std::string before_comment(const std::string& s) {
 struct Reader {
   const GameText& text;
 
-  core::Error error(const TextSection& s, int line, uint64_t offset, std::string msg) const {
-    return core::Error{text.label, "#" + s.name + " line " + std::to_string(line), offset, std::move(msg)};
+  // make_error with the section and line as the chunk path and the row's
+  // offset (the context these thin wrappers add); bad text unless KIND says.
+  core::Error error(const TextSection& s, int line, uint64_t offset, std::string msg,
+                    core::ErrorKind kind = core::ErrorKind::format) const {
+    return core::make_error(kind, text.label, "#" + s.name + " line " + std::to_string(line), offset,
+                            std::move(msg));
   }
-  core::Error error(const TextSection& s, const TextRow& r, std::string msg) const {
-    return error(s, r.line, r.offset, std::move(msg));
+  core::Error error(const TextSection& s, const TextRow& r, std::string msg,
+                    core::ErrorKind kind = core::ErrorKind::format) const {
+    return error(s, r.line, r.offset, std::move(msg), kind);
   }
 
   core::Result<const TextSection*> section(std::string_view name, size_t min_rows) const {
@@ -55,7 +60,8 @@ struct Reader {
     if (!s) {
       std::string path(1, '#');
       path.append(name);  // (built by append: GCC 12 warns falsely on "#" + string)
-      return core::Error{text.label, path, 0, "section " + path + " not found"};
+      return core::make_error(core::ErrorKind::not_found, text.label, path, 0,
+                              "section " + path + " not found");
     }
     if (s->rows.size() < min_rows)
       return error(*s, s->line, s->offset,
@@ -71,6 +77,8 @@ struct Reader {
   }
 
   core::Result<int> number(const TextSection& s, const TextRow& r, size_t i) const {
+    // Not CVRSPLAT_TRY: GCC 12 warns falsely (maybe-uninitialized) on a view
+    // of the moved-out string; the view of the Result's own value is clean.
     auto f = field(s, r, i);
     if (!f) return f.error();
     std::string_view v = f.value();
@@ -93,9 +101,8 @@ struct Reader {
     Named3 v{};
     v.line = r.line;
     for (size_t i = 0; i < 3; ++i) {
-      auto n = number(s, r, 2 + i);
-      if (!n) return n.error();
-      v.n[i] = n.value();
+      CVRSPLAT_TRY(n, number(s, r, 2 + i));
+      v.n[i] = n;
     }
     auto name = field(s, r, 0), name2 = field(s, r, 1), preq = field(s, r, preq_field);
     if (!preq) return preq.error();
@@ -104,9 +111,7 @@ struct Reader {
   }
 
   core::Result<uint32_t> bits(const TextSection& s, const TextRow& r, size_t i) const {
-    auto f = field(s, r, i);
-    if (!f) return f.error();
-    const std::string& v = f.value();
+    CVRSPLAT_TRY(v, field(s, r, i));
     if (v.empty() || v.size() > 32 || v.find_first_not_of("01") != std::string::npos)
       return error(s, r, "field " + std::to_string(i + 1) + ": expected up to 32 binary digits, found \"" + v + "\"");
     uint32_t out = 0;
@@ -114,11 +119,6 @@ struct Reader {
     return out;
   }
 };
-
-#define CVRSPLAT_TRY(var, expr) \
-  auto var##_r = (expr);        \
-  if (!var##_r) return var##_r.error(); \
-  auto var = std::move(var##_r.value())
 
 template <class Row>
 int find_row(const std::vector<Row>& rows, std::string_view name, bool short_name) {
@@ -314,9 +314,9 @@ core::Result<AlphaLists> parse_alpha_txt(std::string_view text, const std::strin
     CVRSPLAT_TRY(abil, rd.bits(*un, r, 9));
     const int c = find_row(out.chassis, chn, false), w = find_row(out.weapons, wpn, true),
               a = find_row(out.defenses, arn, true);
-    if (c < 0) return rd.error(*un, r, "unknown chassis \"" + chn + "\"");
-    if (w < 0) return rd.error(*un, r, "unknown weapon \"" + wpn + "\"");
-    if (a < 0) return rd.error(*un, r, "unknown armour \"" + arn + "\"");
+    if (c < 0) return rd.error(*un, r, "unknown chassis \"" + chn + "\"", core::ErrorKind::not_found);
+    if (w < 0) return rd.error(*un, r, "unknown weapon \"" + wpn + "\"", core::ErrorKind::not_found);
+    if (a < 0) return rd.error(*un, r, "unknown armour \"" + arn + "\"", core::ErrorKind::not_found);
     out.units.push_back({name, c, w, a, abil, r.line});
   }
   return out;

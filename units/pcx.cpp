@@ -3,9 +3,7 @@
 namespace cvrsplat::units {
 namespace {
 
-core::Error fail(const std::string& label, uint64_t offset, std::string msg) {
-  return core::Error{label, "PCX", offset, std::move(msg)};
-}
+constexpr const char* kPcx = "PCX";  // the chunk path of every error: the file has no chunks
 
 uint16_t u16_at(std::span<const uint8_t> b, size_t at) {
   return static_cast<uint16_t>(b[at] | (b[at + 1] << 8));
@@ -16,22 +14,37 @@ uint16_t u16_at(std::span<const uint8_t> b, size_t at) {
 core::Result<PcxPalette> read_pcx_palette(std::span<const uint8_t> bytes, const std::string& label) {
   // ZSoft PCX: 128-byte header, RLE pixels, then (version 5, 8 bpp) 0x0C and 768 bytes.
   if (bytes.size() < kPcxHeaderSize + kPcxPaletteTail)
-    return fail(label, 0, "expected at least " + std::to_string(kPcxHeaderSize + kPcxPaletteTail) +
-                              " bytes (header + 256-colour palette), found " + std::to_string(bytes.size()));
-  if (bytes[0] != 0x0A) return fail(label, 0, "expected PCX manufacturer byte 0x0A, found " + std::to_string(bytes[0]));
-  if (bytes[1] != 5) return fail(label, 1, "expected PCX version 5 (256-colour palette), found " + std::to_string(bytes[1]));
-  if (bytes[2] != 1) return fail(label, 2, "expected RLE encoding 1, found " + std::to_string(bytes[2]));
-  if (bytes[3] != 8) return fail(label, 3, "expected 8 bits per pixel, found " + std::to_string(bytes[3]));
-  if (bytes[65] != 1) return fail(label, 65, "expected 1 colour plane, found " + std::to_string(bytes[65]));
+    return core::make_error(core::ErrorKind::format, label, kPcx, 0,
+                            "expected at least " + std::to_string(kPcxHeaderSize + kPcxPaletteTail) +
+                                " bytes (header + 256-colour palette), found " +
+                                std::to_string(bytes.size()));
+  if (bytes[0] != 0x0A)
+    return core::make_error(core::ErrorKind::format, label, kPcx, 0,
+                            "expected PCX manufacturer byte 0x0A, found " + std::to_string(bytes[0]));
+  if (bytes[1] != 5)
+    return core::make_error(core::ErrorKind::format, label, kPcx, 1,
+                            "expected PCX version 5 (256-colour palette), found " + std::to_string(bytes[1]));
+  if (bytes[2] != 1)
+    return core::make_error(core::ErrorKind::format, label, kPcx, 2,
+                            "expected RLE encoding 1, found " + std::to_string(bytes[2]));
+  if (bytes[3] != 8)
+    return core::make_error(core::ErrorKind::format, label, kPcx, 3,
+                            "expected 8 bits per pixel, found " + std::to_string(bytes[3]));
+  if (bytes[65] != 1)
+    return core::make_error(core::ErrorKind::format, label, kPcx, 65,
+                            "expected 1 colour plane, found " + std::to_string(bytes[65]));
   const uint16_t xmin = u16_at(bytes, 4), ymin = u16_at(bytes, 6);
   const uint16_t xmax = u16_at(bytes, 8), ymax = u16_at(bytes, 10);
   if (xmax < xmin || ymax < ymin)
-    return fail(label, 4, "expected xmin<=xmax and ymin<=ymax, found window (" + std::to_string(xmin) + "," +
-                              std::to_string(ymin) + ")-(" + std::to_string(xmax) + "," + std::to_string(ymax) + ")");
+    return core::make_error(core::ErrorKind::format, label, kPcx, 4,
+                            "expected xmin<=xmax and ymin<=ymax, found window (" + std::to_string(xmin) +
+                                "," + std::to_string(ymin) + ")-(" + std::to_string(xmax) + "," +
+                                std::to_string(ymax) + ")");
   const size_t marker = bytes.size() - kPcxPaletteTail;
   if (bytes[marker] != 0x0C)
-    return fail(label, marker, "expected palette marker 0x0C 769 bytes before the end, found " +
-                                   std::to_string(bytes[marker]));
+    return core::make_error(
+        core::ErrorKind::format, label, kPcx, marker,
+        "expected palette marker 0x0C 769 bytes before the end, found " + std::to_string(bytes[marker]));
   PcxPalette out;
   out.width = static_cast<uint32_t>(xmax - xmin + 1);
   out.height = static_cast<uint32_t>(ymax - ymin + 1);

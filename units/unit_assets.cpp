@@ -15,9 +15,8 @@ namespace cvrsplat::units {
 namespace {
 
 core::Result<std::string> read_text(const units::GameDir& dir, const std::string& name) {
-  auto bytes = dir.read(name);
-  if (!bytes) return bytes.error();
-  return std::string(bytes->begin(), bytes->end());
+  CVRSPLAT_TRY(bytes, dir.read(name));
+  return std::string(bytes.begin(), bytes.end());
 }
 
 std::string lower(std::string s) {
@@ -49,21 +48,16 @@ const char* offset_source_file(PartOffset o) {
 }
 
 core::Result<UnitData> load_unit_data(const std::string& folder) {
-  auto dir = units::GameDir::open(folder);
-  if (!dir) return dir.error();
-  UnitData d{std::move(dir.value()), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  CVRSPLAT_TRY(dir, units::GameDir::open(folder));
+  UnitData d{std::move(dir), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
 
-  auto alpha_text = read_text(d.dir, "alpha.txt");
-  if (!alpha_text) return alpha_text.error();
-  auto alpha = units::parse_alpha_txt(alpha_text.value(), d.dir.find("alpha.txt"));
-  if (!alpha) return alpha.error();
-  d.components.alpha = std::move(alpha.value());
+  CVRSPLAT_TRY(alpha_text, read_text(d.dir, "alpha.txt"));
+  CVRSPLAT_TRY(alpha, units::parse_alpha_txt(alpha_text, d.dir.find("alpha.txt")));
+  d.components.alpha = std::move(alpha);
 
-  auto pcx_bytes = d.dir.read("palette.pcx", "the game palette");
-  if (!pcx_bytes) return pcx_bytes.error();
-  auto pcx = units::read_pcx_palette(pcx_bytes.value(), d.dir.find("palette.pcx"));
-  if (!pcx) return pcx.error();
-  d.palette = game_palette(pcx.value());
+  CVRSPLAT_TRY(pcx_bytes, d.dir.read("palette.pcx", "the game palette"));
+  CVRSPLAT_TRY(pcx, units::read_pcx_palette(pcx_bytes, d.dir.find("palette.pcx")));
+  d.palette = game_palette(pcx);
 
   if (d.dir.find("system.txt").empty()) {
     d.keys = exe_default_colour_keys();
@@ -71,26 +65,22 @@ core::Result<UnitData> load_unit_data(const std::string& folder) {
                                   "the shipped game (engine-units §2.1)");
   } else {
     d.system_txt = d.dir.find("system.txt");
-    auto sys_text = read_text(d.dir, "system.txt");
-    if (!sys_text) return sys_text.error();
-    auto sys = units::parse_system_txt(sys_text.value(), d.system_txt);
-    if (!sys) return sys.error();
-    d.keys = colour_keys(sys.value());
-    d.slot_names = sys->slot_names;
-    d.light_dir = sys->light_dir;
+    CVRSPLAT_TRY(sys_text, read_text(d.dir, "system.txt"));
+    CVRSPLAT_TRY(sys, units::parse_system_txt(sys_text, d.system_txt));
+    d.keys = colour_keys(sys);
+    d.slot_names = sys.slot_names;
+    d.light_dir = sys.light_dir;
   }
 
-  auto vbp_path = d.dir.require("VBP.cvr", "the faction colour template");
-  if (!vbp_path) return vbp_path.error();
-  auto vbp = core::load_cvr(vbp_path.value());
-  if (!vbp) return vbp.error();
+  CVRSPLAT_TRY(vbp_path, d.dir.require("VBP.cvr", "the faction colour template"));
+  CVRSPLAT_TRY(vbp, core::load_cvr(vbp_path));
   // The faction and armour tables are tints of VBP's shade table: without its
   // PALETTE_DATA they would all be black, so no unit colour could be right.
-  if (!vbp->has_palette)
-    return core::Error{vbp_path.value(), {}, 0,
-                       "the faction colour template has no PALETTE_DATA (its shade table makes every "
-                       "faction and armour colour)"};
-  d.colours = unit_colours(vbp.value(), d.palette, d.keys);
+  if (!vbp.has_palette)
+    return core::make_error(core::ErrorKind::not_found, vbp_path,
+                            "the faction colour template has no PALETTE_DATA (its shade table makes every "
+                            "faction and armour colour)");
+  d.colours = unit_colours(vbp, d.palette, d.keys);
 
   for (PartOffset o : kAnimOffsets) {
     const std::string file = offset_source_file(o);
@@ -99,9 +89,8 @@ core::Result<UnitData> load_unit_data(const std::string& folder) {
       d.missing_anim_files.push_back(file);
       continue;
     }
-    auto m = core::load_cvr(path);
-    if (!m) return m.error();
-    const core::Vec3f delta = anim_delta(m.value());
+    CVRSPLAT_TRY(m, core::load_cvr(path));
+    const core::Vec3f delta = anim_delta(m);
     (o == PartOffset::kGun ? d.offsets.gun : o == PartOffset::kDrop ? d.offsets.drop
                            : o == PartOffset::kHtGun                ? d.offsets.ht_gun
                                                                     : d.offsets.ht_lights) = delta;
@@ -129,12 +118,11 @@ core::Result<std::shared_ptr<const core::Model>> ModelCache::get(const units::Ga
     std::lock_guard<std::mutex> lock(mu_);
     if (auto it = models_.find(key); it != models_.end()) return it->second;
   }
-  auto path = dir.require(file);
-  if (!path) return path.error();
-  auto m = render::timed(render::Stage::decode, [&] { return core::load_cvr(path.value()); });  // outside the lock
-  if (!m) return m.error();
+  CVRSPLAT_TRY(path, dir.require(file));
+  CVRSPLAT_TRY(
+      m, render::timed(render::Stage::decode, [&] { return core::load_cvr(path); }));  // outside the lock
   std::lock_guard<std::mutex> lock(mu_);
-  auto [it, inserted] = models_.emplace(key, std::make_shared<const core::Model>(std::move(m.value())));
+  auto [it, inserted] = models_.emplace(key, std::make_shared<const core::Model>(std::move(m)));
   return it->second;
 }
 
@@ -143,10 +131,9 @@ core::Result<std::string> ModelCache::sha256(const std::string& path) {
     std::lock_guard<std::mutex> lock(mu_);
     if (auto it = hashes_.find(path); it != hashes_.end()) return it->second;
   }
-  auto h = io::sha256_file(path);
-  if (!h) return h.error();
+  CVRSPLAT_TRY(h, io::sha256_file(path));
   std::lock_guard<std::mutex> lock(mu_);
-  return hashes_.emplace(path, h.value()).first->second;
+  return hashes_.emplace(path, std::move(h)).first->second;
 }
 
 std::vector<std::string> missing_files(const UnitData& data, const Unit& unit) {
@@ -172,7 +159,8 @@ core::Result<std::vector<ResolvedPart>> resolve_parts(const UnitData& data, cons
   if (!missing.empty()) {
     std::string list;
     for (const auto& f : missing) list += (list.empty() ? "" : ", ") + f;
-    return core::Error{data.dir.folder(), {}, 0, "unit " + unit.name + ": missing " + list};
+    return core::make_error(core::ErrorKind::not_found, data.dir.folder(),
+                            "unit " + unit.name + ": missing " + list);
   }
   std::vector<ResolvedPart> out;
   for (const auto& p : parts) {

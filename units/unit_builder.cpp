@@ -155,8 +155,6 @@ std::string safe(std::string s) {
   return core::valid_utf8(s);
 }
 
-core::Error bad(const std::string& what) { return core::Error{{}, {}, 0, what}; }
-
 }  // namespace
 
 render::ViewSpec Unit::view(int zoom) const {
@@ -186,26 +184,35 @@ core::Result<Unit> build_unit(const Components& comp, const UnitSpec& in, const 
   Unit u;
   u.spec = in;
   UnitSpec& s = u.spec;
-  if (s.counter < 0) return bad("the animation counter must be >= 0, got " + std::to_string(s.counter));
+  if (s.counter < 0)
+    return core::make_error(core::ErrorKind::usage,
+                            "the animation counter must be >= 0, got " + std::to_string(s.counter));
   s.faction = std::clamp(s.faction, 0, 7);  // engine-units §2.2: VEH+0xE clamped to 0..7
   if (s.native) {
     // engine-units §1: prototypes 8-10 take chassis, weapon, armour from #UNITS rows 8-10.
     if (s.native < kNativeMindWorms || s.native > kNativeLocusts)
-      return bad("native must be prototype 8, 9 or 10, got " + std::to_string(s.native));
+      return core::make_error(core::ErrorKind::usage,
+                              "native must be prototype 8, 9 or 10, got " + std::to_string(s.native));
     if (comp.alpha.units.size() <= static_cast<size_t>(s.native))
-      return bad("alpha.txt #UNITS has no row " + std::to_string(s.native));
+      return core::make_error(core::ErrorKind::not_found,
+                              "alpha.txt #UNITS has no row " + std::to_string(s.native));
     const auto& row = comp.alpha.units[static_cast<size_t>(s.native)];
     s.chassis = row.chassis, s.weapon = row.weapon, s.armour = row.armour, s.abilities = row.abilities;
   }
   const auto in_range = [](int v, size_t n) { return v >= 0 && static_cast<size_t>(v) < n; };
   if (!in_range(s.chassis, std::min(comp.alpha.chassis.size(), chassis_table().size())))
-    return bad("chassis id " + std::to_string(s.chassis) + " out of range");
-  if (!in_range(s.weapon, comp.alpha.weapons.size())) return bad("weapon id " + std::to_string(s.weapon) + " out of range");
+    return core::make_error(core::ErrorKind::usage,
+                            "chassis id " + std::to_string(s.chassis) + " out of range");
+  if (!in_range(s.weapon, comp.alpha.weapons.size()))
+    return core::make_error(core::ErrorKind::usage,
+                            "weapon id " + std::to_string(s.weapon) + " out of range");
   if (!in_range(s.armour, std::min(comp.alpha.defenses.size(), armour_table().size())))
-    return bad("armour id " + std::to_string(s.armour) + " out of range");
+    return core::make_error(core::ErrorKind::usage,
+                            "armour id " + std::to_string(s.armour) + " out of range");
   if (s.reactor < 0 || static_cast<size_t>(s.reactor) > comp.alpha.reactors.size())
-    return bad("reactor must be 0 (none) or 1.." + std::to_string(comp.alpha.reactors.size()) + ", got " +
-               std::to_string(s.reactor));
+    return core::make_error(core::ErrorKind::usage, "reactor must be 0 (none) or 1.." +
+                                                        std::to_string(comp.alpha.reactors.size()) +
+                                                        ", got " + std::to_string(s.reactor));
   u.name = unit_name(comp, s);
 
   // engine-units §2.4: the tweak uses the prototype's chassis and weapon index.

@@ -5,8 +5,6 @@
 namespace cvrsplat::units {
 namespace {
 
-core::Status no(const std::string& why) { return core::Error{{}, {}, 0, why}; }
-
 bool disabled(const std::string& preq) { return preq == "Disable"; }
 
 bool missile_payload(int weapon) { return weapon == kPlanetBuster || weapon == kConventionalPayload; }
@@ -23,15 +21,23 @@ core::Status ability_allowed(const Components& comp, const UnitSpec& s, size_t r
   const auto& w = comp.alpha.weapons[static_cast<size_t>(s.weapon)];
   const auto& a = comp.alpha.defenses[static_cast<size_t>(s.armour)];
   const std::string who = "ability " + ab.name + ": ";
-  if (disabled(ab.preq)) return no(who + "not available (prerequisite Disable)");
+  if (disabled(ab.preq))
+    return core::make_error(core::ErrorKind::usage, who + "not available (prerequisite Disable)");
   const uint32_t triad_bit = ch.triad == units::kLand ? kLand : ch.triad == units::kSea ? kSea : kAir;
-  if (!(ab.flags & triad_bit)) return no(who + "not allowed for the triad of " + comp.chassis_name(s.chassis));
+  if (!(ab.flags & triad_bit))
+    return core::make_error(core::ErrorKind::usage,
+                            who + "not allowed for the triad of " + comp.chassis_name(s.chassis));
   const uint32_t kind_bit = w.mode < 3 ? kCombatUnits : w.mode == kModeFormer ? kTerraformers : kNoncombat;
-  if (!(ab.flags & kind_bit)) return no(who + "not allowed with " + w.name);
-  if ((ab.flags & kNotProbe) && w.mode == kModeProbe) return no(who + "not allowed for probe teams");
-  if ((ab.flags & kNotPsi) && (w.offence < 0 || a.rating < 0)) return no(who + "not allowed for psi units");
-  if ((ab.flags & kTransportOnly) && w.mode != kModeTransport) return no(who + "transport units only");
-  if ((ab.flags & kNotFast) && ch.speed > 1) return no(who + "not allowed for fast-moving units");
+  if (!(ab.flags & kind_bit))
+    return core::make_error(core::ErrorKind::usage, who + "not allowed with " + w.name);
+  if ((ab.flags & kNotProbe) && w.mode == kModeProbe)
+    return core::make_error(core::ErrorKind::usage, who + "not allowed for probe teams");
+  if ((ab.flags & kNotPsi) && (w.offence < 0 || a.rating < 0))
+    return core::make_error(core::ErrorKind::usage, who + "not allowed for psi units");
+  if ((ab.flags & kTransportOnly) && w.mode != kModeTransport)
+    return core::make_error(core::ErrorKind::usage, who + "transport units only");
+  if ((ab.flags & kNotFast) && ch.speed > 1)
+    return core::make_error(core::ErrorKind::usage, who + "not allowed for fast-moving units");
   return core::Ok{};
 }
 
@@ -39,25 +45,37 @@ core::Status ability_allowed(const Components& comp, const UnitSpec& s, size_t r
 
 core::Status design_allowed(const Components& comp, const UnitSpec& s) {
   const auto& A = comp.alpha;
-  if (s.native) return no("natives are not designs");
+  if (s.native) return core::make_error(core::ErrorKind::usage, "natives are not designs");
   if (s.chassis < 0 || static_cast<size_t>(s.chassis) >= A.chassis.size() || s.weapon < 0 ||
       static_cast<size_t>(s.weapon) >= A.weapons.size() || s.armour < 0 ||
       static_cast<size_t>(s.armour) >= A.defenses.size())
-    return no("component id out of range");
+    return core::make_error(core::ErrorKind::usage, "component id out of range");
   const auto& ch = A.chassis[static_cast<size_t>(s.chassis)];
   const auto& w = A.weapons[static_cast<size_t>(s.weapon)];
   const auto& a = A.defenses[static_cast<size_t>(s.armour)];
-  if (disabled(ch.preq)) return no(comp.chassis_name(s.chassis) + " is not available (prerequisite Disable)");
-  if (disabled(w.preq)) return no(w.name + " is not available (prerequisite Disable)");
-  if (disabled(a.preq)) return no(a.name + " is not available (prerequisite Disable)");
-  if (ch.missile && !missile_payload(s.weapon)) return no("a missile carries only a missile payload, not " + w.name);
-  if (!ch.missile && missile_payload(s.weapon)) return no(w.name + " goes only on the missile chassis");
-  if (ch.missile && s.armour != kArmourNone) return no("a missile has no armour");
-  if (s.reactor < 1 || static_cast<size_t>(s.reactor) > A.reactors.size()) return no("a design needs a reactor");
-  if (disabled(A.reactors[static_cast<size_t>(s.reactor - 1)].preq)) return no("reactor not available");
+  if (disabled(ch.preq))
+    return core::make_error(core::ErrorKind::usage,
+                            comp.chassis_name(s.chassis) + " is not available (prerequisite Disable)");
+  if (disabled(w.preq))
+    return core::make_error(core::ErrorKind::usage, w.name + " is not available (prerequisite Disable)");
+  if (disabled(a.preq))
+    return core::make_error(core::ErrorKind::usage, a.name + " is not available (prerequisite Disable)");
+  if (ch.missile && !missile_payload(s.weapon))
+    return core::make_error(core::ErrorKind::usage,
+                            "a missile carries only a missile payload, not " + w.name);
+  if (!ch.missile && missile_payload(s.weapon))
+    return core::make_error(core::ErrorKind::usage, w.name + " goes only on the missile chassis");
+  if (ch.missile && s.armour != kArmourNone)
+    return core::make_error(core::ErrorKind::usage, "a missile has no armour");
+  if (s.reactor < 1 || static_cast<size_t>(s.reactor) > A.reactors.size())
+    return core::make_error(core::ErrorKind::usage, "a design needs a reactor");
+  if (disabled(A.reactors[static_cast<size_t>(s.reactor - 1)].preq))
+    return core::make_error(core::ErrorKind::usage, "reactor not available");
   for (size_t row = 0; row < 32; ++row) {
     if (!(s.abilities & (1u << row))) continue;
-    if (row >= A.abilities.size()) return no("ability bit " + std::to_string(row) + " has no alpha.txt row");
+    if (row >= A.abilities.size())
+      return core::make_error(core::ErrorKind::not_found,
+                              "ability bit " + std::to_string(row) + " has no alpha.txt row");
     if (auto st = ability_allowed(comp, s, row); !st) return st;
   }
   return core::Ok{};

@@ -35,15 +35,13 @@ int counter_frames(const std::vector<ResolvedPart>& parts) {
 
 core::Result<UnitScene> unit_scene(const UnitData& data, const Unit& unit, ModelCache& cache, bool animate) {
   UnitScene out;
-  auto parts = resolve_parts(data, unit, unit.parts, cache);
-  if (!parts) return parts.error();
-  out.parts = std::move(parts.value());
+  CVRSPLAT_TRY(parts, resolve_parts(data, unit, unit.parts, cache));
+  out.parts = std::move(parts);
   out.scene = scene_of(out.parts, data.palette.rgb, animate);
   out.counter_frames = animate ? counter_frames(out.parts) : 1;
   if (!unit.overlay.empty()) {
-    auto ov = resolve_parts(data, unit, unit.overlay, cache);
-    if (!ov) return ov.error();
-    out.overlay_parts = std::move(ov.value());
+    CVRSPLAT_TRY(ov, resolve_parts(data, unit, unit.overlay, cache));
+    out.overlay_parts = std::move(ov);
     out.overlay = scene_of(out.overlay_parts, data.palette.rgb, animate);
   }
   return out;

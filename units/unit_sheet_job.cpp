@@ -21,12 +21,10 @@ class UnitSheetJob final : public sheet::BatchJob {
   std::string label() const override { return label_; }
 
   core::Result<int> open() override {
-    auto u = build_unit(data_.components, spec_, data_.offsets);
-    if (!u) return u.error();
-    unit_ = std::move(u.value());
-    auto sc = unit_scene(data_, unit_, *cache_, animate_);
-    if (!sc) return sc.error();
-    scene_ = std::make_unique<UnitScene>(std::move(sc.value()));
+    CVRSPLAT_TRY(u, build_unit(data_.components, spec_, data_.offsets));
+    unit_ = std::move(u);
+    CVRSPLAT_TRY(sc, unit_scene(data_, unit_, *cache_, animate_));
+    scene_ = std::make_unique<UnitScene>(std::move(sc));
     sheet_spec_ = opt_.spec;
     sheet_spec_.view.scale_num = unit_.scale_num;  // engine-units §2.4–2.5
     sheet_spec_.view.scale_den = unit_.scale_den;
@@ -36,31 +34,27 @@ class UnitSheetJob final : public sheet::BatchJob {
     meta_.format = opt_.format;
     for (size_t i = 0; i < scene_->parts.size(); ++i) {
       const std::string path = data_.dir.find(scene_->parts[i].part.file);
-      auto hash = cache_->sha256(path);
-      if (!hash) return hash.error();
-      meta_.sources.push_back(sheet::SheetSource{"part " + std::to_string(i), path, hash.value()});
+      CVRSPLAT_TRY(hash, cache_->sha256(path));
+      meta_.sources.push_back(sheet::SheetSource{"part " + std::to_string(i), path, std::move(hash)});
     }
-    auto builder = sheet::SheetBuilder::make(scene_->scene, sheet_spec_);
-    if (!builder) return builder.error();
-    builder_ = std::move(*builder);
+    CVRSPLAT_TRY(builder, sheet::SheetBuilder::make(scene_->scene, sheet_spec_));
+    builder_ = std::move(builder);
     return builder_->views();
   }
 
   core::Status step(int i) override { return builder_->render(i); }
 
   core::Result<std::vector<std::string>> close() override {
-    const auto sheet = builder_->finish();
-    if (!sheet) return sheet.error();
-    auto written = sheet::write_sheet_files(*sheet, sheet_spec_, meta_, opt_.out_dir, opt_.png_level);
-    if (!written) return written.error();
+    CVRSPLAT_TRY(sheet, builder_->finish());
+    CVRSPLAT_TRY(written, sheet::write_sheet_files(sheet, sheet_spec_, meta_, opt_.out_dir, opt_.png_level));
     std::vector<std::string> images;
-    for (const auto& p : written.value()) images.push_back(std::filesystem::path(p).filename().string());
+    for (const auto& p : written) images.push_back(std::filesystem::path(p).filename().string());
     const std::string json = unit_json(data_.components, unit_,
                                        data_.slot_names[static_cast<size_t>(unit_.spec.faction)], images);
     const std::string path = (std::filesystem::path(opt_.out_dir) / (unit_.name + ".unit.json")).string();
-    if (auto st = io::write_file_atomic(path, {reinterpret_cast<const uint8_t*>(json.data()), json.size()}); !st)
-      return st.error();
-    written->push_back(path);
+    CVRSPLAT_RETURN_IF_ERROR(
+        io::write_file_atomic(path, {reinterpret_cast<const uint8_t*>(json.data()), json.size()}));
+    written.push_back(path);
     builder_.reset();
     scene_.reset();
     return written;
