@@ -144,7 +144,8 @@ bool sheet_options(const char* cmd, const UnitCommon& c, sheet::SheetJobOptions&
 // LISTING). Without --light the units are lit as that folder's game lights
 // them (its system.txt).
 core::Result<units::UnitData> prepare(const char* cmd, UnitCommon& c, bool listing = false) {
-  if (c.out.empty() && !listing) return core::Error{{}, {}, 0, "-o/--output OUTDIR is required"};
+  if (c.out.empty() && !listing)
+    return core::make_error(core::ErrorKind::usage, "-o/--output OUTDIR is required");
   auto data = units::load_unit_data(c.smac);
   if (!data) return data.error();
   for (const auto& w : data->warnings) note("%s: warning: %s\n", cmd, core::printable(w).c_str());
@@ -159,8 +160,9 @@ core::Result<units::UnitData> prepare(const char* cmd, UnitCommon& c, bool listi
   std::error_code ec;
   fs::create_directories(c.out, ec);
   if (!fs::is_directory(c.out))
-    return core::Error{c.out, {}, 0, "cannot create the output folder: " +
-                                          (ec ? ec.message() : std::string("a file of that name exists"))};
+    return core::make_error(core::ErrorKind::io, c.out,
+                            "cannot create the output folder: " +
+                                (ec ? ec.message() : std::string("a file of that name exists")));
   return data;
 }
 
@@ -189,11 +191,11 @@ core::Result<units::UnitSpec> parse_spec(const units::Components& comp, const Un
                : n == "isle" || n == "isle of the deep"          ? units::kNativeIsle
                : n == "locusts" || n == "locusts of chiron"      ? units::kNativeLocusts
                                                                  : 0;
-    if (!s.native) return core::Error{{}, {}, 0, "--native takes worms, isle or locusts"};
+    if (!s.native) return core::make_error(core::ErrorKind::usage, "--native takes worms, isle or locusts");
     return s;
   }
   if (a.chassis.empty() || a.weapon.empty())
-    return core::Error{{}, {}, 0, "--chassis and --weapon are required (or --native)"};
+    return core::make_error(core::ErrorKind::usage, "--chassis and --weapon are required (or --native)");
   auto c = comp.find_chassis(a.chassis);
   if (!c) return c.error();
   auto w = comp.find_weapon(a.weapon);
@@ -335,7 +337,8 @@ int run_units(UnitsArgs& a) {
       for (const auto& p : report.written[i]) files.push_back(fs::path(p).filename().string());
     u["files"] = files;
     for (const auto& fl : report.failures)
-      if (fl.label == u["name"]) u["error"] = fl.message, u["error_kind"] = fl.kind;
+      if (fl.label == u["name"])
+        u["error"] = fl.message, u["error_kind"] = fl.kind, u["error_stage"] = fl.stage;
     units.push_back(std::move(u));
   }
   index["units"] = std::move(units);

@@ -113,17 +113,21 @@ class Runner {
       ++running_;
       lock.unlock();
       std::string error, kind;
+      const char* stage = t.kind == Task::open ? "input" : t.kind == Task::run ? "render" : "output";
+      const auto failed = [&](const core::Error& e) {
+        error = e.to_string(), kind = core::kind_name(e.kind);
+      };
       core::Result<int> opened = 0;
       core::Result<std::vector<std::string>> closed = std::vector<std::string>{};
       try {
         if (t.kind == Task::open) {
           opened = jobs_[t.job]->open();
-          if (!opened) error = opened.error().to_string(), kind = "input";
+          if (!opened) failed(opened.error());
         } else if (t.kind == Task::run) {
-          if (auto st = jobs_[t.job]->step(t.index); !st) error = st.error().to_string(), kind = "render";
+          if (auto st = jobs_[t.job]->step(t.index); !st) failed(st.error());
         } else {
           closed = jobs_[t.job]->close();
-          if (!closed) error = closed.error().to_string(), kind = "output";
+          if (!closed) failed(closed.error());
         }
       } catch (const std::exception& e) {
         error = std::string("internal error: ") + e.what(), kind = "internal";
@@ -133,7 +137,7 @@ class Runner {
       lock.lock();
       --running_;
       if (!error.empty()) {
-        fail(t.job, error, kind);
+        fail(t.job, error, kind, stage);
       } else if (t.kind == Task::open) {
         js.start = Clock::now();
         js.steps = *opened;
@@ -160,7 +164,7 @@ class Runner {
                    core::printable(w).c_str());
   }
 
-  void fail(size_t job, const std::string& message, const std::string& kind) {
+  void fail(size_t job, const std::string& message, const std::string& kind, const std::string& stage) {
     JobState& js = state_[job];
     js.failed = js.finished = true;
     ++report_.base.failed;
@@ -175,9 +179,10 @@ class Runner {
     if (opt_.errors_out)
       std::fprintf(opt_.errors_out, "cvrsplat: %s%s%s\n", named ? "" : label.c_str(),
                    named ? "" : ": ", shown.c_str());
-    report_.failures.push_back({job, BatchFailure{jobs_[job]->label(), shown, kind}});
+    report_.failures.push_back({job, BatchFailure{jobs_[job]->label(), shown, kind, stage}});
     if (mode_ == Progress::lines && opt_.lines_out) {
-      nlohmann::ordered_json line{{"file", jobs_[job]->label()}, {"ok", false}, {"error", shown}, {"kind", kind}};
+      nlohmann::ordered_json line{
+          {"file", jobs_[job]->label()}, {"ok", false}, {"error", shown}, {"kind", kind}, {"stage", stage}};
       std::fprintf(opt_.lines_out, "%s\n", io::json_text(line).c_str());
       std::fflush(opt_.lines_out);
     }

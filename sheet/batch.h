@@ -58,11 +58,13 @@ struct BatchOptions {
   const std::atomic<bool>* cancel = nullptr;
 };
 
-// KIND says where the job failed, for scripts: "input" (reading, decoding or
-// refusing its inputs: open()), "render" (a view: step()), "output" (laying
-// out or writing the files: close()), "internal" (an exception).
+// For scripts: KIND says what went wrong, the core::ErrorKind's name of the
+// job's Error ("format", "io", "limit", "not_found", "usage"; core/result.h),
+// or "internal" for an exception. STAGE says where: "input" (reading,
+// decoding or refusing its inputs: open()), "render" (a view: step()),
+// "output" (laying out or writing the files: close()).
 struct BatchFailure {
-  std::string label, message, kind;
+  std::string label, message, kind, stage;
 };
 
 struct BatchReport {

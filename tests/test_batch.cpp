@@ -125,6 +125,8 @@ TEST(Batch, RealFilesAndOneCorruptFile) {
   EXPECT_EQ(r.report.exit_code(), 1);
   ASSERT_EQ(r.report.failures.size(), 1u);
   EXPECT_EQ(r.report.failures[0].label, bad.string());
+  EXPECT_EQ(r.report.failures[0].kind, "format");  // core::ErrorKind's name
+  EXPECT_EQ(r.report.failures[0].stage, "input");
   EXPECT_NE(r.errors.find(bad.string()), std::string::npos) << r.errors;
   for (const auto& f : files) {
     const std::string stem = fs::path(f).stem().string();
@@ -138,6 +140,10 @@ TEST(Batch, RealFilesAndOneCorruptFile) {
     const size_t nl = r.lines.find('\n', pos);
     const auto j = nlohmann::json::parse(r.lines.substr(pos, nl - pos));
     ++(j["ok"].get<bool>() ? ok_lines : bad_lines);
+    if (!j["ok"].get<bool>()) {
+      EXPECT_EQ(j["kind"], "format") << j.dump();
+      EXPECT_EQ(j["stage"], "input") << j.dump();
+    }
     pos = nl + 1;
   }
   EXPECT_EQ(ok_lines, 6);
@@ -173,6 +179,9 @@ TEST(Batch, OutputNamingAnInputIsRefused) {
   ASSERT_TRUE(in.ok());
   const BatchRun r = run_jobs({*in}, options(dir), 1);
   EXPECT_EQ(r.report.failed, 1);
+  ASSERT_EQ(r.report.failures.size(), 1u);
+  EXPECT_EQ(r.report.failures[0].kind, "usage");
+  EXPECT_EQ(r.report.failures[0].stage, "input");
   EXPECT_EQ(slurp(recipe), text) << "the input was overwritten";
   EXPECT_FALSE(fs::exists(dir / "cube.png"));
 }
@@ -185,6 +194,8 @@ TEST(Batch, UnwritableFolderNamesThePath) {
   ASSERT_EQ(r.report.failed, 1);
   EXPECT_NE(r.report.failures[0].message.find(out.string()), std::string::npos)
       << r.report.failures[0].message;
+  EXPECT_EQ(r.report.failures[0].kind, "io");
+  EXPECT_EQ(r.report.failures[0].stage, "output");
 }
 
 // The command: an output folder it cannot create is exit 1 naming it; usage errors are 2.

@@ -199,7 +199,8 @@ TEST(UnitCli, UnitsSpeederWritesEveryAllowedDesignAndAnIndex) {
     if (u.contains("error")) {
       ++failed;
       EXPECT_NE(u["error"].get<std::string>().find("missing"), std::string::npos) << u.dump();
-      EXPECT_EQ(u["error_kind"], "input") << u.dump();
+      EXPECT_EQ(u["error_kind"], "not_found") << u.dump();
+      EXPECT_EQ(u["error_stage"], "input") << u.dump();
       continue;
     }
     ++ok;
