@@ -121,10 +121,14 @@ core::Model decode_ok(const std::vector<uint8_t>& bytes) {
   return m.ok() ? std::move(m).value() : core::Model{};
 }
 
+// Every fixture below breaks the bytes, so each error is of kind format; the
+// message text only tells which check fired.
 core::Error decode_err(const std::vector<uint8_t>& bytes) {
   auto m = core::read_cvr(bytes, "fixture");
   EXPECT_FALSE(m.ok());
-  return m.ok() ? core::Error{} : m.error();
+  if (m.ok()) return core::Error{};
+  EXPECT_EQ(m.error().kind, core::ErrorKind::format) << m.error().to_string();
+  return m.error();
 }
 
 }  // namespace
@@ -438,6 +442,7 @@ TEST(CvrReadErrors, TruncationSweepEveryPrefixIsACleanError) {
     auto m = core::read_cvr(prefix);
     ASSERT_FALSE(m.ok()) << "prefix of " << n << " bytes decoded";
     EXPECT_LE(m.error().offset, full.size());
+    EXPECT_EQ(m.error().kind, core::ErrorKind::format) << m.error().to_string();
     EXPECT_FALSE(m.error().message.empty());
     // A prefix whose FILE size is patched to the prefix length is also an error
     // or a clean decode of fewer chunks — never a crash.

@@ -276,21 +276,29 @@ TEST(CvrWrite, LodChainLinksAndScale) {
   }
 }
 
+// A model the format cannot hold is refused with kind format, naming the object.
+void expect_refused(const core::Model& m, const core::WriteOptions& options = {}) {
+  auto bytes = core::write_cvr(m, options);
+  ASSERT_FALSE(bytes.ok());
+  EXPECT_EQ(bytes.error().kind, core::ErrorKind::format) << bytes.error().to_string();
+  EXPECT_EQ(bytes.error().chunk_path, "OBJECT_CONTAINER[0]") << bytes.error().to_string();
+}
+
 TEST(CvrWrite, Errors) {
-  EXPECT_FALSE(core::write_cvr(with_voxels({{32767, 0, 0}})).ok());  // start leaves int16
+  expect_refused(with_voxels({{32767, 0, 0}}));  // start leaves int16
   core::Model bad_normal = with_voxels({{0, 0, 0}});
   bad_normal.objects[0].lods[0].voxels.normal[0] = 2048;
-  EXPECT_FALSE(core::write_cvr(bad_normal).ok());
+  expect_refused(bad_normal);
   core::Model short_anim = with_voxels({{0, 0, 0}});
   short_anim.frames = 3;
   short_anim.objects[0].has_animation = true;
   short_anim.objects[0].anim.flags = {0};
-  EXPECT_FALSE(core::write_cvr(short_anim).ok());
+  expect_refused(short_anim);
   core::Model bad_walk = decode(encode(with_voxels({{0, 0, 0}, {1, 0, 0}})));
   bad_walk.objects[0].lods[0].voxels.x[1] = 5;
   core::WriteOptions keep;
   keep.keep_chains = true;
-  EXPECT_FALSE(core::write_cvr(bad_walk, keep).ok());
+  expect_refused(bad_walk, keep);
 }
 
 TEST(CvrWrite, RealFilesKeepChainsByteForByte) {

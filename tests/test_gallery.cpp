@@ -99,6 +99,7 @@ TEST(Gallery, NoStringEndsTheScript) {
 TEST(Gallery, ErrorsNameTheFolder) {
   auto g = sheet::gallery_page((fs::path(test::binary_dir()) / "no such folder").string());
   ASSERT_FALSE(g.ok());
+  EXPECT_EQ(g.error().kind, core::ErrorKind::not_found);
   EXPECT_NE(g.error().to_string().find("no such folder"), std::string::npos);
   const fs::path dir = temp_dir("empty");
   auto empty = sheet::gallery_page(dir.string());

@@ -146,6 +146,7 @@ TEST(GameText, ErrorsNameFileSectionAndLine) {
   text.replace(text.find("241"), 3, "2x1");
   auto sys = units::parse_system_txt(text, "system.txt");
   ASSERT_FALSE(sys);
+  EXPECT_EQ(sys.error().kind, core::ErrorKind::format);
   EXPECT_EQ(sys.error().file, "system.txt");
   EXPECT_EQ(sys.error().chunk_path, "#VEHICLECOLORING line 7");
   EXPECT_NE(sys.error().message.find("2x1"), std::string::npos);
@@ -156,8 +157,12 @@ TEST(GameText, ErrorsNameFileSectionAndLine) {
   sys = units::parse_system_txt(short_list, "system.txt");
   ASSERT_FALSE(sys);
   EXPECT_EQ(sys.error().chunk_path, "#VEHICLECOLORING line 2");
+  EXPECT_EQ(sys.error().kind, core::ErrorKind::format);
   EXPECT_FALSE(units::parse_system_txt("#VEHICLECOLORING\n1\n", "s"));
-  EXPECT_FALSE(units::parse_alpha_txt("", "a"));
+  auto empty = units::parse_alpha_txt("", "a");
+  ASSERT_FALSE(empty);
+  EXPECT_EQ(empty.error().kind, core::ErrorKind::not_found);  // no #CHASSIS section
+  EXPECT_EQ(empty.error().chunk_path, "#CHASSIS");
 }
 
 TEST(GameDir, FindsNamesIgnoringCase) {
@@ -174,6 +179,7 @@ TEST(GameDir, FindsNamesIgnoringCase) {
   EXPECT_TRUE(gd->find("VM.cvr").empty());
   auto missing = gd->require("VM.cvr", "unit Missile");
   ASSERT_FALSE(missing);
+  EXPECT_EQ(missing.error().kind, core::ErrorKind::not_found);
   EXPECT_NE(missing.error().message.find("VM.cvr"), std::string::npos);
   EXPECT_NE(missing.error().message.find("unit Missile"), std::string::npos);
   auto bytes = gd->read("vbp.cvr");

@@ -66,9 +66,11 @@ class Hostile : public ::testing::Test {
 
 bool has(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
 
+// The kind is the contract; WHAT tells which of the checks of that kind fired.
 template <class T>
-void expect_fails_with(const core::Result<T>& r, const std::string& what) {
+void expect_fails_with(const core::Result<T>& r, core::ErrorKind kind, const std::string& what) {
   ASSERT_FALSE(r.ok()) << "expected an error with: " << what;
+  EXPECT_EQ(r.error().kind, kind) << r.error().to_string();
   EXPECT_TRUE(has(r.error().message, what)) << r.error().to_string();
 }
 
@@ -96,11 +98,11 @@ TEST_F(Hostile, EveryInputReaderRefusesDirectoriesAndFifosAtOnce) {
   const std::string dir = subdir("model.cvr"), pipe = fifo("pipe.cvr");
   struct Case { std::string path, expect; };
   for (const Case& c : {Case{dir, "is a directory"}, Case{pipe, "not a regular file"}}) {
-    expect_fails_with(core::read_file_bytes(c.path), c.expect);
-    expect_fails_with(core::load_cvr(c.path), c.expect);
-    expect_fails_with(import::load_vox(c.path, {}), c.expect);
-    expect_fails_with(sheet::read_recipe(c.path), c.expect);
-    expect_fails_with(io::sha256_file(c.path), c.expect);
+    expect_fails_with(core::read_file_bytes(c.path), core::ErrorKind::io, c.expect);
+    expect_fails_with(core::load_cvr(c.path), core::ErrorKind::io, c.expect);
+    expect_fails_with(import::load_vox(c.path, {}), core::ErrorKind::io, c.expect);
+    expect_fails_with(sheet::read_recipe(c.path), core::ErrorKind::io, c.expect);
+    expect_fails_with(io::sha256_file(c.path), core::ErrorKind::io, c.expect);
   }
   // Game files: alpha.txt as a FIFO, palette.pcx as a directory.
   const std::string game = subdir("game");
@@ -108,10 +110,12 @@ TEST_F(Hostile, EveryInputReaderRefusesDirectoriesAndFifosAtOnce) {
   fs::create_directories(fs::path(game) / "palette.pcx");
   auto gd = units::GameDir::open(game);
   ASSERT_TRUE(gd.ok()) << gd.error().to_string();
-  expect_fails_with(gd->read("alpha.txt"), "not a regular file");
-  expect_fails_with(gd->read("palette.pcx"), "is a directory");
-  // A missing file carries the errno text.
-  expect_fails_with(core::read_file_bytes(path("missing.cvr")), "No such file or directory");
+  expect_fails_with(gd->read("alpha.txt"), core::ErrorKind::io, "not a regular file");
+  expect_fails_with(gd->read("palette.pcx"), core::ErrorKind::io, "is a directory");
+  // A missing file is not_found and carries the errno text.
+  expect_fails_with(core::read_file_bytes(path("missing.cvr")), core::ErrorKind::not_found,
+                    "No such file or directory");
+  expect_fails_with(gd->read("nothing.txt"), core::ErrorKind::not_found, "not found");
 }
 
 TEST_F(Hostile, CommandsFailAtOnceOnADirectoryOrFifo) {
@@ -138,9 +142,10 @@ std::vector<std::array<uint8_t, 4>> two_voxels() { return {{1, 1, 1, 1}, {2, 1, 
 
 core::Result<import::VoxScene> parse(const std::vector<uint8_t>& b) { return import::parse_vox(b, "hostile.vox"); }
 
-void expect_error(const std::vector<uint8_t>& file, const std::string& what) {
+void expect_error(const std::vector<uint8_t>& file, core::ErrorKind kind, const std::string& what) {
   auto s = parse(file);
   ASSERT_FALSE(s.ok()) << what << ": parsed with " << s->instances.size() << " instances";
+  EXPECT_EQ(s.error().kind, kind) << s.error().to_string();
   EXPECT_TRUE(has(s.error().message, what)) << s.error().to_string();
 }
 }  // namespace
@@ -148,10 +153,11 @@ void expect_error(const std::vector<uint8_t>& file, const std::string& what) {
 TEST(HostileVox, CyclesInTheSceneGraphAreErrors) {
   const auto model = test::vox_model(4, 4, 4, two_voxels());
   // An nGRP that lists itself (the 96-byte case), and a longer loop T -> G -> T.
-  expect_error(test::vox_file({model, test::vox_trn(0, 1), test::vox_grp(1, {1})}), "cycle");
+  expect_error(test::vox_file({model, test::vox_trn(0, 1), test::vox_grp(1, {1})}), core::ErrorKind::format,
+               "cycle");
   expect_error(test::vox_file({model, test::vox_trn(0, 1), test::vox_grp(1, {2, 3}), test::vox_trn(2, 1),
                                test::vox_trn(3, 4), test::vox_shp(4, 0)}),
-               "cycle");
+               core::ErrorKind::format, "cycle");
   // The same node twice under a group is sharing, not a cycle.
   auto shared = parse(test::vox_file({model, test::vox_trn(0, 1), test::vox_grp(1, {2, 2}), test::vox_trn(2, 3),
                                       test::vox_shp(3, 0)}));
@@ -165,7 +171,7 @@ TEST(HostileVox, DepthInstanceAndExpansionCapsAreErrorsWithinBoundedMemory) {
   std::vector<test::Bytes> chain{model};
   for (int i = 0; i < 70; ++i) chain.push_back(test::vox_trn(i, i + 1));
   chain.push_back(test::vox_shp(70, 0));
-  expect_error(test::vox_file(chain), "deeper than 64");
+  expect_error(test::vox_file(chain), core::ErrorKind::limit, "deeper than 64");
   // 64 levels exactly still import.
   std::vector<test::Bytes> ok_chain{model};
   for (int i = 0; i < 63; ++i) ok_chain.push_back(test::vox_trn(i, i + 1));
@@ -183,7 +189,7 @@ TEST(HostileVox, DepthInstanceAndExpansionCapsAreErrorsWithinBoundedMemory) {
   wide.insert(wide.begin() + 2, test::vox_grp(1, kids));
   const auto wide_file = test::vox_file(wide);
   const uint64_t before = test::allocated_bytes();
-  expect_error(wide_file, "more than 4096 shape instances");
+  expect_error(wide_file, core::ErrorKind::limit, "more than 4096 shape instances");
   const uint64_t used = test::allocated_bytes() - before;
   // The node table is proportional to the file; the instances stop at the cap.
   EXPECT_LE(used, 16 * wide_file.size() + uint64_t(import::kMaxVoxInstances) * 256) << used;
@@ -194,26 +200,28 @@ TEST(HostileVox, DepthInstanceAndExpansionCapsAreErrorsWithinBoundedMemory) {
   // paths and no instance at all; the visit cap ends the walk.
   std::vector<test::Bytes> fan{model, test::vox_trn(0, 1)};
   for (int i = 1; i <= 40; ++i) fan.push_back(test::vox_grp(i, {i + 1, i + 1}));
-  expect_error(test::vox_file(fan), "node visits");
+  expect_error(test::vox_file(fan), core::ErrorKind::limit, "node visits");
 }
 
 TEST(HostileVox, TranslationsThatWouldWrapAreErrors) {
   const auto model = test::vox_model(4, 4, 4, two_voxels());
   expect_error(test::vox_file({model, test::vox_trn(0, 1, "", "", "2147483600 0 0"), test::vox_shp(1, 0)}),
-               "beyond");
+               core::ErrorKind::limit, "beyond");
   expect_error(test::vox_file({model, test::vox_trn(0, 1, "", "", "0 -2147483648 0"), test::vox_shp(1, 0)}),
-               "beyond");
+               core::ErrorKind::limit, "beyond");
   // Each within the cap, their sum along the path not.
   const std::string t = std::to_string(import::kMaxVoxTranslation) + " 0 0";
   expect_error(test::vox_file({model, test::vox_trn(0, 1, "", "", t), test::vox_trn(1, 2, "", "", t),
                                test::vox_shp(2, 0)}),
-               "adds up to");
+               core::ErrorKind::limit, "adds up to");
   // Far but within the cap: parsed, then refused by the int16 check of the import.
   auto far = parse(test::vox_file({model, test::vox_trn(0, 1), test::vox_grp(1, {2, 4}),
                                    test::vox_trn(2, 3, "", "", "-20000 0 0"), test::vox_shp(3, 0),
                                    test::vox_trn(4, 5, "", "", "20000 0 0"), test::vox_shp(5, 0)}));
   ASSERT_TRUE(far.ok()) << far.error().to_string();
-  EXPECT_FALSE(import::model_from_vox(*far, {}).ok());
+  auto wide_far = import::model_from_vox(*far, {});
+  ASSERT_FALSE(wide_far.ok());
+  EXPECT_EQ(wide_far.error().kind, core::ErrorKind::limit) << wide_far.error().to_string();
 }
 
 TEST(HostileVox, WorkFollowsTheVoxelsNotTheDeclaredGrid) {
@@ -237,6 +245,7 @@ TEST(HostileVox, WorkFollowsTheVoxelsNotTheDeclaredGrid) {
   const uint64_t before2 = test::allocated_bytes();
   auto refused = import::model_from_vox(*scene, {});
   ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.error().kind, core::ErrorKind::limit);
   EXPECT_TRUE(has(refused.error().message, "grid cells")) << refused.error().to_string();
   EXPECT_LT(test::allocated_bytes() - before2, 1u << 20);
 }
@@ -277,6 +286,7 @@ TEST_F(Hostile, RecipePartsAndSizeAreCapped) {
   EXPECT_EQ(at_cap->parts.size(), sheet::kMaxRecipeParts);
   auto over = sheet::read_recipe(write("over.json", recipe(sheet::kMaxRecipeParts + 1)));
   ASSERT_FALSE(over.ok());
+  EXPECT_EQ(over.error().kind, core::ErrorKind::limit);
   EXPECT_TRUE(has(over.error().message, "at most 256")) << over.error().to_string();
   // 100,000 parts (2.2 MB): refused by its size before a byte is parsed.
   const std::string big = write("big.json", recipe(100000));
@@ -285,6 +295,7 @@ TEST_F(Hostile, RecipePartsAndSizeAreCapped) {
   auto huge = sheet::read_recipe(big);
   EXPECT_LT(test::allocated_bytes() - before, 64u * 1024);
   ASSERT_FALSE(huge.ok());
+  EXPECT_EQ(huge.error().kind, core::ErrorKind::limit);
   EXPECT_TRUE(has(huge.error().message, "over the limit")) << huge.error().to_string();
 }
 
@@ -425,5 +436,6 @@ TEST_F(Hostile, AnEmptyFactionTemplateIsAnError) {
   auto data = units::load_unit_data(game);
   ASSERT_FALSE(data.ok());
   EXPECT_TRUE(has(data.error().to_string(), "VBP.cvr")) << data.error().to_string();
+  EXPECT_EQ(data.error().kind, core::ErrorKind::not_found);
   EXPECT_TRUE(has(data.error().message, "no PALETTE_DATA")) << data.error().to_string();
 }

@@ -244,11 +244,20 @@ TEST(Png, ReadIndexedRejectsRgbAndGarbage) {
   ASSERT_TRUE(io::write_rgba_png(dir.file("rgba.png"), ImageRgba8(2, 2, {1, 2, 3, 4}), 6).ok());
   auto r = io::read_indexed_png(dir.file("rgba.png"));
   ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().kind, core::ErrorKind::format);
   EXPECT_NE(r.error().message.find("not a palette PNG"), std::string::npos);
   EXPECT_EQ(r.error().file, dir.file("rgba.png"));
 
   std::ofstream(dir.file("junk.png")) << "definitely not a png";
-  EXPECT_FALSE(io::read_indexed_png(dir.file("junk.png")).ok());
+  auto junk = io::read_indexed_png(dir.file("junk.png"));
+  ASSERT_FALSE(junk.ok());
+  EXPECT_EQ(junk.error().kind, core::ErrorKind::format);
+  auto absent = io::read_indexed_png(dir.file("absent.png"));
+  ASSERT_FALSE(absent.ok());
+  EXPECT_EQ(absent.error().kind, core::ErrorKind::not_found);
+  auto absent_oiio = io::read_image_oiio(dir.file("absent.png"));
+  ASSERT_FALSE(absent_oiio.ok());
+  EXPECT_EQ(absent_oiio.error().kind, core::ErrorKind::not_found);
   EXPECT_FALSE(io::read_rgba_png(dir.file("junk.png")).ok());
   auto missing = io::read_rgba_png(dir.file("missing.png"));
   ASSERT_FALSE(missing.ok());
@@ -288,6 +297,7 @@ TEST(Png, OversizedHeaderIsAnError) {
   EXPECT_NE(rgba.error().message.find("IHDR"), std::string::npos) << rgba.error().message;
   auto oiio = io::read_image_oiio(path);  // cvrsplat-diff's reader has its own limit
   ASSERT_FALSE(oiio.ok());
+  EXPECT_EQ(oiio.error().kind, core::ErrorKind::limit);
   EXPECT_NE(oiio.error().message.find("100000x1"), std::string::npos) << oiio.error().message;
 }
 
@@ -661,6 +671,7 @@ TEST(AtomicFile, MissingFolderNamesThePath) {
   const std::string missing = dir.file("no/such/folder/out.png");
   auto st = io::write_rgba_png(missing, ImageRgba8(2, 2), 6);
   ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().kind, core::ErrorKind::io);  // every write failure is the file system's
   EXPECT_EQ(st.error().file, missing);
   EXPECT_NE(st.error().to_string().find(missing), std::string::npos);
   EXPECT_TRUE(dir.names().empty());

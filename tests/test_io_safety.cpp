@@ -201,6 +201,7 @@ TEST(SheetCrash, KillNineNeverLeavesAnUndetectedMix) {
       if (e.path().extension() != ".json" || name[0] == '.') continue;
       auto verdict = sheet::verify_sheet_json(e.path().string());
       if (!verdict) {
+        EXPECT_EQ(verdict.error().kind, core::ErrorKind::format) << verdict.error().to_string();
         EXPECT_NE(verdict.error().message.find("different runs"), std::string::npos)
             << name << ": " << verdict.error().to_string();
         ++mixes_detected;

@@ -157,6 +157,7 @@ TEST(Robust, HugeRandomFileFailsAfterEightBytes) {
   ASSERT_FALSE(m.ok());
   EXPECT_EQ(stats.bytes_read, 8u);
   EXPECT_LT(used, 64u * 1024);
+  EXPECT_EQ(m.error().kind, core::ErrorKind::format);
   EXPECT_NE(m.error().message.find("FILE tag"), std::string::npos) << m.error().to_string();
 }
 
@@ -175,6 +176,9 @@ TEST(Robust, FileSizeMismatchIsCaughtFromTheHeader) {
   fs::remove(p);
   ASSERT_FALSE(m.ok());
   EXPECT_EQ(stats.bytes_read, 8u);
+  EXPECT_EQ(m.error().kind, core::ErrorKind::format);
+  EXPECT_EQ(m.error().chunk_path, "FILE");  // the offset of the size field is the contract (issue 15)
+  EXPECT_EQ(m.error().offset, 4u);
   EXPECT_NE(m.error().message.find("claims"), std::string::npos);
 }
 
@@ -188,6 +192,7 @@ TEST(Robust, ChunkNestingDeeperThanTheCapIsAnErrorNamingIt) {
   auto tree = core::chunk_tree(deep, "deep");
   const uint64_t used = test::allocated_bytes() - before;
   ASSERT_FALSE(tree.ok());
+  EXPECT_EQ(tree.error().kind, core::ErrorKind::limit);
   EXPECT_NE(tree.error().message.find(std::to_string(core::kMaxChunkDepth)), std::string::npos)
       << tree.error().to_string();
   EXPECT_LE(used, bound(deep.size()));
@@ -236,6 +241,7 @@ TEST(Robust, OverlappingLodBlocksAreAnErrorWithinTheMemoryBound) {
     EXPECT_LE(d.allocated, bound(file.size())) << blocks << " blocks";
     auto m = core::read_cvr(file);
     ASSERT_FALSE(m.ok());
+    EXPECT_EQ(m.error().kind, core::ErrorKind::format);
     EXPECT_NE(m.error().message.find("overlap"), std::string::npos) << m.error().to_string();
   }
   // A next header one byte before the block's end: still an overlap.

@@ -388,10 +388,12 @@ TEST(Recipe, PartSyntax) {
   EXPECT_EQ(p->anim, "AVB.cvr");
   EXPECT_EQ(p->offset, (core::Vec3f{1.5f, -2.f, 3.f}));
   EXPECT_EQ(p->frame, 4);
-  EXPECT_FALSE(sheet::parse_part("x.cvr,offset=1:2").ok());
-  EXPECT_FALSE(sheet::parse_part("x.cvr,frame=-1").ok());
-  EXPECT_FALSE(sheet::parse_part("x.cvr,colour=3").ok());
-  EXPECT_FALSE(sheet::parse_part(",frame=1").ok());
+  // An argument the caller got wrong is usage, not bad bytes.
+  for (const char* arg : {"x.cvr,offset=1:2", "x.cvr,frame=-1", "x.cvr,colour=3", ",frame=1"}) {
+    auto bad = sheet::parse_part(arg);
+    ASSERT_FALSE(bad.ok()) << arg;
+    EXPECT_EQ(bad.error().kind, core::ErrorKind::usage) << bad.error().to_string();
+  }
 }
 
 TEST(Recipe, FileSchema) {
@@ -418,8 +420,12 @@ TEST(Recipe, FileSchema) {
                           "{not json"}) {
     auto e = sheet::read_recipe(write("bad.json", bad));
     ASSERT_FALSE(e.ok()) << bad;
+    EXPECT_EQ(e.error().kind, core::ErrorKind::format) << e.error().to_string();
     EXPECT_NE(e.error().to_string().find("bad.json"), std::string::npos) << e.error().to_string();
   }
+  auto absent = sheet::read_recipe((dir / "absent.json").string());
+  ASSERT_FALSE(absent.ok());
+  EXPECT_EQ(absent.error().kind, core::ErrorKind::not_found);
 }
 
 }  // namespace

@@ -264,10 +264,13 @@ TEST(UnitCatalogue, NamesAreCaseInsensitive) {
   EXPECT_EQ(c.find_armour("sheath").value(), 5);
   EXPECT_EQ(c.find_armour("steel").value(), 2);
   EXPECT_EQ(c.find_weapon("bolt").value(), 7);
-  EXPECT_FALSE(c.find_armour("armor"));  // several: ambiguous
+  auto several = c.find_armour("armor");  // a word of several names: no one row, so unknown
+  ASSERT_FALSE(several);
+  EXPECT_EQ(several.error().kind, core::ErrorKind::not_found);
   EXPECT_FALSE(c.find_armour("arm"));  // words, not prefixes
   auto bad = c.find_weapon("phaser");
   ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().kind, core::ErrorKind::not_found);
   EXPECT_NE(bad.error().message.find("Singularity Laser"), std::string::npos);
   EXPECT_EQ(c.chassis_name(6), "Copter");
   EXPECT_EQ(build(spec(1, 1, 1, 2)).name, "Speeder-Laser-Synthmetal_Armor-Fusion_Reactor-slot1");
@@ -307,14 +310,15 @@ TEST(UnitLight, SystemLightFromTheFoldersKey) {
 TEST(UnitCatalogue, RejectsBadIds) {
   NEED_DATA();
   const auto& comp = data()->components;
-  EXPECT_FALSE(units::build_unit(comp, spec(9, 1, 1, 1), {}));
-  EXPECT_FALSE(units::build_unit(comp, spec(0, 21, 1, 1), {}));
-  EXPECT_FALSE(units::build_unit(comp, spec(0, 1, 10, 1), {}));
-  EXPECT_FALSE(units::build_unit(comp, spec(0, 1, 1, 5), {}));
-  EXPECT_FALSE(units::build_unit(comp, spec(0, 1, 1, 1, 0, -1), {}));
-  UnitSpec s = spec(0, 1, 1, 1);
-  s.native = 7;
-  EXPECT_FALSE(units::build_unit(comp, s, {}));
+  UnitSpec native = spec(0, 1, 1, 1);
+  native.native = 7;
+  // Ids the caller chose wrongly: usage.
+  for (const UnitSpec& s : {spec(9, 1, 1, 1), spec(0, 21, 1, 1), spec(0, 1, 10, 1), spec(0, 1, 1, 5),
+                            spec(0, 1, 1, 1, 0, -1), native}) {
+    auto u = units::build_unit(comp, s, {});
+    ASSERT_FALSE(u);
+    EXPECT_EQ(u.error().kind, core::ErrorKind::usage) << u.error().to_string();
+  }
 }
 
 // ---- the design rule and the catalogue ----
@@ -323,7 +327,9 @@ TEST(UnitCatalogue, DesignRule) {
   NEED_DATA();
   const auto& comp = data()->components;
   EXPECT_TRUE(units::design_allowed(comp, spec(1, 1, 1, 2)));
-  EXPECT_FALSE(units::design_allowed(comp, spec(1, 13, 0, 1)));  // planet buster off the missile
+  auto buster = units::design_allowed(comp, spec(1, 13, 0, 1));  // planet buster off the missile
+  ASSERT_FALSE(buster);
+  EXPECT_EQ(buster.error().kind, core::ErrorKind::usage);
   EXPECT_FALSE(units::design_allowed(comp, spec(8, 1, 0, 1)));   // laser on a missile
   EXPECT_FALSE(units::design_allowed(comp, spec(8, 20, 1, 1)));  // armoured missile
   EXPECT_TRUE(units::design_allowed(comp, spec(8, 20, 0, 1)));
@@ -479,6 +485,7 @@ TEST(UnitAssets, EveryUnitWithItsFilesRendersInAllFacings) {
     const auto lack = units::missing_files(*data(), u.value());
     if (!lack.empty()) {
       ASSERT_FALSE(scene);
+      EXPECT_EQ(scene.error().kind, core::ErrorKind::not_found);
       EXPECT_NE(scene.error().message.find(u->name), std::string::npos);
       EXPECT_NE(scene.error().message.find(lack[0]), std::string::npos);
       for (const auto& m : lack) ++missing[m];

@@ -283,11 +283,15 @@ TEST(VoxImport, BytesWithoutRgbaUseTheDefaultPalette) {
   // Every prefix is either a valid scene or an Error, never a crash.
   for (size_t len = 0; len < b.b.size(); ++len) {
     auto r = import::parse_vox(std::span<const uint8_t>(b.b.data(), len), "prefix");
-    EXPECT_FALSE(r.ok()) << len;
+    ASSERT_FALSE(r.ok()) << len;
+    EXPECT_EQ(r.error().kind, core::ErrorKind::format) << r.error().to_string();
   }
   std::vector<uint8_t> bad = b.b;
   bad[4] = 99;  // version 99
-  EXPECT_FALSE(import::parse_vox(bad).ok());
+  auto v99 = import::parse_vox(bad);
+  ASSERT_FALSE(v99.ok());
+  EXPECT_EQ(v99.error().kind, core::ErrorKind::format);
+  EXPECT_EQ(v99.error().offset, 4u);  // the version field
 }
 
 // Found by fuzz_vox: an XYZI chunk with 0 voxels copied 0 bytes into a null
