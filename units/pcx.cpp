@@ -5,6 +5,18 @@ namespace {
 
 constexpr const char* kPcx = "PCX";  // the chunk path of every error: the file has no chunks
 
+// The header bytes a 256-colour palette PCX must have (ZSoft's header layout).
+struct HeaderByte {
+  size_t at;
+  uint8_t want;
+  const char* what;
+};
+constexpr HeaderByte kHeaderBytes[] = {{0, 0x0A, "PCX manufacturer byte 0x0A"},
+                                       {1, 5, "PCX version 5 (256-colour palette)"},
+                                       {2, 1, "RLE encoding 1"},
+                                       {3, 8, "8 bits per pixel"},
+                                       {65, 1, "1 colour plane"}};
+
 uint16_t u16_at(std::span<const uint8_t> b, size_t at) {
   return static_cast<uint16_t>(b[at] | (b[at + 1] << 8));
 }
@@ -18,21 +30,10 @@ core::Result<PcxPalette> read_pcx_palette(std::span<const uint8_t> bytes, const 
                             "expected at least " + std::to_string(kPcxHeaderSize + kPcxPaletteTail) +
                                 " bytes (header + 256-colour palette), found " +
                                 std::to_string(bytes.size()));
-  if (bytes[0] != 0x0A)
-    return core::make_error(core::ErrorKind::format, label, kPcx, 0,
-                            "expected PCX manufacturer byte 0x0A, found " + std::to_string(bytes[0]));
-  if (bytes[1] != 5)
-    return core::make_error(core::ErrorKind::format, label, kPcx, 1,
-                            "expected PCX version 5 (256-colour palette), found " + std::to_string(bytes[1]));
-  if (bytes[2] != 1)
-    return core::make_error(core::ErrorKind::format, label, kPcx, 2,
-                            "expected RLE encoding 1, found " + std::to_string(bytes[2]));
-  if (bytes[3] != 8)
-    return core::make_error(core::ErrorKind::format, label, kPcx, 3,
-                            "expected 8 bits per pixel, found " + std::to_string(bytes[3]));
-  if (bytes[65] != 1)
-    return core::make_error(core::ErrorKind::format, label, kPcx, 65,
-                            "expected 1 colour plane, found " + std::to_string(bytes[65]));
+  for (const HeaderByte& h : kHeaderBytes)
+    if (bytes[h.at] != h.want)
+      return core::make_error(core::ErrorKind::format, label, kPcx, h.at,
+                              std::string("expected ") + h.what + ", found " + std::to_string(bytes[h.at]));
   const uint16_t xmin = u16_at(bytes, 4), ymin = u16_at(bytes, 6);
   const uint16_t xmax = u16_at(bytes, 8), ymax = u16_at(bytes, 10);
   if (xmax < xmin || ymax < ymin)
