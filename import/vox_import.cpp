@@ -38,8 +38,7 @@ namespace {
 
 class Reader {
  public:
-  Reader(std::span<const uint8_t> b, size_t at, size_t end, const std::string& label)
-      : b_(b), at_(at), end_(end), label_(label) {}
+  Reader(std::span<const uint8_t> b, size_t at, size_t end) : b_(b), at_(at), end_(end) {}
   bool ok() const { return ok_; }
   size_t at() const { return at_; }
   uint32_t u32() {
@@ -73,7 +72,6 @@ class Reader {
  private:
   std::span<const uint8_t> b_;
   size_t at_, end_;
-  const std::string& label_;
   bool ok_ = true;
 };
 
@@ -239,7 +237,7 @@ ModelSurface model_surface(const VoxModel& vm, const VoxBox& box, int radius) {
 }  // namespace
 
 core::Result<VoxScene> parse_vox(std::span<const uint8_t> bytes, const std::string& label) {
-  Reader r(bytes, 0, bytes.size(), label);
+  Reader r(bytes, 0, bytes.size());
   if (!r.need(8) || std::memcmp(bytes.data(), "VOX ", 4) != 0)
     return core::make_error(core::ErrorKind::format, label, "expected the magic 'VOX '");
   r.u32();
@@ -260,12 +258,12 @@ core::Result<VoxScene> parse_vox(std::span<const uint8_t> bytes, const std::stri
   scene.palette = vox_default_palette();
   while (at + 12 <= end) {
     const std::string id(reinterpret_cast<const char*>(bytes.data() + at), 4);
-    Reader h(bytes, at + 4, end, label);
+    Reader h(bytes, at + 4, end);
     const uint32_t n = h.u32(), m = h.u32();
     const size_t content = at + 12;
     if (size_t(n) > end - content || size_t(m) > end - content - n)
       return core::make_error(core::ErrorKind::format, label, id, at, "chunk runs past MAIN");
-    Reader c(bytes, content, content + n, label);
+    Reader c(bytes, content, content + n);
     if (id == "SIZE") {
       cur = VoxModel{};
       cur.sx = c.i32(); cur.sy = c.i32(); cur.sz = c.i32();
