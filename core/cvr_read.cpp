@@ -488,22 +488,22 @@ namespace {
 // a stream that is not a .cvr, or runs on past its FILE chunk, is refused
 // without being read to its end.
 Result<Model> load_cvr_stdin(ReadStats* stats) {
-  CVR_TRY(claim_stdin());
+  CVRSPLAT_RETURN_IF_ERROR(claim_stdin());
   std::vector<uint8_t> bytes;
-  CVR_TRY(read_stream_until(STDIN_FILENO, kStdinLabel, bytes, kChunkHeader));
+  CVRSPLAT_RETURN_IF_ERROR(read_stream_until(STDIN_FILENO, kStdinLabel, bytes, kChunkHeader));
   if (stats) stats->bytes_read = bytes.size();
   // A header that does not fit what it claims is refused by check_file_header
   // below, as for a file of that size.
   const bool header = bytes.size() == kChunkHeader && le32(bytes.data()) == kTagFile;
   const uint32_t declared = header ? le32(bytes.data() + 4) : 0;
   if (header && declared >= kChunkHeader) {
-    CVR_TRY(read_stream_until(STDIN_FILENO, kStdinLabel, bytes, uint64_t(declared) + 1));
+    CVRSPLAT_RETURN_IF_ERROR(read_stream_until(STDIN_FILENO, kStdinLabel, bytes, uint64_t(declared) + 1));
     if (stats) stats->bytes_read = bytes.size();
     if (bytes.size() > declared)
-      return Error{kStdinLabel, "", declared, "more data than the " + std::to_string(declared) +
-                                                  " bytes the FILE chunk declares"};
+      return make_error(ErrorKind::format, kStdinLabel, {}, declared,
+                        "more data than the " + std::to_string(declared) + " bytes the FILE chunk declares");
   }
-  CVR_TRY(check_file_header(bytes, bytes.size(), kStdinLabel));
+  CVRSPLAT_RETURN_IF_ERROR(check_file_header(bytes, bytes.size(), kStdinLabel));
   return read_cvr(bytes, kStdinLabel);
 }
 
