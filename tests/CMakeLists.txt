@@ -16,6 +16,10 @@ target_compile_definitions(cvrsplat_testutil PUBLIC
   CVRSPLAT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CVRSPLAT_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
+# One precompiled header for every test executable (GoogleTest and nlohmann-json are most of a
+# test file's compile time): built once here, taken by cvrsplat_test() with REUSE_FROM (same flags).
+target_precompile_headers(cvrsplat_testutil PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <filesystem> <string> <vector>)
+
 # PNG reads checked against OpenImageIO (tests/png_check.h), for every test that reads a PNG.
 add_library(cvrsplat_png_check STATIC png_check.cpp)
 target_link_libraries(cvrsplat_png_check PUBLIC cvrsplat_flags cvrsplat::io_oiio GTest::gtest)
@@ -25,6 +29,7 @@ function(cvrsplat_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE cvrsplat_testutil ${T_LIBS} GTest::gtest_main)
+  target_precompile_headers(${name} REUSE_FROM cvrsplat_testutil)
   if(T_LABELS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS "${T_LABELS}")
   else()
