@@ -365,7 +365,12 @@ class LimitsCli : public ::testing::Test {
     ASSERT_TRUE(io::write_file_atomic(f(name), *bytes).ok()) << name;
   }
   static test::CommandRun cli(const std::string& args) {
-    return test::run_command(std::string(CVRSPLAT_EXE) + " " + args);
+    // Appended, not `std::string(EXE) + " " + args`: GCC 12 at -O3 sees a false
+    // -Warray-bounds in that temporary's move (with the tests' precompiled header).
+    std::string command = CVRSPLAT_EXE;
+    command += ' ';
+    command += args;
+    return test::run_command(command);
   }
   // `sheet ARGS c.cvr -o out` of the cube: exit CODE, the output saying SAID.
   void sheet_of_cube(const std::string& args, int code, const std::string& said) {
