@@ -11,8 +11,8 @@
 
 namespace cvrsplat::cli {
 
-int write_gallery_page(const char* cmd, const std::string& dir) {
-  auto g = sheet::write_gallery(dir);
+int write_gallery_page(const char* cmd, const std::string& dir, bool recursive) {
+  auto g = sheet::write_gallery(dir, recursive);
   if (!g) {
     std::fprintf(stderr, "%s: gallery: %s\n", cmd, g.error().to_string().c_str());
     return 1;
@@ -24,10 +24,13 @@ int write_gallery_page(const char* cmd, const std::string& dir) {
 
 Command add_gallery(CLI::App& root) {
   auto dir = std::make_shared<std::string>();
+  auto recursive = std::make_shared<bool>(false);
   CLI::App* app = root.add_subcommand(
       "gallery", "OUTDIR/index.html: every sheet in OUTDIR animated, with a filter; opens from file://");
   app->add_option("OUTDIR", *dir, "a folder written by sheet, unit or units")->required();
-  return Command{app, [dir] { return write_gallery_page("gallery", *dir); }};
+  app->add_flag("-r,--recursive", *recursive,
+                "also the sheets in the folders below OUTDIR (16 levels, symbolic links to folders not followed)");
+  return Command{app, [dir, recursive] { return write_gallery_page("gallery", *dir, *recursive); }};
 }
 
 }  // namespace cvrsplat::cli

@@ -33,6 +33,6 @@ Command add_help(CLI::App& root);  // last: it lists the others
 std::shared_ptr<CLI::Formatter> words_formatter();
 
 // Writes DIR/index.html (the gallery) and reports on stderr as CMD; the exit code.
-int write_gallery_page(const char* cmd, const std::string& dir);
+int write_gallery_page(const char* cmd, const std::string& dir, bool recursive = false);
 
 }  // namespace cvrsplat::cli

@@ -107,28 +107,46 @@ std::string dump(const Json& j) {
 }
 
 struct Found {
+  std::string folder;                               // from DIR, "" or ending in '/'
+  std::string base;                                 // meta.cvrsplat.name
   std::string file;
   std::string text;                                 // the unit layer's JSON, as written
   std::string image;                                // its meta.image
   std::map<std::string, std::string> layer_images;  // layer -> its PNG, from that layer's JSON
 };
 
+// The sheet JSONs of DIR (and with RECURSIVE of its folders, see gallery.h), sorted.
+core::Result<std::vector<fs::path>> sheet_jsons(const std::string& dir, bool recursive) {
+  std::error_code ec;
+  std::vector<fs::path> files;
+  auto keep = [&](const fs::directory_entry& e) {
+    const std::string n = e.path().filename().string();
+    if (ends_with(n, ".json") && !ends_with(n, ".unit.json") && e.is_regular_file(ec)) files.push_back(e.path());
+  };
+  if (recursive) {
+    for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
+         !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      if (it.depth() >= kGalleryMaxDepth) it.disable_recursion_pending();
+      keep(*it);
+    }
+  } else {
+    for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) keep(*it);
+  }
+  if (ec) return core::make_error(core::ErrorKind::io, dir, "cannot list the folder: " + ec.message());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 }  // namespace
 
-core::Result<Gallery> gallery_page(const std::string& dir) {
+core::Result<Gallery> gallery_page(const std::string& dir, bool recursive) {
   std::error_code ec;
   const fs::file_status status = fs::status(dir, ec);
   if (!fs::is_directory(status))
     return core::make_error(
         status.type() == fs::file_type::not_found ? core::ErrorKind::not_found : core::ErrorKind::io, dir,
         ec ? "not a folder: " + ec.message() : std::string("not a folder"));
-  std::vector<fs::path> files;
-  for (auto it = fs::directory_iterator(dir, ec); !ec && it != fs::directory_iterator(); it.increment(ec)) {
-    const std::string n = it->path().filename().string();
-    if (ends_with(n, ".json") && !ends_with(n, ".unit.json") && it->is_regular_file(ec)) files.push_back(it->path());
-  }
-  if (ec) return core::make_error(core::ErrorKind::io, dir, "cannot list the folder: " + ec.message());
-  std::sort(files.begin(), files.end());
+  CVRSPLAT_TRY(files, sheet_jsons(dir, recursive));
 
   Gallery g;
   std::map<std::string, Found> sheets;  // by meta.cvrsplat.name
@@ -137,7 +155,10 @@ core::Result<Gallery> gallery_page(const std::string& dir) {
   };
   std::vector<Layer> layers;
   for (const fs::path& p : files) {
-    const std::string file = p.filename().string();
+    // Paths from DIR: a sheet of a folder below is SUB/NAME, its images SUB/IMAGE.
+    std::string folder = p.parent_path().lexically_relative(dir).generic_string();
+    folder = folder.empty() || folder == "." ? std::string{} : folder + "/";
+    const std::string file = folder + p.filename().string();
     auto text = read_small(p);
     if (!text) {
       g.skipped.push_back(file + ": " + text.error().message);
@@ -150,7 +171,7 @@ core::Result<Gallery> gallery_page(const std::string& dir) {
       if (file != "index.json") g.skipped.push_back(file + ": not a cvrsplat sheet");
       continue;
     }
-    const std::string name = string_at(*block, {"name"});
+    const std::string base = string_at(*block, {"name"}), name = folder + base;
     const std::string image = string_at(j, {"meta", "image"});
     const Json* named = find_path(*block, {"layers"});
     std::string layer;
@@ -162,12 +183,14 @@ core::Result<Gallery> gallery_page(const std::string& dir) {
       continue;
     }
     if (layer != "unit") {
-      layers.push_back({name, layer, image});
+      layers.push_back({name, layer, folder + image});
       continue;
     }
     Found& f = sheets[name];
+    f.folder = folder;
+    f.base = base;
     f.file = file;
-    f.image = image;
+    f.image = folder + image;
     f.text = std::move(*text);
   }
   for (const Layer& l : layers) {
@@ -184,14 +207,14 @@ core::Result<Gallery> gallery_page(const std::string& dir) {
     for (const auto& [k, v] : f.layer_images) images[k] = v;
     if (g.sheets++) data += ',';
     data += "{\"name\":" + dump(name) + ",\"json\":" + dump(f.file) + ",\"images\":" + dump(images);
-    const fs::path unit = fs::path(dir) / (name + ".unit.json");
+    const fs::path unit = fs::path(dir) / f.folder / (f.base + ".unit.json");
     if (fs::is_regular_file(unit, ec)) {
       auto text = read_small(unit);
       if (text && !parse_object(*text).is_null()) {
         data += ",\"unit\":";
         append_compact(data, *text);
       } else {
-        g.skipped.push_back(unit.filename().string() + ": " + (text ? "not a JSON object" : text.error().message));
+        g.skipped.push_back(f.folder + unit.filename().string() + ": " + (text ? "not a JSON object" : text.error().message));
       }
     }
     data += ",\"sheet\":";
@@ -209,8 +232,8 @@ core::Result<Gallery> gallery_page(const std::string& dir) {
   return g;
 }
 
-core::Result<Gallery> write_gallery(const std::string& dir) {
-  CVRSPLAT_TRY(g, gallery_page(dir));
+core::Result<Gallery> write_gallery(const std::string& dir, bool recursive) {
+  CVRSPLAT_TRY(g, gallery_page(dir, recursive));
   const std::string path = (fs::path(dir) / "index.html").string();
   CVRSPLAT_RETURN_IF_ERROR(
       io::write_file_atomic(path, {reinterpret_cast<const uint8_t*>(g.html.data()), g.html.size()}));

@@ -11,6 +11,10 @@
 // proves that JSON. Files that are not such sheets, or unreadable, are
 // skipped and named in `skipped`; sheets come in file-name order, so the
 // same folder always gives the same bytes. Nothing here throws.
+//
+// RECURSIVE also reads the folders below DIR, down to kGalleryMaxDepth levels
+// and without following symbolic links to folders (so a link cycle ends):
+// a sheet in SUB/ is shown as SUB/NAME, its images by their paths from DIR.
 #pragma once
 
 #include <string>
@@ -28,10 +32,12 @@ struct Gallery {
 
 // A JSON file larger than this is skipped (a 4096-frame, 8-facing sheet is ~15 MB).
 inline constexpr size_t kGalleryMaxJsonBytes = 64u << 20;
+// Folder levels below DIR that a recursive gallery reads.
+inline constexpr int kGalleryMaxDepth = 16;
 
-core::Result<Gallery> gallery_page(const std::string& dir);
+core::Result<Gallery> gallery_page(const std::string& dir, bool recursive = false);
 
 // gallery_page, then DIR/index.html written atomically.
-core::Result<Gallery> write_gallery(const std::string& dir);
+core::Result<Gallery> write_gallery(const std::string& dir, bool recursive = false);
 
 }  // namespace cvrsplat::sheet

@@ -81,6 +81,41 @@ TEST(Gallery, EmbedsEverySheetWithItsLayersAndUnit) {
   EXPECT_EQ(b["sheet"].dump(), nlohmann::ordered_json::parse(sheet).dump());
 }
 
+// -r: the sheets of the folders below, named and linked by their paths from the
+// top; the same name in two folders stays two sheets; a symbolic link to a
+// folder above is not followed (no cycle), and without -r only the top is read.
+TEST(Gallery, RecursiveTakesTheFoldersBelowByTheirPaths) {
+  const fs::path dir = temp_dir("tree");
+  write_sheet(dir, "top", false);
+  fs::create_directories(dir / "speeder" / "laser");
+  write_sheet(dir / "speeder", "cube", true);
+  write_sheet(dir / "speeder" / "laser", "cube", false);
+  std::ofstream(dir / "speeder" / "cube.unit.json") << R"({"name": "cube", "chassis": "Speeder", "parts": []})";
+  fs::create_directory_symlink("..", dir / "speeder" / "laser" / "up");
+  auto flat = sheet::gallery_page(dir.string());
+  ASSERT_TRUE(flat.ok()) << flat.error().to_string();
+  EXPECT_EQ(flat->sheets, 1);
+  auto g = sheet::gallery_page(dir.string(), true);
+  ASSERT_TRUE(g.ok()) << g.error().to_string();
+  EXPECT_EQ(g->sheets, 3);
+  EXPECT_TRUE(g->skipped.empty());
+  const nlohmann::ordered_json data = page_data(g->html);
+  ASSERT_EQ(data["sheets"].size(), 3u);
+  const auto& mid = data["sheets"][0];  // in name order
+  const auto& inner = data["sheets"][1];
+  EXPECT_EQ(inner["name"], "speeder/laser/cube");
+  EXPECT_EQ(inner["json"], "speeder/laser/cube.json");
+  EXPECT_EQ(inner["images"].dump(), R"({"unit":"speeder/laser/cube.png"})");
+  EXPECT_FALSE(inner.contains("unit"));
+  EXPECT_EQ(mid["name"], "speeder/cube");
+  EXPECT_EQ(mid["images"]["shadow"], "speeder/cube_shadow.png");
+  EXPECT_EQ(mid["unit"]["chassis"], "Speeder");
+  EXPECT_EQ(data["sheets"][2]["name"], "top");
+  for (const auto& s : data["sheets"])
+    for (const auto& [layer, png] : s["images"].items())
+      EXPECT_TRUE(fs::is_regular_file(dir / png.get<std::string>())) << png;
+}
+
 // A '<' in any string becomes \u003c: no name ("<!--<script>" here; "</script>" cannot be
 // a file name) changes how HTML reads the data element.
 TEST(Gallery, NoStringEndsTheScript) {
