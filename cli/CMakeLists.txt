@@ -13,6 +13,7 @@ add_executable(cvrsplat
   cmd_gallery.cpp
   help.cpp
   console.cpp
+  hwy_timer.cpp
 )
 target_link_libraries(cvrsplat PRIVATE cvrsplat_flags cvrsplat::units cvrsplat::import CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(cvrsplat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
