@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <mutex>
 #include <numbers>
 #include <vector>
 
@@ -54,15 +55,29 @@ uint8_t light_table_entry(int r, int j) {
                   std::cos(k.B * kStep) * std::cos(r * kStep));
 }
 
+namespace {
+
+// Rows are built on first use: a one-view render reads one to three of the 24 (one per
+// object light), and the whole table's 51 k arccosines were ~5 % of such a run's CPU.
+// Zero-initialised storage, so the padding columns and the 4 trailing bytes stay 0.
+alignas(64) uint8_t g_table[size_t(kLtRows) * kLtCols + 4];
+std::once_flag g_row_built[kLtRows];
+
+void build_row(int r) {
+  static const Trig trig;
+  for (int j = 0; j < 2137; ++j) g_table[size_t(r) * kLtCols + j] = trig.entry(r, j);
+}
+
+}  // namespace
+
+const uint8_t* light_table_row(int r) {
+  std::call_once(g_row_built[r], build_row, r);
+  return g_table + size_t(r) * kLtCols;
+}
+
 const uint8_t* light_table() {
-  static const std::vector<uint8_t> table = [] {
-    const Trig trig;
-    std::vector<uint8_t> t(size_t(kLtRows) * kLtCols + 4, 0);
-    for (int r = 0; r < kLtRows; ++r)
-      for (int j = 0; j < 2137; ++j) t[size_t(r) * kLtCols + j] = trig.entry(r, j);
-    return t;
-  }();
-  return table.data();
+  for (int r = 0; r < kLtRows; ++r) light_table_row(r);
+  return g_table;
 }
 
 // engine-render §1.1 steps 2–5, with the game's float constants

@@ -17,7 +17,11 @@ inline constexpr int kLtCols = 2140;
 
 // The whole table, row-major; 4 zero bytes follow the last row so that a
 // 32-bit gather at any reachable byte offset stays inside the allocation.
+// Rows are computed once, on first use, thread-safely; this call builds all 24.
 const uint8_t* light_table();
+
+// Row r (0..23) of light_table(), built on first use without building the others.
+const uint8_t* light_table_row(int r);
 
 // LT[r][j] from the closed form (0..23; the unreachable padding j >= 2137 is 0).
 uint8_t light_table_entry(int r, int j);
@@ -33,7 +37,7 @@ LightAngles quantise_light(double x, double y, double z);
 
 // Pointer p with p[n] = LT[a2L][n + 89 − a1L] for n = 0..2047 (§1.1 step 6).
 inline const uint8_t* light_row(LightAngles a) {
-  return light_table() + a.a2L * kLtCols + 89 - a.a1L;
+  return light_table_row(a.a2L) + 89 - a.a1L;
 }
 
 }  // namespace cvrsplat::render

@@ -6,6 +6,8 @@
 #include <bit>
 #include <cmath>
 #include <numbers>
+#include <thread>
+#include <vector>
 
 #include "core/cvr_read.h"
 #include "render/light_table.h"
@@ -73,6 +75,26 @@ TEST(LightTable, TableEqualsTheClosedFormAtEveryEntry) {
     for (int j = 0; j < render::kLtCols; ++j)
       differing += t[r * render::kLtCols + j] != render::light_table_entry(r, j);
   EXPECT_EQ(differing, 0);
+}
+
+// Rows are built on first use, from several threads at once in a batch job: each row read
+// through light_table_row, concurrently and in any order, is the closed form and is the row
+// of the whole table (one storage, built once).
+TEST(LightTable, RowsBuiltOnFirstUseAreTheClosedForm) {
+  std::vector<std::thread> threads;
+  std::array<int, 2> differing{};
+  for (int k = 0; k < 2; ++k)
+    threads.emplace_back([k, &differing] {
+      for (int i = 0; i < render::kLtRows; ++i) {
+        const int r = k ? render::kLtRows - 1 - i : i;
+        const uint8_t* row = render::light_table_row(r);
+        for (int j = 0; j < render::kLtCols; ++j) differing[k] += row[j] != render::light_table_entry(r, j);
+      }
+    });
+  for (auto& t : threads) t.join();
+  EXPECT_EQ(differing[0] + differing[1], 0);
+  for (int r = 0; r < render::kLtRows; ++r)
+    EXPECT_EQ(render::light_table_row(r), render::light_table() + r * render::kLtCols);
 }
 
 TEST(LightTable, BuiltinLightOfAnUnrotatedObjectIsRow14Column33) {
