@@ -26,5 +26,5 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/cvrsplatConfigVersion.cma
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/cvrsplatConfig.cmake ${PROJECT_BINARY_DIR}/cvrsplatConfigVersion.cmake
   ${PROJECT_SOURCE_DIR}/cmake/CvrsplatSheets.cmake ${PROJECT_SOURCE_DIR}/cmake/FindLibdeflate.cmake
-  ${PROJECT_SOURCE_DIR}/cmake/FindNettle.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/FindNettle.cmake ${PROJECT_SOURCE_DIR}/cmake/PkgConfigLibrary.cmake
   DESTINATION ${_cmakedir})
