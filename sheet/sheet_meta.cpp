@@ -186,7 +186,8 @@ std::vector<std::string> sheet_file_names(const SheetSpec& spec, const std::stri
 core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
                                                          const SheetSpec& spec,
                                                          const SheetMeta& meta,
-                                                         const std::string& dir, int png_level) {
+                                                         const std::string& dir, int png_level,
+                                                         std::span<const ExtraFile> extra) {
   // A sheet with no pixel drawn (an animation-only file, an empty or fully
   // hidden model, non-finite poses) is an error unless asked for: writing it
   // and reporting "ok" hid the problem.
@@ -237,6 +238,11 @@ core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
     CVRSPLAT_RETURN_IF_ERROR(
         group.add(json, std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size())));
     written.push_back(json);
+  }
+  for (const ExtraFile& f : extra) {
+    const std::string file = path(f.name);
+    CVRSPLAT_RETURN_IF_ERROR(group.add(file, std::span(reinterpret_cast<const uint8_t*>(f.bytes.data()), f.bytes.size())));
+    written.push_back(file);
   }
   CVRSPLAT_RETURN_IF_ERROR(group.commit());
   return written;

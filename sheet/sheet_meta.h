@@ -29,6 +29,7 @@
 // left a PNG of one run beside a JSON of another: verify_sheet_json.
 #pragma once
 
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -74,13 +75,20 @@ std::string sheet_json(const Sheet& sheet, const SheetSpec& spec, const SheetMet
 // The output files for NAME in DIR, the JSON last of each pair.
 std::vector<std::string> sheet_file_names(const SheetSpec& spec, const std::string& name);
 
-// Writes every file; returns the paths written. On an error no file of the
-// sheet is replaced (a failure while renaming can leave some replaced: the
-// hashes tell).
+// A file written with the sheet's, in the same commit (a unit's NAME.unit.json).
+struct ExtraFile {
+  std::string name;  // file name in DIR
+  std::string bytes;
+};
+
+// Writes every file, then EXTRA's; returns the paths written. On an error no
+// file of the sheet is replaced (a failure while renaming can leave some
+// replaced: the hashes tell).
 core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
                                                          const SheetSpec& spec,
                                                          const SheetMeta& meta,
-                                                         const std::string& dir, int png_level);
+                                                         const std::string& dir, int png_level,
+                                                         std::span<const ExtraFile> extra = {});
 
 // Checks a sheet JSON against the PNGs beside it: every layer named in
 // meta.cvrsplat.layers must exist and hash to its meta.cvrsplat.layers_sha256

@@ -1,9 +1,8 @@
 #include "units/unit_sheet_job.h"
 
-#include <filesystem>
+#include <span>
 
 #include "io/sha256.h"
-#include "io/atomic_file.h"
 #include "units/unit_json.h"
 #include "units/unit_scene.h"
 
@@ -46,15 +45,16 @@ class UnitSheetJob final : public sheet::BatchJob {
 
   core::Result<std::vector<std::string>> close() override {
     CVRSPLAT_TRY(sheet, builder_->finish());
-    CVRSPLAT_TRY(written, sheet::write_sheet_files(sheet, sheet_spec_, meta_, opt_.out_dir, opt_.png_level));
+    // NAME.unit.json names the sheet's images and is committed with them (one AtomicGroup): a
+    // failure leaves the unit's earlier files, never a new sheet beside an old unit.json.
     std::vector<std::string> images;
-    for (const auto& p : written) images.push_back(std::filesystem::path(p).filename().string());
-    const std::string json = unit_json(data_.components, unit_,
-                                       data_.slot_names[static_cast<size_t>(unit_.spec.faction)], images);
-    const std::string path = (std::filesystem::path(opt_.out_dir) / (unit_.name + ".unit.json")).string();
-    CVRSPLAT_RETURN_IF_ERROR(
-        io::write_file_atomic(path, {reinterpret_cast<const uint8_t*>(json.data()), json.size()}));
-    written.push_back(path);
+    for (const std::string& f : sheet::sheet_file_names(sheet_spec_, meta_.name))
+      if (f.ends_with(".png")) images.push_back(f);
+    const sheet::ExtraFile unit_file{unit_.name + ".unit.json",
+                                     unit_json(data_.components, unit_,
+                                               data_.slot_names[static_cast<size_t>(unit_.spec.faction)], images)};
+    CVRSPLAT_TRY(written, sheet::write_sheet_files(sheet, sheet_spec_, meta_, opt_.out_dir, opt_.png_level,
+                                                   std::span(&unit_file, 1)));
     builder_.reset();
     scene_.reset();
     return written;
