@@ -9,6 +9,12 @@ set(CVRSPLAT_VOXELS_DIR "${PROJECT_SOURCE_DIR}/../shared/testdata/voxels" CACHE 
 
 add_library(cvrsplat_testutil STATIC testutil.cpp)
 target_link_libraries(cvrsplat_testutil PUBLIC cvrsplat_flags cvrsplat::units cvrsplat::import GTest::gtest)
+# The tests' own code at -O1 in Release: the code under test is the libraries, built at -O3 as
+# shipped; a test file compiles in two thirds of the time (test_sheet.cpp: 16.0 s at -O3, 11.2 s
+# at -O1), which was most of the test command's Release and scalar builds. No -ffast-math here or
+# there, so the optimisation level changes no result. The PCH (below) is built with the same flag.
+set(CVRSPLAT_TEST_OPT $<$<CONFIG:Release>:-O1>)
+target_compile_options(cvrsplat_testutil PRIVATE ${CVRSPLAT_TEST_OPT})
 target_compile_definitions(cvrsplat_testutil PUBLIC
   CVRSPLAT_SMAC_DIR="${CVRSPLAT_SMAC_DIR}"
   CVRSPLAT_REFS_DIR="${CVRSPLAT_REFS_DIR}"
@@ -23,11 +29,13 @@ target_precompile_headers(cvrsplat_testutil PRIVATE <gtest/gtest.h> <nlohmann/js
 # PNG reads checked against OpenImageIO (tests/png_check.h), for every test that reads a PNG.
 add_library(cvrsplat_png_check STATIC png_check.cpp)
 target_link_libraries(cvrsplat_png_check PUBLIC cvrsplat_flags cvrsplat::io_oiio GTest::gtest)
+target_compile_options(cvrsplat_png_check PRIVATE ${CVRSPLAT_TEST_OPT})
 
 # LABELS (optional) labels every discovered test, e.g. "batch" (.ci/test runs those under TSan).
 function(cvrsplat_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  target_compile_options(${name} PRIVATE ${CVRSPLAT_TEST_OPT})
   target_link_libraries(${name} PRIVATE cvrsplat_testutil ${T_LIBS} GTest::gtest_main)
   target_precompile_headers(${name} REUSE_FROM cvrsplat_testutil)
   if(T_LABELS)
@@ -55,6 +63,7 @@ cvrsplat_test(test_render SOURCES test_render.cpp test_render_refs.cpp test_rend
 # Writer: the synthetic golden inputs, their generator, the writer/import tests.
 add_library(cvrsplat_golden_inputs STATIC golden_inputs.cpp)
 target_link_libraries(cvrsplat_golden_inputs PUBLIC cvrsplat_flags cvrsplat::import)
+target_compile_options(cvrsplat_golden_inputs PRIVATE ${CVRSPLAT_TEST_OPT})
 add_executable(make_golden_inputs make_golden_inputs.cpp)
 target_link_libraries(make_golden_inputs PRIVATE cvrsplat_golden_inputs cvrsplat::io)
 cvrsplat_test(test_writer SOURCES test_cvr_write.cpp test_vox_import.cpp LIBS cvrsplat_golden_inputs cvrsplat::units)
