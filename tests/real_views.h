@@ -1,5 +1,6 @@
 // The renderer tests' sweep over the real game files: every .cvr of the test
-// data folder × the given zooms × frames 0 and last × facings 0..7.
+// data folder (1 in CVRSPLAT_TEST_SAMPLE under the sanitizers, testutil.h) × the
+// given zooms × frames 0 and last × facings 0..7.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -20,7 +21,7 @@ namespace cvrsplat::test {
 // number of files visited: 0 when the real data is absent.
 template <class FileFn, class ViewFn>
 int for_each_real_view(std::initializer_list<int> zooms, FileFn&& on_file, ViewFn&& on_view) {
-  const auto files = smac_cvr_files();
+  const auto files = sampled_cvr_files();
   for (const auto& path : files) {
     auto m = core::load_cvr(path);
     if (!m) {

@@ -478,7 +478,10 @@ TEST(UnitAssets, EveryUnitWithItsFilesRendersInAllFacings) {
   int drawn = 0, lacking = 0;
   render::PreparedView scratch;
   render::Frame frame;
-  for (const auto& s : units::unit_catalogue(data()->components, f)) {
+  const auto catalogue = units::unit_catalogue(data()->components, f);
+  for (size_t i = 0; i < catalogue.size(); ++i) {
+    if (!test::in_sample(i)) continue;  // 1 in CVRSPLAT_TEST_SAMPLE under the sanitizers
+    const auto& s = catalogue[i];
     auto u = units::build_unit(data()->components, s, data()->offsets);
     ASSERT_TRUE(u);
     auto scene = units::unit_scene(*data(), u.value(), cache);
@@ -505,8 +508,8 @@ TEST(UnitAssets, EveryUnitWithItsFilesRendersInAllFacings) {
   }
   std::string lacks;
   for (const auto& [file, n] : missing) lacks += " " + file + " (" + std::to_string(n) + ")";
-  std::printf("catalogue (Fission): %d units drawn in 8 facings; %d skipped, missing:%s\n", drawn, lacking,
-              lacks.c_str());
+  std::printf("catalogue (Fission, 1 in %d): %d units drawn in 8 facings; %d skipped, missing:%s\n",
+              test::sample_stride(), drawn, lacking, lacks.c_str());
   EXPECT_GT(drawn, 0);
 }
 
