@@ -1,7 +1,7 @@
 # cvrsplat::io — files: PNG read (libpng) and write (libdeflate), RGBA and indexed; atomic and
 # durable replacement of outputs, image comparison, SHA-256.
 cvrsplat_library(io
-  SOURCES atomic_file.cpp png_codec.cpp png_encode.cpp png_indexed.cpp png_rgba.cpp png_write.cpp image_diff.cpp sha256.cpp
+  SOURCES atomic_file.cpp png_codec.cpp png_encode.cpp png_indexed.cpp png_palette.cpp png_rgba.cpp png_write.cpp image_diff.cpp sha256.cpp
   PUBLIC cvrsplat::render
   PRIVATE PNG::PNG Libdeflate::Libdeflate Nettle::Nettle)
 

@@ -35,7 +35,8 @@ struct PngEncodeInput {
   // encoder's buffer (the indexed writer's coverage pass happens there).
   void (*fill_row)(const void* ctx, uint32_t y, uint8_t* dst) = nullptr;
   const void* fill_ctx = nullptr;
-  std::array<std::array<uint8_t, 3>, 256> plte{};  // palette only: all 256 entries written
+  std::array<std::array<uint8_t, 3>, 256> plte{};  // palette only: the first num_plte entries written
+  int num_plte = 256;                    // palette only: 1..256, above every index of the rows
   std::array<uint8_t, 256> trns{};       // palette only: alpha of the first num_trns entries
   int num_trns = 0;
   int level = 6;                         // libdeflate 0..kPngMaxLevel, clamped
@@ -43,6 +44,15 @@ struct PngEncodeInput {
 };
 
 core::Result<std::vector<uint8_t>> encode_png(const PngEncodeInput& in);
+
+// A palette PNG of INDICES (io/png_indexed.cpp): under COVERAGE (may be
+// null) undrawn pixels are written as TRANSPARENT and drawn index 0 as
+// ZERO_TO (0: kept); PLTE is PLTE, tRNS makes TRANSPARENT alone transparent
+// (entries past it are opaque and left out). The indexed writer and the
+// palette form of the palette path's RGBA images share it.
+core::Result<std::vector<uint8_t>> encode_index_rows(const render::ImageU8& indices, const render::ImageU8* coverage,
+                                                     const Palette& plte, uint8_t transparent, uint8_t zero_to,
+                                                     int level);
 
 struct PngDecoded {
   uint32_t width = 0, height = 0;

@@ -144,15 +144,22 @@ core::Result<std::vector<uint8_t>> encode_png(const PngEncodeInput& in) {
   put_chunk(out, "IHDR", ihdr, sizeof ihdr);
   if (in.palette) {
     uint8_t plte[256 * 3];
-    for (int i = 0; i < 256; ++i) std::memcpy(plte + 3 * i, in.plte[i].data(), 3);
-    put_chunk(out, "PLTE", plte, sizeof plte);
-    const int n = std::clamp(in.num_trns, 0, 256);
+    const int entries = std::clamp(in.num_plte, 1, 256);
+    for (int i = 0; i < entries; ++i) std::memcpy(plte + 3 * i, in.plte[i].data(), 3);
+    put_chunk(out, "PLTE", plte, size_t(entries) * 3);
+    const int n = std::clamp(in.num_trns, 0, entries);  // tRNS may not be longer than PLTE (11.3.2.1)
     if (n > 0) put_chunk(out, "tRNS", in.trns.data(), size_t(n));
   }
   for (size_t at = 0; at < z_bytes; at += idat_max)
     put_chunk(out, "IDAT", z + at, std::min(idat_max, z_bytes - at));
   put_chunk(out, "IEND", nullptr, 0);
   return out;
+}
+
+bool is_palette_png(std::span<const uint8_t> bytes) {
+  // Signature (8), IHDR length and type (8), width, height, bit depth, then
+  // the colour type (11.2.2: 3 palette, 6 RGBA).
+  return has_png_signature(bytes) && bytes.size() > 25 && bytes[25] == 3;
 }
 
 }  // namespace cvrsplat::io

@@ -96,14 +96,20 @@ core::Result<std::vector<uint8_t>> encode_indexed_png(const ImageU8& indices, co
     }
   }
 
-  const IndexedRows rows{&indices, coverage, static_cast<uint8_t>(transparent), zero_to};
+  return encode_index_rows(indices, coverage, palette, static_cast<uint8_t>(transparent), zero_to, level);
+}
+
+core::Result<std::vector<uint8_t>> encode_index_rows(const ImageU8& indices, const ImageU8* coverage,
+                                                     const Palette& plte, uint8_t transparent, uint8_t zero_to,
+                                                     int level) {
+  const IndexedRows rows{&indices, coverage, transparent, zero_to};
   PngEncodeInput in;
-  in.width = static_cast<uint32_t>(w);
-  in.height = static_cast<uint32_t>(h);
+  in.width = static_cast<uint32_t>(indices.width());
+  in.height = static_cast<uint32_t>(indices.height());
   in.palette = true;
   in.fill_row = IndexedRows::fill;
   in.fill_ctx = &rows;
-  in.plte = palette;
+  in.plte = plte;
   in.trns.fill(255);
   in.trns[transparent] = 0;
   in.num_trns = transparent + 1;  // entries past tRNS are opaque

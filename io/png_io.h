@@ -14,6 +14,21 @@
 // than zlib 1's, at about its speed; single images (render, diff -o) keep 6.
 // Nothing here throws; unreadable or malformed files return an Error.
 //
+// RGBA images can also be stored as palette PNGs (colour type 3, PLTE +
+// tRNS) that decode to the very same RGBA pixels, with a quarter of the
+// bytes to compress (BENCHMARKS.md "PNG encoding"): a reader that expands
+// palettes (libpng, OpenImageIO, browsers, PIL's .convert("RGBA")) gets
+// every pixel unchanged.
+// - encode_rgba_png_as_palette: an image of the palette colour path, known
+//   by its indexed twin (drawn pixels are {palette[index], 255}, undrawn
+//   {0, 0, 0, 0}): written as write_indexed_png would write the twin,
+//   except that the transparent entry's colour is black. When drawn pixels
+//   use all 256 indices (257 values with the background) it is RGBA.
+// - encode_rgba_png_counted: any image; colour type 3 when it holds at most
+//   256 distinct RGBA values (one pass that stops at the 257th), else RGBA.
+//   Entries are numbered in order of first appearance, tRNS ends at the
+//   last entry that is not opaque.
+//
 // Indexed PNGs are 8-bit with the given 256-entry PLTE and a tRNS chunk that
 // makes exactly one index transparent (the background):
 // - no coverage mask: index 0 is the background (transparent);
@@ -29,6 +44,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -57,6 +73,21 @@ core::Status write_rgba_png(const std::string& path, const render::ImageRgba8& i
 core::Result<std::vector<uint8_t>> encode_rgba_png(const render::ImageRgba8& image, int level = 6);
 core::Result<std::vector<uint8_t>> encode_indexed_png(const render::ImageU8& indices, const render::ImageU8* coverage,
                                                       const Palette& palette, int level = 6);
+
+// The palette-path origin of an RGBA image (render/render.h resolve_frame):
+// the image equals {palette[i], 255} where coverage is non-zero, {0,0,0,0}
+// elsewhere. All three have the image's size (else a usage Error).
+struct IndexedTwin {
+  const render::ImageU8& indices;
+  const render::ImageU8& coverage;
+  const Palette& palette;
+};
+core::Result<std::vector<uint8_t>> encode_rgba_png_as_palette(const render::ImageRgba8& image,
+                                                              const IndexedTwin& twin, int level = 6);
+core::Result<std::vector<uint8_t>> encode_rgba_png_counted(const render::ImageRgba8& image, int level = 6);
+
+// True when BYTES (from an encode_* above) are a palette PNG (colour type 3).
+bool is_palette_png(std::span<const uint8_t> bytes);
 
 // COVERAGE, when given, must have the size of INDICES.
 core::Status write_indexed_png(const std::string& path, const render::ImageU8& indices,
