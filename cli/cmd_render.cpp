@@ -1,8 +1,9 @@
 // `cvrsplat render FILE -o out.png [options]`: one view the way the game
 // draws it (docs/render.md lists every option). Every flag maps to one field
-// of render::ViewSpec; RGBA PNGs go through libpng, --indexed writes an
-// 8-bit PNG with the model's palette (index 0 or the lowest unused index
-// transparent, io/png_io.h).
+// of render::ViewSpec. The RGBA image of the palette colour path is written
+// as a palette PNG with the same pixels (--png-rgba: truecolour); --indexed
+// writes an 8-bit PNG with the model's palette (index 0 or the lowest
+// unused index transparent, io/png_io.h).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,7 +26,7 @@ namespace {
 struct RenderArgs {
   std::string input, output;
   std::vector<float> canvas;
-  bool indexed = false;
+  bool indexed = false, png_rgba = false;
   int max_size = render::kDefaultMaxSize;
   bool allow_empty = false;
   ViewArgs view;  // the options shared with `sheet` (cli/view_options.h)
@@ -88,15 +89,18 @@ int run_render(RenderArgs& a) {
     note("render: %llu of %llu voxels clipped by the %dx%d canvas (--fit grows it)\n",
          static_cast<unsigned long long>(frame.clip.clipped), static_cast<unsigned long long>(frame.clip.voxels),
          frame.canvas.width, frame.canvas.height);
-  // `-o -`: the same PNG bytes as the file would hold, on stdout.
+  // The palette path's image is a palette PNG with the same RGBA pixels
+  // unless --png-rgba (io/png_io.h). `-o -`: the bytes the file would hold, on stdout.
+  const bool palette_rgba = !a.png_rgba && spec.colour == render::ColourPath::palette;
+  auto png = a.indexed      ? io::encode_indexed_png(frame.index, &frame.coverage, scene.rgb())
+             : palette_rgba ? io::encode_rgba_png_as_palette(frame.rgba, {frame.index, frame.coverage, scene.rgb()})
+                            : io::encode_rgba_png(frame.rgba);
   core::Status st = core::Ok{};
-  if (to_stdout) {
-    auto png = a.indexed ? io::encode_indexed_png(frame.index, &frame.coverage, scene.rgb())
-                         : io::encode_rgba_png(frame.rgba);
-    st = png ? io::write_stdout(*png) : core::Status(png.error());
+  if (!png) {
+    st = png.error();
+    if (!to_stdout) st.error().file = a.output;
   } else {
-    st = a.indexed ? io::write_indexed_png(a.output, frame.index, &frame.coverage, scene.rgb())
-                   : io::write_rgba_png(a.output, frame.rgba);
+    st = to_stdout ? io::write_stdout(*png) : io::write_file_atomic(a.output, *png);
   }
   if (!st.ok()) {
     std::fprintf(stderr, "render: %s\n", st.error().to_string().c_str());
@@ -118,6 +122,9 @@ Command add_render(CLI::App& root) {
   app->add_option("--frame", a->view.spec.frame, "animation frame (wraps)")->capture_default_str();
   add_view_options(*app, a->view);
   app->add_flag("--indexed", a->indexed, "write an 8-bit PNG with the model's palette");
+  app->add_flag("--png-rgba", a->png_rgba,
+                "write a truecolour PNG (colour type 6); by default the palette colour path's image is an "
+                "8-bit palette PNG with the same pixels");
   app->add_flag("--fit", a->view.spec.fit, "grow the canvas to the extent over all facings and frames");
   app->add_flag("--allow-empty", a->allow_empty, "write the image even when nothing is drawn (else exit 1)");
   app->add_option("--canvas", a->canvas, "W,H,AX,AY: explicit canvas and anchor")->delimiter(',')->expected(4);

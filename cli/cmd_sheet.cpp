@@ -262,6 +262,8 @@ Command add_sheet(CLI::App& root) {
   app->add_option("--png-level", a->job.png_level,
                   "PNG compression 0..12: 0 stored, 1 fastest .. 12 smallest (libdeflate's levels)")
       ->capture_default_str()->check(CLI::Range(0, io::kPngMaxLevel));
+  app->add_flag("--png-rgba", a->job.spec.png_rgba,
+                "write the RGBA layers as truecolour PNGs (colour type 6); by default those a palette holds are 8-bit palette PNGs with the same pixels");
   return Command{app, [a] { return run_sheet(*a); }};
 }
 

@@ -45,7 +45,8 @@ struct UnitCommon {
   std::string smac, out;
   int faction = 1, counter = 0, shadow_alpha = 60;
   std::string facings = "all", frames = "all";
-  bool animate = false, indexed = false, shadow = false, composite = false, html = false, allow_empty = false;
+  bool animate = false, indexed = false, shadow = false, composite = false, html = false, allow_empty = false,
+       png_rgba = false;
   int padding = 1, png_level = io::kPngFastLevel, max_size = render::kDefaultMaxSize;
   std::string layout = "grid", meta = "hash";
   ViewArgs view;
@@ -104,6 +105,7 @@ void add_common(CLI::App& app, UnitCommon& c) {
   app.add_option("--png-level", c.png_level,
                  "PNG compression 0..12: 0 stored, 1 fastest .. 12 smallest (libdeflate's levels)")
       ->capture_default_str()->check(CLI::Range(0, io::kPngMaxLevel));
+  app.add_flag("--png-rgba", c.png_rgba, "write the RGBA layers as truecolour PNGs (colour type 6); by default those a palette holds are 8-bit palette PNGs with the same pixels");
   add_batch_options(app, c.batch, "sheet");
   add_max_size_option(app, c.max_size);
   app.add_flag("--html", c.html, "also OUTDIR/index.html, the gallery of every sheet in OUTDIR");
@@ -137,6 +139,7 @@ bool sheet_options(const char* cmd, const UnitCommon& c, sheet::SheetJobOptions&
                                     : sheet::MetaFormat::hash;
   o.out_dir = c.out;
   o.png_level = c.png_level;
+  o.spec.png_rgba = c.png_rgba;
   return true;
 }
 

@@ -183,6 +183,32 @@ std::vector<std::string> sheet_file_names(const SheetSpec& spec, const std::stri
   return out;
 }
 
+core::Result<std::vector<uint8_t>> encode_layer(const Sheet& sheet, const SheetSpec& spec, SheetLayer layer,
+                                                int png_level) {
+  switch (layer) {
+    case SheetLayer::indexed:
+      return io::encode_indexed_png(sheet.index, &sheet.coverage, sheet.palette, png_level);
+    case SheetLayer::shadow:
+      // Black at one alpha on a transparent field: two values in either colour path.
+      return spec.png_rgba ? io::encode_rgba_png(sheet.shadow, png_level)
+                           : io::encode_rgba_png_counted(sheet.shadow, png_level);
+    case SheetLayer::composite:
+      // The palette path's: its palette colours plus those two (at most 258, counted).
+      return spec.png_rgba || spec.view.colour != render::ColourPath::palette
+                 ? io::encode_rgba_png(sheet.composite, png_level)
+                 : io::encode_rgba_png_counted(sheet.composite, png_level);
+    case SheetLayer::unit:
+      break;
+  }
+  return spec.png_rgba || spec.view.colour != render::ColourPath::palette
+             ? io::encode_rgba_png(sheet.rgba, png_level)
+             : io::encode_rgba_png_as_palette(sheet.rgba, {sheet.index, sheet.coverage, sheet.palette}, png_level);
+}
+
+const char* layer_pixel_format(std::span<const uint8_t> png) {
+  return io::is_palette_png(png) ? "INDEXED" : "RGBA8888";
+}
+
 core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
                                                          const SheetSpec& spec,
                                                          const SheetMeta& meta,
@@ -200,21 +226,18 @@ core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
   struct Layer {
     const char* role;
     const char* suffix;
-    const render::ImageRgba8* rgba;  // null: the indexed layer
+    SheetLayer layer;
   };
-  std::vector<Layer> layers = {{"unit", "", &sheet.rgba}};
-  if (spec.indexed) layers.push_back({"indexed", "_indexed", nullptr});
-  if (spec.shadow || spec.composite) layers.push_back({"shadow", "_shadow", &sheet.shadow});
-  if (spec.composite) layers.push_back({"composite", "_composite", &sheet.composite});
+  std::vector<Layer> layers = {{"unit", "", SheetLayer::unit}};
+  if (spec.indexed) layers.push_back({"indexed", "_indexed", SheetLayer::indexed});
+  if (spec.shadow || spec.composite) layers.push_back({"shadow", "_shadow", SheetLayer::shadow});
+  if (spec.composite) layers.push_back({"composite", "_composite", SheetLayer::composite});
   SheetMeta hashed = meta;
   hashed.layer_sha256.clear();
   std::vector<std::vector<uint8_t>> pngs;
   for (const Layer& l : layers) {
     const std::string png = path(layer_name(meta.name, l.suffix, ".png"));
-    auto bytes = render::timed(render::Stage::png, [&] {
-      return l.rgba ? io::encode_rgba_png(*l.rgba, png_level)
-                    : io::encode_indexed_png(sheet.index, &sheet.coverage, sheet.palette, png_level);
-    });
+    auto bytes = render::timed(render::Stage::png, [&] { return encode_layer(sheet, spec, l.layer, png_level); });
     if (!bytes) {
       bytes.error().file = png;
       return bytes.error();
@@ -229,11 +252,11 @@ core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
     CVRSPLAT_RETURN_IF_ERROR(group.add(png, pngs[i]));
     written.push_back(png);
   }
-  for (const Layer& l : layers) {
-    // Every layer's JSON, the indexed one too (TexturePacker's "INDEXED": the PNG
-    // is 8-bit with tRNS), so each loads as an atlas on its own.
+  for (size_t i = 0; i < layers.size(); ++i) {
+    const Layer& l = layers[i];
+    // Every layer's JSON, the indexed one too, so each loads as an atlas on its own.
     const std::string text = sheet_json(sheet, spec, hashed, layer_name(meta.name, l.suffix, ".png"),
-                                        l.rgba ? "RGBA8888" : "INDEXED");
+                                        layer_pixel_format(pngs[i]));
     const std::string json = path(layer_name(meta.name, l.suffix, ".json"));
     CVRSPLAT_RETURN_IF_ERROR(
         group.add(json, std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size())));

@@ -29,6 +29,7 @@
 // left a PNG of one run beside a JSON of another: verify_sheet_json.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <string>
 #include <utility>
@@ -74,6 +75,21 @@ std::string sheet_json(const Sheet& sheet, const SheetSpec& spec, const SheetMet
 
 // The output files for NAME in DIR, the JSON last of each pair.
 std::vector<std::string> sheet_file_names(const SheetSpec& spec, const std::string& name);
+
+// The layers of a sheet and the PNG bytes of one. The RGBA layers are
+// palette PNGs where a palette holds every pixel (io/png_io.h) unless
+// spec.png_rgba: the unit and composite layers of the palette colour path
+// (the unit from its indices, which the sheet keeps for it), the shadow
+// layer (two values) of both paths; the material path's unit and composite
+// stay RGBA. Decoded to RGBA, every pixel is the sheet's either way.
+enum class SheetLayer { unit, indexed, shadow, composite };
+core::Result<std::vector<uint8_t>> encode_layer(const Sheet& sheet, const SheetSpec& spec, SheetLayer layer,
+                                                int png_level);
+
+// The JSON's meta.format for a layer's PNG bytes: "INDEXED" for a palette
+// PNG (TexturePacker's name for 8-bit with a palette and tRNS), else
+// "RGBA8888".
+const char* layer_pixel_format(std::span<const uint8_t> png);
 
 // A file written with the sheet's, in the same commit (a unit's NAME.unit.json).
 struct ExtraFile {
