@@ -20,8 +20,8 @@
 //
 // write_sheet_files writes NAME.png (+ NAME_indexed.png, NAME_shadow.png,
 // NAME_composite.png as the spec asks) and, for each image, a JSON beside it
-// whose meta.image names it (so each loads as an atlas on its own; the
-// indexed one says format "INDEXED"). The files are committed as one group
+// whose meta.image names it (so each loads as an atlas on its own) and whose
+// meta.format is its PNG's (layer_pixel_format). The files are committed as one group
 // (io/atomic_file.h): every file is first written and synced as a
 // temporary, then the PNGs and after them the JSONs are renamed into place.
 // Every JSON names the SHA-256 of every layer PNG (meta.cvrsplat.
@@ -69,7 +69,7 @@ std::string frame_name(const std::string& name, int facing, int frame);
 const char* facing_compass(int facing);
 
 // The JSON of SHEET for the layer image IMAGE (a file name) whose pixels are
-// PIXEL_FORMAT (TexturePacker's name: RGBA8888, or INDEXED for the 8-bit PNG).
+// PIXEL_FORMAT (TexturePacker's name: RGBA8888, or INDEXED for an 8-bit palette PNG).
 std::string sheet_json(const Sheet& sheet, const SheetSpec& spec, const SheetMeta& meta,
                        const std::string& image, const char* pixel_format = "RGBA8888");
 

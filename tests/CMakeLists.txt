@@ -47,7 +47,7 @@ cvrsplat_test(test_hostile SOURCES test_hostile_inputs.cpp alloc_counter.cpp LIB
 target_compile_options(test_hostile PRIVATE -Wno-free-nonheap-object)
 target_compile_definitions(test_hostile PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_hostile cvrsplat)
-cvrsplat_test(test_image SOURCES test_image.cpp test_image_diff.cpp test_image_refs.cpp
+cvrsplat_test(test_image SOURCES test_image.cpp test_image_diff.cpp test_image_refs.cpp test_png_palette.cpp
   LIBS cvrsplat_png_check cvrsplat::units PNG::PNG nlohmann_json::nlohmann_json)
 target_compile_definitions(test_image PRIVATE CVRSPLAT_EXE="$<TARGET_FILE:cvrsplat>")
 add_dependencies(test_image cvrsplat)  # the CLI smoke tests run the built binary

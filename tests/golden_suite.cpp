@@ -150,7 +150,12 @@ Rendered render_case(const GoldenCase& c, const core::Model& model, const std::s
   r.meta.name = c.name;
   r.meta.sources = {sheet::SheetSource{"model", c.input, sha}};
   r.sheet = make_sheet_with(render::Scene::of(model), r.spec, v);
-  r.json = comparable_json(sheet::sheet_json(r.sheet, r.spec, r.meta, c.name + ".png"));
+  // meta.format is the unit PNG's (INDEXED on the palette path): its colour
+  // type, which no level changes, from the cheapest encoding.
+  auto unit_png = sheet::encode_layer(r.sheet, r.spec, sheet::SheetLayer::unit, 0);
+  if (!unit_png) throw std::runtime_error(unit_png.error().to_string());
+  r.json = comparable_json(
+      sheet::sheet_json(r.sheet, r.spec, r.meta, c.name + ".png", sheet::layer_pixel_format(*unit_png)));
   r.index = index_image(r.sheet.index, r.sheet.coverage);
   return r;
 }

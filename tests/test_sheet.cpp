@@ -373,7 +373,7 @@ TEST(Sheet, IndexedPngHasItsOwnJson) {
   const auto idx = nlohmann::json::parse(std::ifstream(dir / "cube_indexed.json"));
   EXPECT_EQ(idx["meta"]["image"], "cube_indexed.png");
   EXPECT_EQ(idx["meta"]["format"], "INDEXED");
-  EXPECT_EQ(main["meta"]["format"], "RGBA8888");
+  EXPECT_EQ(main["meta"]["format"], "INDEXED");  // the palette path's RGBA layer is a palette PNG too
   EXPECT_EQ(idx["frames"], main["frames"]);
   EXPECT_EQ(idx["meta"]["cvrsplat"]["layers"]["indexed"], "cube_indexed.png");
   auto png = io::read_indexed_png((dir / "cube_indexed.png").string());
