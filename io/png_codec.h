@@ -16,6 +16,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <new>
 #include <span>
 #include <string>
 #include <vector>
@@ -27,6 +29,33 @@ namespace cvrsplat::io {
 
 inline constexpr uint32_t kPngMaxSide = 1u << 15;  // 32768: a sheet is far smaller; caps memory
 inline constexpr size_t kPngMaxChunk = 0x7fffffff;   // a chunk's length field is 31 bits (PNG 5.3)
+
+// A growable byte buffer that is never zero-filled (its user writes it
+// whole before reading it), kept per thread so that a job writing thousands
+// of sheets does not fault in fresh pages for each one; trim() releases a
+// buffer above kKeepBytes after use. get() returns null when out of memory.
+struct PngScratch {
+  static constexpr size_t kKeepBytes = size_t(64) << 20;
+  std::unique_ptr<uint8_t[]> data;
+  size_t capacity = 0;
+
+  uint8_t* get(size_t n) {
+    if (n > capacity) {
+      data.reset();
+      capacity = 0;
+      data.reset(new (std::nothrow) uint8_t[n]);
+      if (!data) return nullptr;
+      capacity = n;
+    }
+    return data.get();
+  }
+  void trim() {
+    if (capacity > kKeepBytes) {
+      data.reset();
+      capacity = 0;
+    }
+  }
+};
 
 struct PngEncodeInput {
   uint32_t width = 0, height = 0;

@@ -23,34 +23,6 @@ core::Error encode_error(core::ErrorKind kind, std::string message) {
   return core::make_error(kind, "PNG encode: " + std::move(message));
 }
 
-// A growable byte buffer that is never zero-filled (the filtered rows and
-// the compressed stream are written whole before they are read), kept per
-// thread so that a job writing thousands of sheets does not fault in fresh
-// pages for each one. Buffers above kKeepBytes are released after use.
-constexpr size_t kKeepBytes = size_t(64) << 20;
-
-struct Scratch {
-  std::unique_ptr<uint8_t[]> data;
-  size_t capacity = 0;
-
-  uint8_t* get(size_t n) {
-    if (n > capacity) {
-      data.reset();
-      capacity = 0;
-      data.reset(new (std::nothrow) uint8_t[n]);
-      if (!data) return nullptr;
-      capacity = n;
-    }
-    return data.get();
-  }
-  void trim() {
-    if (capacity > kKeepBytes) {
-      data.reset();
-      capacity = 0;
-    }
-  }
-};
-
 struct CompressorDeleter {
   void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
 };
@@ -100,7 +72,7 @@ core::Result<std::vector<uint8_t>> encode_png(const PngEncodeInput& in) {
   const int level = std::clamp(in.level, 0, kPngMaxLevel);
   const size_t idat_max = std::clamp<size_t>(in.idat_max, 1, kPngMaxChunk);
 
-  thread_local Scratch filtered, packed;
+  thread_local PngScratch filtered, packed;
   struct Trim {  // releases oversized scratch on every return
     ~Trim() {
       filtered.trim();

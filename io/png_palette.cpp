@@ -84,7 +84,11 @@ core::Result<std::vector<uint8_t>> encode_rgba_png_as_palette(const ImageRgba8& 
 core::Result<std::vector<uint8_t>> encode_rgba_png_counted(const ImageRgba8& image, int level) {
   if (image.empty()) return core::make_error(core::ErrorKind::usage, "cannot write an empty image as PNG");
   const size_t w = size_t(image.width()), h = size_t(image.height());
-  std::unique_ptr<uint8_t[]> packed(new (std::nothrow) uint8_t[w * h]);
+  thread_local PngScratch scratch;
+  struct Trim {  // releases an oversized buffer on every return
+    ~Trim() { scratch.trim(); }
+  } trim;
+  uint8_t* packed = scratch.get(w * h);
   if (!packed) return encode_rgba_png(image, level);  // the RGBA writer needs no extra buffer
   auto table = std::make_unique<ColourTable>();
   // A lookup only where the colour changes: sheets are long runs (the
@@ -93,7 +97,7 @@ core::Result<std::vector<uint8_t>> encode_rgba_png_counted(const ImageRgba8& ima
   int entry = table->find_or_add(prev);
   for (size_t y = 0; y < h; ++y) {
     const Rgba8* px = image.row(int(y));
-    uint8_t* out = packed.get() + w * y;
+    uint8_t* out = packed + w * y;
     for (size_t x = 0; x < w; ++x) {
       const uint32_t v = load(px[x]);
       if (v != prev) {
@@ -104,7 +108,7 @@ core::Result<std::vector<uint8_t>> encode_rgba_png_counted(const ImageRgba8& ima
       out[x] = uint8_t(entry);
     }
   }
-  const PackedRows rows{packed.get(), w};
+  const PackedRows rows{packed, w};
   PngEncodeInput in;
   in.width = uint32_t(w);
   in.height = uint32_t(h);

@@ -319,9 +319,8 @@ core::Result<Sheet> SheetBuilder::finish() {
   CVRSPLAT_RETURN_IF_ERROR(render::check_image_size("the sheet", sheet.width, sheet.height, spec_.max_size));
 
   const int W = sheet.width, H = sheet.height;
-  const bool keep_indices = keeps_indices(spec_);
   sheet.rgba = render::ImageRgba8(W, H);
-  if (keep_indices) {
+  if (spec_.indexed) {
     sheet.index = render::ImageU8(W, H);
     sheet.coverage = render::ImageU8(W, H);
   }
@@ -351,17 +350,13 @@ core::Result<Sheet> SheetBuilder::finish() {
       copy_row(cov, src, sheet.rgba.row(y + p.dy) + to, n);
       // The game draws the unit over its own shadow (engine-details §4).
       if (spec_.composite) copy_row(cov, src, sheet.composite.row(y + p.dy) + to, n);
-      if (keep_indices) {
+      if (spec_.indexed) {
         copy_row(cov, v.unit.index.row(y) + p.x0, sheet.index.row(y + p.dy) + to, n);
         select_row(cov, uint8_t(1), sheet.coverage.row(y + p.dy) + to, n);
       }
     }
   }
   return sheet;
-}
-
-bool keeps_indices(const SheetSpec& spec) {
-  return spec.indexed || (!spec.png_rgba && spec.view.colour == render::ColourPath::palette);
 }
 
 core::Result<Sheet> make_sheet(const render::Scene& scene, const SheetSpec& spec) {

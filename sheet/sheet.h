@@ -56,10 +56,9 @@ struct SheetSpec {
   int padding = 1;            // transparent pixels between cells and around the sheet
   bool shadow = false;        // the shadow layer (and its extent in the cell size)
   bool composite = false;     // the unit over its shadow (implies the shadow pass)
-  bool indexed = false;       // keep palette indices and coverage (and write NAME_indexed.png)
+  bool indexed = false;       // keep palette indices and coverage
   // Write the RGBA layers as colour type 6 even where a palette holds every
-  // pixel (`--png-rgba`); false writes the palette path's unit layer as a
-  // palette PNG (io/png_io.h), for which the indices and coverage are kept.
+  // pixel (`--png-rgba`; sheet/sheet_meta.h encode_layer). Pixels never change.
   bool png_rgba = false;
   uint8_t shadow_alpha = 60;  // shadow pixels: black at this alpha (INFERRED "darken by 60")
   render::Kernel kernel = render::Kernel::best;  // scalar: the unit drawn by the reference kernel (golden tests)
@@ -73,10 +72,6 @@ struct SheetSpec {
   // models it has seen (render/prepare_cache.h).
   render::PrepareCache* prepare_cache = nullptr;
 };
-
-// Whether the sheet keeps index and coverage: with --indexed, or for the
-// palette PNG of the palette path's unit layer.
-bool keeps_indices(const SheetSpec& spec);
 
 // One frame of the sheet.
 struct SheetCell {
@@ -92,7 +87,7 @@ struct Sheet {
   std::vector<int> facings, frames;
   std::vector<SheetCell> cells;  // row-major: facings × frames
   render::ImageRgba8 rgba;               // the unit
-  render::ImageU8 index, coverage;       // with keeps_indices(spec)
+  render::ImageU8 index, coverage;       // with spec.indexed
   render::ImageRgba8 shadow, composite;  // with spec.shadow / spec.composite
   render::PaletteRgb palette{};
 };

@@ -192,17 +192,19 @@ core::Result<std::vector<uint8_t>> encode_layer(const Sheet& sheet, const SheetS
       // Black at one alpha on a transparent field: two values in either colour path.
       return spec.png_rgba ? io::encode_rgba_png(sheet.shadow, png_level)
                            : io::encode_rgba_png_counted(sheet.shadow, png_level);
-    case SheetLayer::composite:
-      // The palette path's: its palette colours plus those two (at most 258, counted).
-      return spec.png_rgba || spec.view.colour != render::ColourPath::palette
-                 ? io::encode_rgba_png(sheet.composite, png_level)
-                 : io::encode_rgba_png_counted(sheet.composite, png_level);
+    case SheetLayer::composite:  // the unit's values and the shadow's: at most 258
     case SheetLayer::unit:
       break;
   }
+  const render::ImageRgba8& rgba = layer == SheetLayer::unit ? sheet.rgba : sheet.composite;
+  // The palette path's unit is its palette's colours, opaque, and the
+  // background. They are counted rather than taken from the indices: keeping
+  // the index and coverage planes for it cost the layout stage more than the
+  // count costs the PNG stage (bench/NOTES.md "PNG"). The 16-bit path stays
+  // RGBA, by the project's decision (docs/sheets.md "PNG colour types").
   return spec.png_rgba || spec.view.colour != render::ColourPath::palette
-             ? io::encode_rgba_png(sheet.rgba, png_level)
-             : io::encode_rgba_png_as_palette(sheet.rgba, {sheet.index, sheet.coverage, sheet.palette}, png_level);
+             ? io::encode_rgba_png(rgba, png_level)
+             : io::encode_rgba_png_counted(rgba, png_level);
 }
 
 const char* layer_pixel_format(std::span<const uint8_t> png) {

@@ -76,12 +76,12 @@ std::string sheet_json(const Sheet& sheet, const SheetSpec& spec, const SheetMet
 // The output files for NAME in DIR, the JSON last of each pair.
 std::vector<std::string> sheet_file_names(const SheetSpec& spec, const std::string& name);
 
-// The layers of a sheet and the PNG bytes of one. The RGBA layers are
-// palette PNGs where a palette holds every pixel (io/png_io.h) unless
-// spec.png_rgba: the unit and composite layers of the palette colour path
-// (the unit from its indices, which the sheet keeps for it), the shadow
-// layer (two values) of both paths; the material path's unit and composite
-// stay RGBA. Decoded to RGBA, every pixel is the sheet's either way.
+// The layers of a sheet and the PNG bytes of one. Unless spec.png_rgba, an
+// RGBA layer is a palette PNG when it holds at most 256 RGBA values
+// (io::encode_rgba_png_counted): the unit and composite layers of the
+// palette colour path, the shadow layer (two values) of both paths; the
+// material path's unit and composite stay RGBA. Decoded to RGBA, every pixel
+// is the sheet's either way.
 enum class SheetLayer { unit, indexed, shadow, composite };
 core::Result<std::vector<uint8_t>> encode_layer(const Sheet& sheet, const SheetSpec& spec, SheetLayer layer,
                                                 int png_level);

@@ -249,14 +249,13 @@ TEST(PngPalette, SheetLayersOfBothColourPaths) {
   {
     SCOPED_TRACE("palette path");
     const sheet::Sheet s = test::made_sheet(scene, spec);
-    EXPECT_FALSE(s.index.empty());  // kept for the unit layer without --indexed
+    EXPECT_TRUE(s.index.empty());  // the unit's palette is counted, no indices needed
     expect_sheet_files(s, spec, temp_dir("palette"), 3, 3, 3);
   }
   {
     SCOPED_TRACE("palette path, --png-rgba");
     spec.png_rgba = true;
     const sheet::Sheet s = test::made_sheet(scene, spec);
-    EXPECT_TRUE(s.index.empty());
     expect_sheet_files(s, spec, temp_dir("rgba"), 6, 6, 6);
     for (const char* layer : {"s.png", "s_shadow.png", "s_composite.png"})
       EXPECT_LT(fs::file_size(root / "palette" / layer), fs::file_size(root / "rgba" / layer)) << layer;
@@ -292,7 +291,8 @@ TEST(PngPalette, RealSheetsDecodeToTheirPixels) {
 }
 
 // `render`: the palette path's image is a palette PNG, --png-rgba and the
-// material path write RGBA; all three decode to what --png-rgba wrote.
+// material path write RGBA; the palette one decodes to what --png-rgba wrote.
+// `sheet` likewise.
 TEST(PngPalette, RenderCommandColourTypes) {
   const fs::path d = temp_dir("render");
   const std::string in = test::source_dir() + "/golden/inputs/turret.cvr";
@@ -312,6 +312,17 @@ TEST(PngPalette, RenderCommandColourTypes) {
   auto rgba = test::read_png_rgba((d / "rgba.png").string());
   ASSERT_TRUE(pal.ok() && rgba.ok());
   EXPECT_TRUE(*pal == *rgba);
+  // `sheet` takes the switch too (unit and units share its option code, cli/cmd_unit.cpp).
+  for (const char* args : {"", " --png-rgba"}) {
+    const fs::path out = d / (*args ? "sheet_rgba" : "sheet_pal");
+    const auto run = test::run_command(std::string(CVRSPLAT_EXE) + " sheet -q " + in + args + " -o " + out.string());
+    ASSERT_EQ(run.code, 0) << run.out;
+    EXPECT_EQ(chunks_of(slurp(out / "turret.png")).colour_type, *args ? 6 : 3) << args;
+  }
+  auto a = test::read_png_rgba((d / "sheet_pal" / "turret.png").string());
+  auto b = test::read_png_rgba((d / "sheet_rgba" / "turret.png").string());
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_TRUE(*a == *b);
 }
 
 }  // namespace
