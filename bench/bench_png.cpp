@@ -4,16 +4,23 @@
 // synthetic model's sheets (bench/synthetic.h, 200k voxels, zoom 16), by today's encoder and by its predecessor in the
 // same run. ENCODER is `zlibL`: libpng + zlib at level L, rows unfiltered,
 // exactly the writer cvrsplat used before libdeflate (kept here as the
-// reference); or `deflateL`: io::encode_*_png at libdeflate level L.
+// reference); `deflateL`: io::encode_*_png at libdeflate level L (RGBA:
+// truecolour, what --png-rgba writes); on the RGBA sheets also `paletteL`:
+// the palette PNG made from the sheet's indexed twin
+// (io::encode_rgba_png_as_palette, what `render` writes) and `countedL`:
+// the palette found by counting the RGBA values
+// (io::encode_rgba_png_counted, what the sheets' RGBA layers write).
 // Counters: bytes (the PNG's size) and MB/s of raw pixels (width × height ×
 // 4 for RGBA, × 1 for indices). bench/report.py adds the ratios to zlib6.
 #include <benchmark/benchmark.h>
 #include <png.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "bench/synthetic.h"
 #include "bench/util.h"
@@ -24,6 +31,9 @@
 namespace {
 
 using namespace cvrsplat;
+
+// How the RGBA sheet is written (the indexed sheet is always encode_indexed_png).
+enum class RgbaWay { truecolour, twin, counted };
 
 // One image to encode: the RGBA sheet, or the indexed one with its coverage.
 struct PngCase {
@@ -89,7 +99,21 @@ bool libpng_encode(const PngCase& c, int level, std::vector<uint8_t>& out) {
   return true;
 }
 
-void run(benchmark::State& state, const PngCase& c, bool zlib, int level) {
+core::Result<std::vector<uint8_t>> encode(const PngCase& c, RgbaWay way, int level) {
+  const sheet::Sheet& s = *c.sheet;
+  if (c.indexed) return io::encode_indexed_png(s.index, &s.coverage, s.palette, level);
+  switch (way) {
+    case RgbaWay::twin:
+      return io::encode_rgba_png_as_palette(s.rgba, {s.index, s.coverage, s.palette}, level);
+    case RgbaWay::counted:
+      return io::encode_rgba_png_counted(s.rgba, level);
+    case RgbaWay::truecolour:
+      break;
+  }
+  return io::encode_rgba_png(s.rgba, level);
+}
+
+void run(benchmark::State& state, const PngCase& c, bool zlib, int level, RgbaWay way = RgbaWay::truecolour) {
   size_t bytes = 0;
   for (auto _ : state) {
     if (zlib) {
@@ -98,8 +122,7 @@ void run(benchmark::State& state, const PngCase& c, bool zlib, int level) {
       bytes = out.size();
       benchmark::DoNotOptimize(out.data());
     } else {
-      auto out = c.indexed ? io::encode_indexed_png(c.sheet->index, &c.sheet->coverage, c.sheet->palette, level)
-                           : io::encode_rgba_png(c.sheet->rgba, level);
+      auto out = encode(c, way, level);
       if (!out) return state.SkipWithError(out.error().to_string().c_str());
       bytes = out->size();
       benchmark::DoNotOptimize(out->data());
@@ -110,10 +133,12 @@ void run(benchmark::State& state, const PngCase& c, bool zlib, int level) {
   state.SetLabel(std::to_string(c.sheet->rgba.width()) + "x" + std::to_string(c.sheet->rgba.height()));
 }
 
-std::shared_ptr<const sheet::Sheet> make_sheet(const core::Model& model, int zoom) {
+std::shared_ptr<const sheet::Sheet> make_sheet(const core::Model& model, int zoom,
+                                               render::ColourPath colour = render::ColourPath::palette) {
   sheet::SheetSpec spec;
-  spec.indexed = true;
+  spec.indexed = colour == render::ColourPath::palette;
   spec.view.zoom = zoom;
+  spec.view.colour = colour;
   auto s = sheet::make_sheet(render::Scene::of(model), spec);
   if (!s) {
     std::fprintf(stderr, "bench_png: %s\n", s.error().to_string().c_str());
@@ -129,10 +154,47 @@ void register_image(const std::string& name, std::shared_ptr<const sheet::Sheet>
       benchmark::RegisterBenchmark(("BM_Png/" + c.name + "/zlib" + std::to_string(level)).c_str(),
                                    [c, level](benchmark::State& st) { run(st, c, true, level); })
           ->Unit(benchmark::kMillisecond);
-    for (int level : {0, 1, 2, 3, 4, 5, 6, 9, 12})
-      benchmark::RegisterBenchmark(("BM_Png/" + c.name + "/deflate" + std::to_string(level)).c_str(),
-                                   [c, level](benchmark::State& st) { run(st, c, false, level); })
+    auto add = [&c](const char* encoder, int level, RgbaWay way) {
+      benchmark::RegisterBenchmark(("BM_Png/" + c.name + "/" + encoder + std::to_string(level)).c_str(),
+                                   [c, level, way](benchmark::State& st) { run(st, c, false, level, way); })
           ->Unit(benchmark::kMillisecond);
+    };
+    for (int level : {0, 1, 2, 3, 4, 5, 6, 9, 12}) add("deflate", level, RgbaWay::truecolour);
+    if (indexed) continue;
+    for (int level : {1, 2, 3, 4, 5, 6, 9}) add("palette", level, RgbaWay::twin);
+    for (int level : {1, 3, 6}) add("counted", level, RgbaWay::counted);
+  }
+}
+
+// The 16-bit path's RGBA sheet (truecolour: its values do not fit a
+// palette, the counted writer finds the 257th and falls back), and an
+// all-zero image of its size: what libdeflate spends on the transparent
+// field alone. zero_rows: the share of rows with no drawn pixel, the most a
+// pre-pass that skipped whole zero rows could leave out.
+void register_material(const std::string& name, std::shared_ptr<const sheet::Sheet> s) {
+  size_t zero_rows = 0;
+  for (int y = 0; y < s->rgba.height(); ++y) {
+    const render::Rgba8* r = s->rgba.row(y);
+    zero_rows += std::all_of(r, r + s->rgba.width(), [](const render::Rgba8& p) { return p.a == 0; });
+  }
+  const double share = double(zero_rows) / s->rgba.height();
+  auto zeros = std::make_shared<sheet::Sheet>();
+  zeros->rgba = render::ImageRgba8(s->rgba.width(), s->rgba.height());
+  for (const auto& [image, sheet] : {std::pair{name + "/material", s}, std::pair{name + "/zeros", std::shared_ptr<const sheet::Sheet>(zeros)}}) {
+    const PngCase c{image, false, sheet};
+    auto add = [&c, share](const char* encoder, int level, RgbaWay way) {
+      benchmark::RegisterBenchmark(("BM_Png/" + c.name + "/" + encoder + std::to_string(level)).c_str(),
+                                   [c, level, way, share](benchmark::State& st) {
+                                     run(st, c, false, level, way);
+                                     st.counters["zero_rows"] = share;
+                                   })
+          ->Unit(benchmark::kMillisecond);
+    };
+    benchmark::RegisterBenchmark(("BM_Png/" + c.name + "/zlib6").c_str(),
+                                 [c](benchmark::State& st) { run(st, c, true, 6); })
+        ->Unit(benchmark::kMillisecond);
+    for (int level : {1, 2, 3, 6}) add("deflate", level, RgbaWay::truecolour);
+    add("counted", 3, RgbaWay::counted);
   }
 }
 
@@ -144,6 +206,7 @@ int register_all() {
     auto m = core::load_cvr(path);
     if (!m) continue;
     register_image(name, make_sheet(*m, 0));
+    register_material(name, make_sheet(*m, 0, render::ColourPath::material));
     any_real = true;
   }
   if (!any_real) std::fprintf(stderr, "bench_png: no real game files (set CVRSPLAT_SMAC): synthetic only\n");

@@ -105,16 +105,20 @@ def main(src, out_md, out_png):
     # PNG (bench/bench_png.cpp): each encoder against zlib 6 of the same image, same run
     png = [(n[len("BM_Png/"):], b) for n, b in med.items() if n.startswith("BM_Png/")]
     images = list(dict.fromkeys(n.rsplit("/", 1)[0] for n, _ in png))  # first-seen order
+    encoders = list(dict.fromkeys(re.sub(r"\d+$", "", n.rsplit("/", 1)[1]) for n, _ in png))  # registration order
     def png_key(item):
         image, enc = item[0].rsplit("/", 1)
         m = re.match(r"([a-z]+)(\d+)$", enc)
-        return (images.index(image), m.group(1) != "zlib", int(m.group(2))) if m else (images.index(image), True, 99)
+        return (images.index(image), encoders.index(m.group(1)), int(m.group(2))) if m else (images.index(image), 99, 99)
     png.sort(key=png_key)
     if png:
         lines.extend(["## PNG encoding", "",
                       "In memory, CPU time; MB/s of raw pixels (4 bytes a pixel RGBA, 1 indexed); "
                       "`zlibL`: the libpng + zlib writer cvrsplat had before, `deflateL`: today's encoder "
-                      "at libdeflate level L; × and size against `zlib6` of the same image in the same run.", "",
+                      "at libdeflate level L (RGBA: truecolour, `--png-rgba`), `paletteL`: the RGBA sheet as a "
+                      "palette PNG from its indexed twin (what `render` writes), `countedL`: the same "
+                      "found by counting its RGBA values (what sheets write); × and size against `zlib6` of the same image in "
+                      "the same run.", "",
                       "| image | encoder | time | MB/s | bytes | speed × zlib6 | size vs zlib6 |",
                       "|---|---|---|---|---|---|---|"])
         for n, b in png:
