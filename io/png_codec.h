@@ -16,6 +16,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <new>
 #include <span>
 #include <string>
 #include <vector>
@@ -28,6 +30,33 @@ namespace cvrsplat::io {
 inline constexpr uint32_t kPngMaxSide = 1u << 15;  // 32768: a sheet is far smaller; caps memory
 inline constexpr size_t kPngMaxChunk = 0x7fffffff;   // a chunk's length field is 31 bits (PNG 5.3)
 
+// A growable byte buffer that is never zero-filled (its user writes it
+// whole before reading it), kept per thread so that a job writing thousands
+// of sheets does not fault in fresh pages for each one; trim() releases a
+// buffer above kKeepBytes after use. get() returns null when out of memory.
+struct PngScratch {
+  static constexpr size_t kKeepBytes = size_t(64) << 20;
+  std::unique_ptr<uint8_t[]> data;
+  size_t capacity = 0;
+
+  uint8_t* get(size_t n) {
+    if (n > capacity) {
+      data.reset();
+      capacity = 0;
+      data.reset(new (std::nothrow) uint8_t[n]);
+      if (!data) return nullptr;
+      capacity = n;
+    }
+    return data.get();
+  }
+  void trim() {
+    if (capacity > kKeepBytes) {
+      data.reset();
+      capacity = 0;
+    }
+  }
+};
+
 struct PngEncodeInput {
   uint32_t width = 0, height = 0;
   bool palette = false;                 // false: 4 bytes per pixel RGBA
@@ -35,7 +64,8 @@ struct PngEncodeInput {
   // encoder's buffer (the indexed writer's coverage pass happens there).
   void (*fill_row)(const void* ctx, uint32_t y, uint8_t* dst) = nullptr;
   const void* fill_ctx = nullptr;
-  std::array<std::array<uint8_t, 3>, 256> plte{};  // palette only: all 256 entries written
+  std::array<std::array<uint8_t, 3>, 256> plte{};  // palette only: the first num_plte entries written
+  int num_plte = 256;                    // palette only: 1..256, above every index of the rows
   std::array<uint8_t, 256> trns{};       // palette only: alpha of the first num_trns entries
   int num_trns = 0;
   int level = 6;                         // libdeflate 0..kPngMaxLevel, clamped
@@ -43,6 +73,15 @@ struct PngEncodeInput {
 };
 
 core::Result<std::vector<uint8_t>> encode_png(const PngEncodeInput& in);
+
+// A palette PNG of INDICES (io/png_indexed.cpp): under COVERAGE (may be
+// null) undrawn pixels are written as TRANSPARENT and drawn index 0 as
+// ZERO_TO (0: kept); PLTE is PLTE, tRNS makes TRANSPARENT alone transparent
+// (entries past it are opaque and left out). The indexed writer and the
+// palette form of the palette path's RGBA images share it.
+core::Result<std::vector<uint8_t>> encode_index_rows(const render::ImageU8& indices, const render::ImageU8* coverage,
+                                                     const Palette& plte, uint8_t transparent, uint8_t zero_to,
+                                                     int level);
 
 struct PngDecoded {
   uint32_t width = 0, height = 0;

@@ -23,34 +23,6 @@ core::Error encode_error(core::ErrorKind kind, std::string message) {
   return core::make_error(kind, "PNG encode: " + std::move(message));
 }
 
-// A growable byte buffer that is never zero-filled (the filtered rows and
-// the compressed stream are written whole before they are read), kept per
-// thread so that a job writing thousands of sheets does not fault in fresh
-// pages for each one. Buffers above kKeepBytes are released after use.
-constexpr size_t kKeepBytes = size_t(64) << 20;
-
-struct Scratch {
-  std::unique_ptr<uint8_t[]> data;
-  size_t capacity = 0;
-
-  uint8_t* get(size_t n) {
-    if (n > capacity) {
-      data.reset();
-      capacity = 0;
-      data.reset(new (std::nothrow) uint8_t[n]);
-      if (!data) return nullptr;
-      capacity = n;
-    }
-    return data.get();
-  }
-  void trim() {
-    if (capacity > kKeepBytes) {
-      data.reset();
-      capacity = 0;
-    }
-  }
-};
-
 struct CompressorDeleter {
   void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
 };
@@ -100,7 +72,7 @@ core::Result<std::vector<uint8_t>> encode_png(const PngEncodeInput& in) {
   const int level = std::clamp(in.level, 0, kPngMaxLevel);
   const size_t idat_max = std::clamp<size_t>(in.idat_max, 1, kPngMaxChunk);
 
-  thread_local Scratch filtered, packed;
+  thread_local PngScratch filtered, packed;
   struct Trim {  // releases oversized scratch on every return
     ~Trim() {
       filtered.trim();
@@ -144,15 +116,22 @@ core::Result<std::vector<uint8_t>> encode_png(const PngEncodeInput& in) {
   put_chunk(out, "IHDR", ihdr, sizeof ihdr);
   if (in.palette) {
     uint8_t plte[256 * 3];
-    for (int i = 0; i < 256; ++i) std::memcpy(plte + 3 * i, in.plte[i].data(), 3);
-    put_chunk(out, "PLTE", plte, sizeof plte);
-    const int n = std::clamp(in.num_trns, 0, 256);
+    const int entries = std::clamp(in.num_plte, 1, 256);
+    for (int i = 0; i < entries; ++i) std::memcpy(plte + 3 * i, in.plte[i].data(), 3);
+    put_chunk(out, "PLTE", plte, size_t(entries) * 3);
+    const int n = std::clamp(in.num_trns, 0, entries);  // tRNS may not be longer than PLTE (11.3.2.1)
     if (n > 0) put_chunk(out, "tRNS", in.trns.data(), size_t(n));
   }
   for (size_t at = 0; at < z_bytes; at += idat_max)
     put_chunk(out, "IDAT", z + at, std::min(idat_max, z_bytes - at));
   put_chunk(out, "IEND", nullptr, 0);
   return out;
+}
+
+bool is_palette_png(std::span<const uint8_t> bytes) {
+  // Signature (8), IHDR length and type (8), width, height, bit depth, then
+  // the colour type (11.2.2: 3 palette, 6 RGBA).
+  return has_png_signature(bytes) && bytes.size() > 25 && bytes[25] == 3;
 }
 
 }  // namespace cvrsplat::io

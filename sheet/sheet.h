@@ -57,6 +57,9 @@ struct SheetSpec {
   bool shadow = false;        // the shadow layer (and its extent in the cell size)
   bool composite = false;     // the unit over its shadow (implies the shadow pass)
   bool indexed = false;       // keep palette indices and coverage
+  // Write the RGBA layers as colour type 6 even where a palette holds every
+  // pixel (`--png-rgba`; sheet/sheet_meta.h encode_layer). Pixels never change.
+  bool png_rgba = false;
   uint8_t shadow_alpha = 60;  // shadow pixels: black at this alpha (INFERRED "darken by 60")
   render::Kernel kernel = render::Kernel::best;  // scalar: the unit drawn by the reference kernel (golden tests)
   // Columns composed from what moves (sheet/sheet_compose.h); false draws

@@ -20,8 +20,8 @@
 //
 // write_sheet_files writes NAME.png (+ NAME_indexed.png, NAME_shadow.png,
 // NAME_composite.png as the spec asks) and, for each image, a JSON beside it
-// whose meta.image names it (so each loads as an atlas on its own; the
-// indexed one says format "INDEXED"). The files are committed as one group
+// whose meta.image names it (so each loads as an atlas on its own) and whose
+// meta.format is its PNG's (layer_pixel_format). The files are committed as one group
 // (io/atomic_file.h): every file is first written and synced as a
 // temporary, then the PNGs and after them the JSONs are renamed into place.
 // Every JSON names the SHA-256 of every layer PNG (meta.cvrsplat.
@@ -29,6 +29,7 @@
 // left a PNG of one run beside a JSON of another: verify_sheet_json.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <string>
 #include <utility>
@@ -68,12 +69,27 @@ std::string frame_name(const std::string& name, int facing, int frame);
 const char* facing_compass(int facing);
 
 // The JSON of SHEET for the layer image IMAGE (a file name) whose pixels are
-// PIXEL_FORMAT (TexturePacker's name: RGBA8888, or INDEXED for the 8-bit PNG).
+// PIXEL_FORMAT (TexturePacker's name: RGBA8888, or INDEXED for an 8-bit palette PNG).
 std::string sheet_json(const Sheet& sheet, const SheetSpec& spec, const SheetMeta& meta,
                        const std::string& image, const char* pixel_format = "RGBA8888");
 
 // The output files for NAME in DIR, the JSON last of each pair.
 std::vector<std::string> sheet_file_names(const SheetSpec& spec, const std::string& name);
+
+// The layers of a sheet and the PNG bytes of one. Unless spec.png_rgba, an
+// RGBA layer is a palette PNG when it holds at most 256 RGBA values
+// (io::encode_rgba_png_counted): the unit and composite layers of the
+// palette colour path, the shadow layer (two values) of both paths; the
+// material path's unit and composite stay RGBA. Decoded to RGBA, every pixel
+// is the sheet's either way.
+enum class SheetLayer { unit, indexed, shadow, composite };
+core::Result<std::vector<uint8_t>> encode_layer(const Sheet& sheet, const SheetSpec& spec, SheetLayer layer,
+                                                int png_level);
+
+// The JSON's meta.format for a layer's PNG bytes: "INDEXED" for a palette
+// PNG (TexturePacker's name for 8-bit with a palette and tRNS), else
+// "RGBA8888".
+const char* layer_pixel_format(std::span<const uint8_t> png);
 
 // A file written with the sheet's, in the same commit (a unit's NAME.unit.json).
 struct ExtraFile {
