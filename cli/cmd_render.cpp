@@ -89,12 +89,14 @@ int run_render(RenderArgs& a) {
     note("render: %llu of %llu voxels clipped by the %dx%d canvas (--fit grows it)\n",
          static_cast<unsigned long long>(frame.clip.clipped), static_cast<unsigned long long>(frame.clip.voxels),
          frame.canvas.width, frame.canvas.height);
-  // The palette path's image is a palette PNG with the same RGBA pixels
-  // unless --png-rgba (io/png_io.h). `-o -`: the bytes the file would hold, on stdout.
-  const bool palette_rgba = !a.png_rgba && spec.colour == render::ColourPath::palette;
-  auto png = a.indexed      ? io::encode_indexed_png(frame.index, &frame.coverage, scene.rgb())
-             : palette_rgba ? io::encode_rgba_png_as_palette(frame.rgba, {frame.index, frame.coverage, scene.rgb()})
-                            : io::encode_rgba_png(frame.rgba);
+  // The image is a palette PNG with the same RGBA pixels unless --png-rgba (io/png_io.h): from
+  // the indices it drew on the palette path, by counting its values on the 16-bit path (RGBA over
+  // 256). `-o -`: the bytes the file would hold, on stdout.
+  const bool palette_path = spec.colour == render::ColourPath::palette;
+  auto png = a.indexed     ? io::encode_indexed_png(frame.index, &frame.coverage, scene.rgb())
+             : a.png_rgba  ? io::encode_rgba_png(frame.rgba)
+             : palette_path ? io::encode_rgba_png_as_palette(frame.rgba, {frame.index, frame.coverage, scene.rgb()})
+                            : io::encode_rgba_png_counted(frame.rgba);
   core::Status st = core::Ok{};
   if (!png) {
     st = png.error();

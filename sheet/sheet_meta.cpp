@@ -198,13 +198,12 @@ core::Result<std::vector<uint8_t>> encode_layer(const Sheet& sheet, const SheetS
   }
   const render::ImageRgba8& rgba = layer == SheetLayer::unit ? sheet.rgba : sheet.composite;
   // The palette path's unit is its palette's colours, opaque, and the
-  // background. They are counted rather than taken from the indices: keeping
-  // the index and coverage planes for it cost the layout stage more than the
-  // count costs the PNG stage (bench/NOTES.md "PNG"). The 16-bit path stays
-  // RGBA, by the project's decision (docs/sheets.md "PNG colour types").
-  return spec.png_rgba || spec.view.colour != render::ColourPath::palette
-             ? io::encode_rgba_png(rgba, png_level)
-             : io::encode_rgba_png_counted(rgba, png_level);
+  // background; a 16-bit path unit is its few materials' shades (VI.cvr's
+  // material sheet: under 256). They are counted rather than taken from the
+  // indices: keeping the index and coverage planes for it cost the layout
+  // stage more than the count costs the PNG stage (bench/NOTES.md "PNG").
+  // Over 256 values the count gives up and the layer is RGBA.
+  return spec.png_rgba ? io::encode_rgba_png(rgba, png_level) : io::encode_rgba_png_counted(rgba, png_level);
 }
 
 const char* layer_pixel_format(std::span<const uint8_t> png) {

@@ -79,9 +79,8 @@ std::vector<std::string> sheet_file_names(const SheetSpec& spec, const std::stri
 // The layers of a sheet and the PNG bytes of one. Unless spec.png_rgba, an
 // RGBA layer is a palette PNG when it holds at most 256 RGBA values
 // (io::encode_rgba_png_counted): the unit and composite layers of the
-// palette colour path, the shadow layer (two values) of both paths; the
-// material path's unit and composite stay RGBA. Decoded to RGBA, every pixel
-// is the sheet's either way.
+// palette colour path, the shadow layer (two values), and a material path
+// layer whose shades fit. Decoded to RGBA, every pixel is the sheet's either way.
 enum class SheetLayer { unit, indexed, shadow, composite };
 core::Result<std::vector<uint8_t>> encode_layer(const Sheet& sheet, const SheetSpec& spec, SheetLayer layer,
                                                 int png_level);

@@ -3,11 +3,12 @@
 // (libpng, checked pixel for pixel against OpenImageIO) and must equal the
 // RGBA image in memory; the colour type and the tRNS length are read from
 // the bytes. Boundaries: 256 and 257 distinct values, the transparent index
-// drawn, 1x1, the material path and --png-rgba staying truecolour.
+// drawn, 1x1, the material path (palette when its shades fit) and --png-rgba staying truecolour.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -206,6 +207,18 @@ TEST(PngPalette, OnePixelAndErrors) {
 
 // ---------------------------------------------------------------- sheets
 
+// The colour type a layer must have without --png-rgba, from its pixels counted here
+// independently of the writer: palette (3) up to 256 distinct RGBA values, else RGBA (6).
+int type_for(const ImageRgba8& image) {
+  std::set<uint32_t> values;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) {
+      const Rgba8 p = image.at(x, y);
+      values.insert(uint32_t(p.r) | uint32_t(p.g) << 8 | uint32_t(p.b) << 16 | uint32_t(p.a) << 24);
+    }
+  return values.size() <= 256 ? 3 : 6;
+}
+
 core::Model load_golden(const std::string& name) {
   auto m = core::load_cvr(test::source_dir() + "/golden/inputs/" + name);
   EXPECT_TRUE(m.ok()) << (m.ok() ? "" : m.error().to_string());
@@ -265,7 +278,9 @@ TEST(PngPalette, SheetLayersOfBothColourPaths) {
     spec.png_rgba = false;
     spec.view.colour = render::ColourPath::material;
     const sheet::Sheet s = test::made_sheet(scene, spec);
-    expect_sheet_files(s, spec, temp_dir("material"), 6, 3, 6);
+    // A 16-bit unit is counted like any other: the turret's few material shades fit a palette.
+    EXPECT_EQ(type_for(s.rgba), 3);
+    expect_sheet_files(s, spec, temp_dir("material"), type_for(s.rgba), 3, type_for(s.composite));
   }
 }
 
@@ -290,8 +305,8 @@ TEST(PngPalette, RealSheetsDecodeToTheirPixels) {
   if (done == 0) GTEST_SKIP() << "VI.cvr and Ni.cvr absent from " << test::smac_dir();
 }
 
-// `render`: the palette path's image is a palette PNG, --png-rgba and the
-// material path write RGBA; the palette one decodes to what --png-rgba wrote.
+// `render`: the palette path's image is a palette PNG, the material path's one when its
+// values fit, --png-rgba writes RGBA; the palette one decodes to what --png-rgba wrote.
 // `sheet` likewise.
 TEST(PngPalette, RenderCommandColourTypes) {
   const fs::path d = temp_dir("render");
@@ -299,19 +314,25 @@ TEST(PngPalette, RenderCommandColourTypes) {
   struct Case {
     const char* name;
     const char* args;
-    int type;
+    int type;  // 0: palette if its pixels fit one (type_for)
   };
   for (const Case& c : {Case{"pal.png", "", 3}, Case{"rgba.png", "--png-rgba", 6},
-                        Case{"mat.png", "--color material", 6}, Case{"mat_rgba.png", "--color material --png-rgba", 6}}) {
+                        Case{"mat.png", "--color material", 0}, Case{"mat_rgba.png", "--color material --png-rgba", 6}}) {
     const auto run = test::run_command(std::string(CVRSPLAT_EXE) + " render " + in + " --zoom 16 " + c.args + " -o " +
                                        (d / c.name).string());
     ASSERT_EQ(run.code, 0) << run.out;
-    EXPECT_EQ(chunks_of(slurp(d / c.name)).colour_type, c.type) << c.name;
+    auto back = test::read_png_rgba((d / c.name).string());
+    ASSERT_TRUE(back.ok()) << c.name;
+    EXPECT_EQ(chunks_of(slurp(d / c.name)).colour_type, c.type ? c.type : type_for(*back)) << c.name;
   }
   auto pal = test::read_png_rgba((d / "pal.png").string());
   auto rgba = test::read_png_rgba((d / "rgba.png").string());
   ASSERT_TRUE(pal.ok() && rgba.ok());
   EXPECT_TRUE(*pal == *rgba);
+  auto mat = test::read_png_rgba((d / "mat.png").string());
+  auto mat_rgba = test::read_png_rgba((d / "mat_rgba.png").string());
+  ASSERT_TRUE(mat.ok() && mat_rgba.ok());
+  EXPECT_TRUE(*mat == *mat_rgba);
   // `sheet` takes the switch too (unit and units share its option code, cli/cmd_unit.cpp).
   for (const char* args : {"", " --png-rgba"}) {
     const fs::path out = d / (*args ? "sheet_rgba" : "sheet_pal");
