@@ -210,66 +210,92 @@ const char* layer_pixel_format(std::span<const uint8_t> png) {
   return io::is_palette_png(png) ? "INDEXED" : "RGBA8888";
 }
 
-core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
-                                                         const SheetSpec& spec,
-                                                         const SheetMeta& meta,
-                                                         const std::string& dir, int png_level,
-                                                         std::span<const ExtraFile> extra) {
-  // A sheet with no pixel drawn (an animation-only file, an empty or fully
-  // hidden model, non-finite poses) is an error unless asked for: writing it
-  // and reporting "ok" hid the problem.
-  if (!spec.allow_empty && !render::any_pixel(sheet.rgba, [](const render::Rgba8& p) { return p.a != 0; }))
-    return core::make_error(core::ErrorKind::usage, meta.name,
-                            "nothing to draw: no voxel is visible in any cell (an animation-only or empty "
-                            "model?); --allow-empty writes the empty sheet");
-  auto path = [&](const std::string& file) { return (std::filesystem::path(dir) / file).string(); };
-  // Every PNG encoded first, so each JSON can name every layer's hash.
-  struct Layer {
-    const char* role;
-    const char* suffix;
-    SheetLayer layer;
-  };
+namespace {
+
+// The layers of SPEC in file order: role, file-name suffix, layer.
+struct Layer {
+  const char* role;
+  const char* suffix;
+  SheetLayer layer;
+};
+std::vector<Layer> sheet_layers(const SheetSpec& spec) {
   std::vector<Layer> layers = {{"unit", "", SheetLayer::unit}};
   if (spec.indexed) layers.push_back({"indexed", "_indexed", SheetLayer::indexed});
   if (spec.shadow || spec.composite) layers.push_back({"shadow", "_shadow", SheetLayer::shadow});
   if (spec.composite) layers.push_back({"composite", "_composite", SheetLayer::composite});
-  SheetMeta hashed = meta;
-  hashed.layer_sha256.clear();
-  std::vector<std::vector<uint8_t>> pngs;
-  for (const Layer& l : layers) {
-    const std::string png = path(layer_name(meta.name, l.suffix, ".png"));
+  return layers;
+}
+
+std::string in_dir(const std::string& dir, const std::string& file) {
+  return (std::filesystem::path(dir) / file).string();
+}
+
+std::span<const uint8_t> as_bytes(const std::string& s) {
+  return {reinterpret_cast<const uint8_t*>(s.data()), s.size()};
+}
+
+}  // namespace
+
+core::Result<EncodedSheet> encode_sheet(const Sheet& sheet, const SheetSpec& spec, const std::string& name,
+                                        const std::string& dir, int png_level) {
+  // A sheet with no pixel drawn (an animation-only file, an empty or fully
+  // hidden model, non-finite poses) is an error unless asked for: writing it
+  // and reporting "ok" hid the problem.
+  if (!spec.allow_empty && !render::any_pixel(sheet.rgba, [](const render::Rgba8& p) { return p.a != 0; }))
+    return core::make_error(core::ErrorKind::usage, name,
+                            "nothing to draw: no voxel is visible in any cell (an animation-only or empty "
+                            "model?); --allow-empty writes the empty sheet");
+  // Every PNG encoded first, so each JSON can name every layer's hash.
+  EncodedSheet out;
+  for (const Layer& l : sheet_layers(spec)) {
     auto bytes = render::timed(render::Stage::png, [&] { return encode_layer(sheet, spec, l.layer, png_level); });
     if (!bytes) {
-      bytes.error().file = png;
+      bytes.error().file = in_dir(dir, layer_name(name, l.suffix, ".png"));
       return bytes.error();
     }
-    hashed.layer_sha256.emplace_back(l.role, io::sha256_hex(*bytes));
-    pngs.push_back(std::move(*bytes));
+    out.layer_sha256.emplace_back(l.role, io::sha256_hex(*bytes));
+    out.pngs.push_back(std::move(*bytes));
   }
+  return out;
+}
+
+core::Result<std::vector<std::string>> write_encoded_sheet_files(const Sheet& sheet, const SheetSpec& spec,
+                                                                 const SheetMeta& meta, const EncodedSheet& encoded,
+                                                                 const std::string& dir,
+                                                                 std::span<const ExtraFile> extra) {
+  const std::vector<Layer> layers = sheet_layers(spec);
+  SheetMeta hashed = meta;
+  hashed.layer_sha256 = encoded.layer_sha256;
   io::AtomicGroup group;
   std::vector<std::string> written;
   for (size_t i = 0; i < layers.size(); ++i) {
-    const std::string png = path(layer_name(meta.name, layers[i].suffix, ".png"));
-    CVRSPLAT_RETURN_IF_ERROR(group.add(png, pngs[i]));
+    const std::string png = in_dir(dir, layer_name(meta.name, layers[i].suffix, ".png"));
+    CVRSPLAT_RETURN_IF_ERROR(group.add(png, encoded.pngs[i]));
     written.push_back(png);
   }
   for (size_t i = 0; i < layers.size(); ++i) {
     const Layer& l = layers[i];
     // Every layer's JSON, the indexed one too, so each loads as an atlas on its own.
     const std::string text = sheet_json(sheet, spec, hashed, layer_name(meta.name, l.suffix, ".png"),
-                                        layer_pixel_format(pngs[i]));
-    const std::string json = path(layer_name(meta.name, l.suffix, ".json"));
-    CVRSPLAT_RETURN_IF_ERROR(
-        group.add(json, std::span(reinterpret_cast<const uint8_t*>(text.data()), text.size())));
+                                        layer_pixel_format(encoded.pngs[i]));
+    const std::string json = in_dir(dir, layer_name(meta.name, l.suffix, ".json"));
+    CVRSPLAT_RETURN_IF_ERROR(group.add(json, as_bytes(text)));
     written.push_back(json);
   }
   for (const ExtraFile& f : extra) {
-    const std::string file = path(f.name);
-    CVRSPLAT_RETURN_IF_ERROR(group.add(file, std::span(reinterpret_cast<const uint8_t*>(f.bytes.data()), f.bytes.size())));
+    const std::string file = in_dir(dir, f.name);
+    CVRSPLAT_RETURN_IF_ERROR(group.add(file, as_bytes(f.bytes)));
     written.push_back(file);
   }
   CVRSPLAT_RETURN_IF_ERROR(group.commit());
   return written;
+}
+
+core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet, const SheetSpec& spec,
+                                                         const SheetMeta& meta, const std::string& dir, int png_level,
+                                                         std::span<const ExtraFile> extra) {
+  CVRSPLAT_TRY(encoded, encode_sheet(sheet, spec, meta.name, dir, png_level));
+  return write_encoded_sheet_files(sheet, spec, meta, encoded, dir, extra);
 }
 
 core::Status verify_sheet_json(const std::string& json_path) {

@@ -58,7 +58,7 @@ struct SheetMeta {
   std::string recipe;               // recipe file, when the scene came from one
   // (layer role, SHA-256 of that PNG file's bytes) in the order of
   // meta.cvrsplat.layers, written as meta.cvrsplat.layers_sha256; filled by
-  // write_sheet_files, left out of the JSON when empty.
+  // write_encoded_sheet_files, left out of the JSON when empty.
   std::vector<std::pair<std::string, std::string>> layer_sha256;
 };
 
@@ -104,6 +104,23 @@ core::Result<std::vector<std::string>> write_sheet_files(const Sheet& sheet,
                                                          const SheetMeta& meta,
                                                          const std::string& dir, int png_level,
                                                          std::span<const ExtraFile> extra = {});
+
+// The two halves of write_sheet_files, for a caller that writes one sheet's
+// PNGs under several names (designs that draw the same pixels):
+// encode_sheet makes every layer's PNG and its SHA-256 (NAME and DIR only
+// name the file in an Error); write_encoded_sheet_files writes them, the
+// JSONs for META's name and EXTRA as one group. The JSONs read SHEET's
+// layout (cells, sizes, facings, frames), not its pixels.
+struct EncodedSheet {
+  std::vector<std::vector<uint8_t>> pngs;                        // per layer, in file order
+  std::vector<std::pair<std::string, std::string>> layer_sha256;  // SheetMeta::layer_sha256
+};
+core::Result<EncodedSheet> encode_sheet(const Sheet& sheet, const SheetSpec& spec, const std::string& name,
+                                        const std::string& dir, int png_level);
+core::Result<std::vector<std::string>> write_encoded_sheet_files(const Sheet& sheet, const SheetSpec& spec,
+                                                                 const SheetMeta& meta, const EncodedSheet& encoded,
+                                                                 const std::string& dir,
+                                                                 std::span<const ExtraFile> extra = {});
 
 // Checks a sheet JSON against the PNGs beside it: every layer named in
 // meta.cvrsplat.layers must exist and hash to its meta.cvrsplat.layers_sha256

@@ -1,12 +1,15 @@
 // Unit sheets on the batch runner (units/unit_sheet_job.h): the same
-// bytes on 1 and 3 threads with one shared ModelCache, and a unit with a
-// missing file fails alone. Labelled "batch": .ci/test runs it under TSan.
+// bytes on 1 and 3 threads with one shared ModelCache, a unit with a
+// missing file fails alone, and designs of one scene share its sheet
+// (units/drawn_sheets.h) with the bytes of drawing each alone. Labelled
+// "batch": .ci/test runs it under TSan.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "render/stage_stats.h"
 #include "units/unit_catalogue.h"
 #include "units/unit_sheet_job.h"
 #include "tests/testutil.h"
@@ -60,6 +63,75 @@ TEST(UnitBatch, SameBytesOnAnyThreadCount) {
     else EXPECT_TRUE(bytes == first) << "output differs between 1 and " << threads << " threads";
   }
   EXPECT_EQ(first.size(), 9u * 5u);  // sheet PNG, indexed PNG and their JSONs, unit JSON
+}
+
+// The files of SPECS' jobs run on THREADS workers with one ModelCache, in
+// job order; VIEWS: how many views the jobs had.
+std::vector<std::vector<std::string>> run_units(const units::UnitData& data, const std::vector<units::UnitSpec>& specs,
+                                                const fs::path& out, int threads, long long* views = nullptr) {
+  fs::remove_all(out);
+  fs::create_directories(out);
+  sheet::SheetJobOptions opt;
+  opt.out_dir = out.string();
+  opt.spec.indexed = true;
+  auto cache = std::make_shared<units::ModelCache>();
+  std::vector<std::unique_ptr<sheet::BatchJob>> jobs;
+  for (const auto& s : specs) jobs.push_back(units::make_unit_sheet_job(data, cache, s, opt, true));
+  sheet::BatchOptions bo;
+  bo.jobs = threads;
+  bo.progress = sheet::Progress::none;
+  bo.quiet = true;
+  const sheet::BatchReport r = sheet::run_batch(jobs, bo);
+  EXPECT_EQ(r.failed, 0);
+  if (views) *views = r.views;
+  std::vector<std::vector<std::string>> bytes;
+  for (const auto& files : r.written) {
+    bytes.emplace_back();
+    for (const auto& p : files) bytes.back().push_back(slurp(p));
+  }
+  return bytes;
+}
+
+// A Speeder with the Probability Sheath draws what the one without armour
+// draws (the sheath's overlay pass is not in sheets): the second design takes
+// the first's sheet, and every file equals the one its design writes alone.
+TEST(UnitBatch, DesignsOfOneSceneShareTheirSheet) {
+  if (test::smac_dir().empty()) GTEST_SKIP() << "no ../shared/testdata/smac";
+  auto data = units::load_unit_data(test::smac_dir());
+  ASSERT_TRUE(data) << data.error().to_string();
+  units::CatalogueFilter f;
+  f.chassis = {units::kSpeeder};
+  f.weapons = {1};
+  f.reactors = {1};
+  f.armours = {0, 5};
+  const auto specs = units::unit_catalogue(data->components, f);
+  ASSERT_EQ(specs.size(), 2u);
+  const fs::path dir = fs::path(test::binary_dir()) / "unit_batch_shared";
+  // Views copied in a run (the composer copies columns of repeated poses too).
+  render::enable_stage_stats(true);
+  long long views = 0;  // of the last run
+  auto copied_in = [&](const std::vector<units::UnitSpec>& s, const std::string& name) {
+    const uint64_t before = render::stage_totals().views_copied;
+    auto files = run_units(*data, s, dir / name, 1, &views);
+    return std::make_pair(std::move(files), render::stage_totals().views_copied - before);
+  };
+  const auto [together, copied] = copied_in(specs, "together");
+  std::vector<std::vector<std::string>> alone;
+  uint64_t copied_alone = 0;
+  for (size_t i = 0; i < specs.size(); ++i) {
+    auto [files, n] = copied_in({specs[i]}, "alone" + std::to_string(i));
+    ASSERT_EQ(files.size(), 1u);
+    alone.push_back(files[0]);
+    if (i == 0) copied_alone = n;
+  }
+  render::enable_stage_stats(false);
+  EXPECT_EQ(copied, copied_alone + uint64_t(views)) << "every view of the second design is a copy";
+  ASSERT_EQ(together.size(), 2u);
+  ASSERT_EQ(together[1].size(), 5u);
+  EXPECT_EQ(together[0][0], together[1][0]);  // the same PNG
+  EXPECT_NE(together[0][2], together[1][2]);  // JSONs of their own names
+  for (size_t i = 0; i < specs.size(); ++i)
+    EXPECT_TRUE(alone[i] == together[i]) << "design " << i << " differs from drawing it alone";
 }
 
 }  // namespace

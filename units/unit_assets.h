@@ -27,6 +27,7 @@
 #include "render/prepare_cache.h"
 #include "units/colour_tables.h"
 #include "units/components.h"
+#include "units/drawn_sheets.h"
 #include "units/unit_builder.h"
 
 namespace cvrsplat::units {
@@ -65,12 +66,16 @@ class ModelCache {
   // Prepared objects of these models, shared by every sheet of the run: the
   // models are kept as long as the cache (render/prepare_cache.h).
   render::PrepareCache& prepared() { return prepared_; }
+  // Sheets drawn so far, for designs that draw the same scene (drawn_sheets.h):
+  // the jobs sharing this cache must share their sheet options too.
+  DrawnSheets& drawn() { return drawn_; }
 
  private:
   std::mutex mu_;
   std::map<std::string, std::shared_ptr<const core::Model>> models_;  // by lower-case name
   std::map<std::string, std::string> hashes_;                          // by path
   render::PrepareCache prepared_;
+  DrawnSheets drawn_;
 };
 
 struct ResolvedPart {

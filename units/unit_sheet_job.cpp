@@ -3,6 +3,7 @@
 #include <span>
 
 #include "io/sha256.h"
+#include "render/stage_stats.h"
 #include "units/unit_json.h"
 #include "units/unit_scene.h"
 
@@ -36,15 +37,28 @@ class UnitSheetJob final : public sheet::BatchJob {
       CVRSPLAT_TRY(hash, cache_->sha256(path));
       meta_.sources.push_back(sheet::SheetSource{"part " + std::to_string(i), path, std::move(hash)});
     }
+    // A design whose scene an earlier design drew takes that sheet (drawn_sheets.h); its
+    // views are still steps, each a copy (the summary counts every design's views).
+    key_ = DrawnSheets::key(scene_->scene, sheet_spec_);
+    if ((drawn_ = cache_->drawn().find(key_))) return int(drawn_->layout.cells.size());
     CVRSPLAT_TRY(builder, sheet::SheetBuilder::make(scene_->scene, sheet_spec_));
     builder_ = std::move(builder);
     return builder_->views();
   }
 
-  core::Status step(int i) override { return builder_->render(i); }
+  core::Status step(int i) override {
+    if (!drawn_) return builder_->render(i);
+    render::count_views(0, 1);
+    return core::Ok{};
+  }
 
   core::Result<std::vector<std::string>> close() override {
-    CVRSPLAT_TRY(sheet, builder_->finish());
+    if (!drawn_) {
+      CVRSPLAT_TRY(sheet, builder_->finish());
+      CVRSPLAT_TRY(encoded, sheet::encode_sheet(sheet, sheet_spec_, meta_.name, opt_.out_dir, opt_.png_level));
+      cache_->drawn().keep(key_, sheet, encoded);
+      drawn_ = std::make_shared<const DrawnSheets::Drawn>(DrawnSheets::Drawn{std::move(sheet), std::move(encoded)});
+    }
     // NAME.unit.json names the sheet's images and is committed with them (one AtomicGroup): a
     // failure leaves the unit's earlier files, never a new sheet beside an old unit.json.
     std::vector<std::string> images;
@@ -53,10 +67,11 @@ class UnitSheetJob final : public sheet::BatchJob {
     const sheet::ExtraFile unit_file{unit_.name + ".unit.json",
                                      unit_json(data_.components, unit_,
                                                data_.slot_names[static_cast<size_t>(unit_.spec.faction)], images)};
-    CVRSPLAT_TRY(written, sheet::write_sheet_files(sheet, sheet_spec_, meta_, opt_.out_dir, opt_.png_level,
-                                                   std::span(&unit_file, 1)));
+    CVRSPLAT_TRY(written, sheet::write_encoded_sheet_files(drawn_->layout, sheet_spec_, meta_, drawn_->encoded,
+                                                           opt_.out_dir, std::span(&unit_file, 1)));
     builder_.reset();
     scene_.reset();
+    drawn_.reset();
     return written;
   }
 
@@ -72,6 +87,8 @@ class UnitSheetJob final : public sheet::BatchJob {
   sheet::SheetSpec sheet_spec_;
   sheet::SheetMeta meta_;
   std::unique_ptr<sheet::SheetBuilder> builder_;
+  DrawnSheets::Key key_;
+  std::shared_ptr<const DrawnSheets::Drawn> drawn_;  // taken from an earlier design, or drawn here
 };
 
 }  // namespace
