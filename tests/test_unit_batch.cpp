@@ -26,6 +26,34 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
+// SPECS' jobs run on THREADS workers with one ModelCache into OUT (made
+// empty); BYTES: the files each job wrote, in job order.
+struct UnitRun {
+  sheet::BatchReport report;
+  std::vector<std::vector<std::string>> bytes;
+};
+UnitRun run_units(const units::UnitData& data, const std::vector<units::UnitSpec>& specs, const fs::path& out,
+                  int threads) {
+  fs::remove_all(out);
+  fs::create_directories(out);
+  sheet::SheetJobOptions opt;
+  opt.out_dir = out.string();
+  opt.spec.indexed = true;
+  auto cache = std::make_shared<units::ModelCache>();
+  std::vector<std::unique_ptr<sheet::BatchJob>> jobs;
+  for (const auto& s : specs) jobs.push_back(units::make_unit_sheet_job(data, cache, s, opt, true));
+  sheet::BatchOptions bo;
+  bo.jobs = threads;
+  bo.progress = sheet::Progress::none;
+  bo.quiet = true;
+  UnitRun run{sheet::run_batch(jobs, bo), {}};
+  for (const auto& files : run.report.written) {
+    run.bytes.emplace_back();
+    for (const auto& p : files) run.bytes.back().push_back(slurp(p));
+  }
+  return run;
+}
+
 TEST(UnitBatch, SameBytesOnAnyThreadCount) {
   if (test::smac_dir().empty()) GTEST_SKIP() << "no ../shared/testdata/smac";
   auto data = units::load_unit_data(test::smac_dir());
@@ -39,57 +67,18 @@ TEST(UnitBatch, SameBytesOnAnyThreadCount) {
   ASSERT_EQ(specs.size(), 18u);
   std::vector<std::string> first;
   for (int threads : {1, 3}) {
-    const fs::path out = fs::path(test::binary_dir()) / ("unit_batch_" + std::to_string(threads));
-    fs::remove_all(out);
-    fs::create_directories(out);
-    sheet::SheetJobOptions opt;
-    opt.out_dir = out.string();
-    opt.spec.indexed = true;
-    auto cache = std::make_shared<units::ModelCache>();
-    std::vector<std::unique_ptr<sheet::BatchJob>> jobs;
-    for (const auto& s : specs) jobs.push_back(units::make_unit_sheet_job(data.value(), cache, s, opt, true));
-    sheet::BatchOptions bo;
-    bo.jobs = threads;
-    bo.progress = sheet::Progress::none;
-    bo.quiet = true;
-    const sheet::BatchReport r = sheet::run_batch(jobs, bo);
+    const UnitRun run =
+        run_units(*data, specs, fs::path(test::binary_dir()) / ("unit_batch_" + std::to_string(threads)), threads);
+    const sheet::BatchReport& r = run.report;
     EXPECT_EQ(r.ok, 9);
     EXPECT_EQ(r.failed, 9);
     for (const auto& fl : r.failures) EXPECT_NE(fl.message.find("VFL.cvr"), std::string::npos) << fl.message;
     std::vector<std::string> bytes;
-    for (const auto& files : r.written)
-      for (const auto& p : files) bytes.push_back(slurp(p));
+    for (const auto& files : run.bytes) bytes.insert(bytes.end(), files.begin(), files.end());
     if (first.empty()) first = bytes;
     else EXPECT_TRUE(bytes == first) << "output differs between 1 and " << threads << " threads";
   }
   EXPECT_EQ(first.size(), 9u * 5u);  // sheet PNG, indexed PNG and their JSONs, unit JSON
-}
-
-// The files of SPECS' jobs run on THREADS workers with one ModelCache, in
-// job order; VIEWS: how many views the jobs had.
-std::vector<std::vector<std::string>> run_units(const units::UnitData& data, const std::vector<units::UnitSpec>& specs,
-                                                const fs::path& out, int threads, long long* views = nullptr) {
-  fs::remove_all(out);
-  fs::create_directories(out);
-  sheet::SheetJobOptions opt;
-  opt.out_dir = out.string();
-  opt.spec.indexed = true;
-  auto cache = std::make_shared<units::ModelCache>();
-  std::vector<std::unique_ptr<sheet::BatchJob>> jobs;
-  for (const auto& s : specs) jobs.push_back(units::make_unit_sheet_job(data, cache, s, opt, true));
-  sheet::BatchOptions bo;
-  bo.jobs = threads;
-  bo.progress = sheet::Progress::none;
-  bo.quiet = true;
-  const sheet::BatchReport r = sheet::run_batch(jobs, bo);
-  EXPECT_EQ(r.failed, 0);
-  if (views) *views = r.views;
-  std::vector<std::vector<std::string>> bytes;
-  for (const auto& files : r.written) {
-    bytes.emplace_back();
-    for (const auto& p : files) bytes.back().push_back(slurp(p));
-  }
-  return bytes;
 }
 
 // A Speeder with the Probability Sheath draws what the one without armour
@@ -112,8 +101,10 @@ TEST(UnitBatch, DesignsOfOneSceneShareTheirSheet) {
   long long views = 0;  // of the last run
   auto copied_in = [&](const std::vector<units::UnitSpec>& s, const std::string& name) {
     const uint64_t before = render::stage_totals().views_copied;
-    auto files = run_units(*data, s, dir / name, 1, &views);
-    return std::make_pair(std::move(files), render::stage_totals().views_copied - before);
+    UnitRun run = run_units(*data, s, dir / name, 1);
+    EXPECT_EQ(run.report.failed, 0);
+    views = run.report.views;
+    return std::make_pair(std::move(run.bytes), render::stage_totals().views_copied - before);
   };
   const auto [together, copied] = copied_in(specs, "together");
   std::vector<std::vector<std::string>> alone;
