@@ -20,6 +20,11 @@
 // winners are depth-tested, in stream order; colours are looked up only for
 // pixels that are written. A 2×2 block with the same top-left pixel covers
 // the same four pixels with the same depth, so the same reduction holds.
+// For 1×1 footprints on AVX-512 with conflict detection the reduction
+// joins every lane of a pixel, adjacent or not (ConflictWinners): footprints
+// of different pixels do not overlap, so plots commute within a vector.
+// 2×2 blocks of neighbouring pixels overlap, so there only adjacent lanes
+// join: a later tie moved ahead of a plot in between would win wrongly.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "render/splat_hwy.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -259,6 +264,47 @@ HWY_INLINE void WalkVectors(D d, const PreparedView& v, const PreparedObject& o,
   }
 }
 
+// Re-evaluated on every pass of foreach_target.
+#undef CVRSPLAT_SPLAT_CONFLICT
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3 && !defined(CVRSPLAT_NO_CONFLICT)
+#define CVRSPLAT_SPLAT_CONFLICT 1
+// Highway 1.0.3's AVX3 target does not enable AVX-512CD; DrawRuns is
+// compiled with it and takes the conflict path only when the CPU has it.
+HWY_PUSH_ATTRIBUTES(HWY_TARGET_STR ",avx512cd")
+inline bool has_conflict_detection() {
+  static const bool yes = __builtin_cpu_supports("avx512cd");
+  return yes;
+}
+
+// 1×1 footprints only: the winner of each pixel within one vector of 16
+// plots is its smallest key (depth·256 + voxel), whichever lanes hit it,
+// adjacent or not: plots of different pixels commute and the key orders
+// equal depths by stream order (issue 18, "compositing is order-free").
+// vpconflictd links every lane to the nearest earlier lane of the same
+// offset; 4 steps of pointer jumping carry the minimum of each group of up
+// to 16 lanes to its last lane. The last lanes are the first of their
+// groups in reversed lane order (a second vpconflictd), which is cheaper
+// than OR-ing the 16 conflict masks together. OFF must be ≥ 0 exactly in
+// the lanes inside the canvas. Returns OFF and KEY in reversed lane order
+// and the mask of the winners among them, which hit distinct pixels.
+HWY_INLINE __mmask16 ConflictWinners(__m512i& off, __m512i& key) {
+  const __m512i lane = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i earlier = _mm512_conflict_epi32(off);
+  const __mmask16 linked = _mm512_test_epi32_mask(earlier, earlier);
+  // The nearest earlier lane of the group (31 − lzcnt), or the lane itself.
+  __m512i link = _mm512_mask_sub_epi32(lane, linked, _mm512_set1_epi32(31), _mm512_lzcnt_epi32(earlier));
+  for (int step = 0; step < 4; ++step) {  // lane i: min over 2^(step+1) members
+    key = _mm512_min_epu32(key, _mm512_permutexvar_epi32(link, key));
+    if (step < 3) link = _mm512_permutexvar_epi32(link, link);
+  }
+  const __m512i reversed = _mm512_setr_epi32(15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1, 0);
+  off = _mm512_permutexvar_epi32(reversed, off);
+  key = _mm512_permutexvar_epi32(reversed, key);
+  const __m512i later = _mm512_conflict_epi32(off);
+  return _mm512_mask_testn_epi32_mask(_mm512_cmpge_epi32_mask(off, _mm512_setzero_si512()), later, later);
+}
+#endif
+
 // The run path for 1×1 and 2×2 footprints (see the top of the file); needs
 // offsets_usable.
 template <detail::Foot F>
@@ -268,8 +314,11 @@ void DrawRuns(const PreparedView& v, const PreparedObject& o, detail::Plotter& p
   const size_t N = hn::Lanes(d);
   const core::Voxels& vox = o.lod->voxels;
   const auto wlim = hn::Set(du, uint32_t(p.width - 1)), hlim = hn::Set(du, uint32_t(p.height - 1));
-  const auto vstride = hn::Set(d, int32_t(p.ds)), none = hn::Set(d, -1);
+  const auto vstride = hn::Set(d, int32_t(p.ds));
   const auto lane = hn::Iota(d, 0);
+  // Lanes off the canvas (or past the block) get distinct negative offsets,
+  // so that they form no group (ConflictWinners) or run.
+  const auto none = hn::Sub(hn::Set(d, -1), lane);
   // Lane permutations: the lane s further on (the last lane past the end,
   // which is a later voxel too) for the scan, and the previous lane.
   alignas(64) int32_t idx[64];
@@ -291,6 +340,9 @@ void DrawRuns(const PreparedView& v, const PreparedObject& o, detail::Plotter& p
   };
 
   size_t winners = 0;
+#ifdef CVRSPLAT_SPLAT_CONFLICT
+  const bool conflict = has_conflict_detection();
+#endif
   const auto vec = [&](uint32_t k, uint32_t j, uint32_t n, auto active, auto px, auto py, auto pz) {
     const auto cx = hn::ShiftRight<8>(px), cy = hn::ShiftRight<8>(py);
     const auto in = hn::And(active, hn::RebindMask(d, hn::And(hn::Lt(hn::BitCast(du, cx), wlim),
@@ -319,14 +371,22 @@ void DrawRuns(const PreparedView& v, const PreparedObject& o, detail::Plotter& p
     const auto off = hn::IfThenElse(in, hn::Add(hn::Mul(cy, vstride), cx), none);
     auto key = hn::Or(hn::BitCast(d, hn::ShiftLeft<8>(hn::ShiftRight<16>(hn::BitCast(du, pz)))),
                       hn::Add(lane, hn::Set(d, int32_t(j))));
-    auto end = hn::VecFromMask(d, hn::Or(last_lane, hn::Ne(hn::TableLookupLanes(off, next1), off)));
-    if (N > 1) scan(key, end, next1);
-    if (N > 2) scan(key, end, next2);
-    if (N > 4) scan(key, end, next4);
-    if (N > 8) scan(key, end, next8);
-    for (size_t s = 16; s < N; s *= 2) scan(key, end, table(int(s)));
-    const auto start = hn::And(in, hn::Or(first_lane, hn::Ne(hn::TableLookupLanes(off, prev), off)));
     auto won = off;
+    decltype(hn::FirstN(d, 0)) start;
+#ifdef CVRSPLAT_SPLAT_CONFLICT
+    if (F == detail::Foot::small && conflict) {
+      start.raw = ConflictWinners(won.raw, key.raw);
+    } else
+#endif
+    {
+      auto end = hn::VecFromMask(d, hn::Or(last_lane, hn::Ne(hn::TableLookupLanes(off, next1), off)));
+      if (N > 1) scan(key, end, next1);
+      if (N > 2) scan(key, end, next2);
+      if (N > 4) scan(key, end, next4);
+      if (N > 8) scan(key, end, next8);
+      for (size_t s = 16; s < N; s *= 2) scan(key, end, table(int(s)));
+      start = hn::And(in, hn::Or(first_lane, hn::Ne(hn::TableLookupLanes(off, prev), off)));
+    }
     CompressBoth(d, start, won, key);
     hn::StoreU(won, d, b.win_off + winners);
     hn::StoreU(hn::BitCast(du, key), du, b.win_key + winners);
@@ -338,6 +398,9 @@ void DrawRuns(const PreparedView& v, const PreparedObject& o, detail::Plotter& p
   };
   WalkVectors(d, v, o, b.tail, vec, block_end);
 }
+#ifdef CVRSPLAT_SPLAT_CONFLICT
+HWY_POP_ATTRIBUTES
+#endif
 
 PositionBounds ObjectBoundsSimd(const PreparedView& v, const PreparedObject& o) {
   const hn::ScalableTag<int32_t> d;
