@@ -63,8 +63,14 @@ def main(src, out_md, out_png):
     if dec:
         targets.append(("decode, all 100 files in turn (past L2; for information)",
                         f"{fmt_rate(dec)} voxels/s", dec >= 1.5e9))
-    sp = best("BM_Splat/simd/")
-    targets.append(("SIMD splat ≥ 1.5 G voxels/s (1-px splats)", f"best case {fmt_rate(sp)} voxels/s" if sp else "–", sp and sp >= 1.5e9))
+    # The target is for the game's models (issue 18 item 5: real 1-px views);
+    # the synthetic solid boxes, mostly hidden voxels, are shown beside it.
+    real = [rate(b, "voxels/s") for n, b in med.items()
+            if n.startswith("BM_Splat/simd/") and "/synthetic_" not in n and rate(b, "voxels/s")]
+    sp, syn = (max(real) if real else None), best("BM_Splat/simd/synthetic_")
+    targets.append(("SIMD splat ≥ 1.5 G voxels/s (real 1-px views)",
+                    f"best real file {fmt_rate(sp)} voxels/s (synthetic boxes: {fmt_rate(syn)})" if sp else "–",
+                    sp and sp >= 1.5e9))
     rs = []
     for n, b in med.items():
         if n.startswith("BM_Splat/simd/") and "VLIGHTS" not in n:
