@@ -110,6 +110,53 @@ TEST(SplatSimd, CoverSplatAndLongChainsMatchOnEveryTarget) {
     }
   EXPECT_EQ(chk.mismatches, 0);
 }
+
+// A chain that keeps stepping back over the voxels it has just drawn: within
+// one vector of plots the same pixel comes back in lanes that are not
+// adjacent, often at the same depth, and every voxel has its own colour, so
+// a tie won by the wrong (later) voxel shows in the index buffer. Small
+// voxels put many lanes on one pixel (the conflict resolve's long groups).
+TEST(SplatSimd, RevisitedPixelsAndTiesMatchOnEveryTarget) {
+  core::Model m = test::base_model();
+  core::Object o = test::voxel_object({}, 1.0f);
+  auto& lod = o.lods[0];
+  lod.flags = 0;
+  const int moves[][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 0, 1}, {0, 0, -1}, {1, 0, 0}, {0, 1, 0},
+                          {-1, 0, 0}, {0, -1, 0}, {1, 1, 0}, {0, 0, 1}, {-1, -1, -1}, {1, 0, 0}};
+  core::Chain c;
+  c.start = c.origin = {0, 0, 0};
+  int16_t p[3] = {0, 0, 0};
+  for (int i = 0; i < 700; ++i) {
+    const int* mv = moves[(i + i / 37) % 12];
+    p[0] = int16_t(p[0] + mv[0]); p[1] = int16_t(p[1] + mv[1]); p[2] = int16_t(p[2] + mv[2]);
+    lod.voxels.x.push_back(p[0]); lod.voxels.y.push_back(p[1]); lod.voxels.z.push_back(p[2]);
+    lod.voxels.normal.push_back(uint16_t((i * 37) % 2048));
+    lod.voxels.colour.push_back(uint8_t(i));
+    lod.voxels.dir.push_back(uint8_t(test::dir_of(mv[0], mv[1], mv[2])));
+  }
+  c.count = c.entries = 700;
+  lod.chains = {c};
+  Checker chk;
+  render::PreparedView view;
+  for (float upp : {0.25f, 1.0f, 4.0f}) {
+    lod.units_per_voxel = upp;
+    core::Model mm = m;
+    mm.objects = {o};
+    for (int zoom : {-8, 0, 16})
+      for (int facing = 0; facing < 8; ++facing) {
+        render::ViewSpec spec;
+        spec.zoom = zoom;
+        spec.facing = facing;
+        spec.colour = render::ColourPath::material;
+        render::prepare_view(render::Scene::of(mm), spec, render::game_cell(zoom), view);
+        chk.check(view, mm.palette,
+                  "revisits upp " + std::to_string(upp) + " zoom " + std::to_string(zoom) + " facing " +
+                      std::to_string(facing));
+      }
+  }
+  EXPECT_EQ(chk.mismatches, 0);
+  EXPECT_GT(chk.ref.clip.voxels, 0u);
+}
 #endif
 
 }  // namespace
