@@ -2,7 +2,7 @@
 # reader and writer, the voxel walk (scalar reference + Highway kernel), the
 # checked input-file reader and the error values. No rendering, no images, no
 # game folders.
-cvrsplat_library(core SOURCES chunks.cpp error.cpp text.cpp model.cpp cvr_read.cpp file_read.cpp walk_scalar.cpp cvr_write.cpp)
+cvrsplat_library(core SOURCES arena.cpp chunks.cpp error.cpp text.cpp model.cpp cvr_read.cpp file_read.cpp walk_scalar.cpp cvr_write.cpp)
 if(CVRSPLAT_FORCE_SCALAR)
   # Public: core/walk.h and render/splat.h declare the SIMD kernels only without it.
   target_compile_definitions(cvrsplat_core PUBLIC CVRSPLAT_FORCE_SCALAR=1)

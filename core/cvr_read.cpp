@@ -165,6 +165,10 @@ class ModelDecoder {
     Reader::Scope scope(r_, "FILE");
     CVRSPLAT_RETURN_IF_ERROR(r_.children(
         Span{kChunkHeader, size}, [&](uint32_t tag, uint64_t at, Span s) { return file_child(tag, at, s); }));
+    if (!m_.has_palette) {  // Model(Unfilled) left them unwritten
+      m_.palette = {};
+      m_.shade = {};
+    }
     return Ok{};
   }
 
@@ -281,13 +285,17 @@ class ModelDecoder {
                                    std::to_string(m_.frames) + " frames need " + std::to_string(need));
     const uint32_t f = m_.frames;
     if (tag == kTagObjectFlag) {
-      anim.flags.assign(r_.data() + s.begin, r_.data() + s.begin + f);
+      anim.flags = array<uint8_t>(f, at);
+      anim.flags.resize(f);
+      if (f) std::memcpy(anim.flags.data(), r_.data() + s.begin, f);  // empty: no data()
     } else if (tag == kTagObjectLocation) {
+      anim.location = array<Vec3f>(f, at);
       anim.location.resize(f);
-      if (f) r_.copy_le(s.begin, anim.location.front().data(), 3 * size_t(f));  // empty: no data()
+      if (f) r_.copy_le(s.begin, anim.location.data()->data(), 3 * size_t(f));
     } else {
+      anim.matrix = array<Mat3f>(f, at);
       anim.matrix.resize(f);
-      if (f) r_.copy_le(s.begin, anim.matrix.front().data(), 9 * size_t(f));
+      if (f) r_.copy_le(s.begin, anim.matrix.data()->data(), 9 * size_t(f));
     }
     return Ok{};
   }
@@ -321,9 +329,18 @@ class ModelDecoder {
                                       "the " + std::to_string(s.size() - o) + " bytes left");
       const uint64_t data_end = s.begin + block_end - kBlockPadding;  // absolute
       uint64_t p = h + kVoxelHeaderSize;
-      blk.voxels.resize((data_end - p) / 3);  // an upper bound, set by the bytes present
       used_ = 0;
       if (blk.jump_groups()) {
+        // The arrays are carved from the arena at their final size, counted
+        // by hopping the group headers first (one read per group).
+        uint64_t entries = 0, groups = 0;
+        for (uint64_t g = p; g + kJumpHeaderSize <= data_end; ++groups) {
+          const uint64_t n = r_.u32(g + 0x18), q = g + kJumpHeaderSize;
+          if (n * 3 > data_end - q) break;  // the walk below reports it
+          entries += n;
+          g = q + 3 * n;
+        }
+        carve(blk, entries, groups, h);
         while (p + kJumpHeaderSize <= data_end) {
           Chain c;
           c.header_offset = uint32_t(p);
@@ -362,6 +379,7 @@ class ModelDecoder {
           return r_.error(h + 0x26, "VOXEL_HEADER claims " + std::to_string(c.entries) +
                                         " entries, only " + std::to_string((data_end - p) / 3) +
                                         " fit before the padding");
+        carve(blk, c.entries, 1, h);
         CVRSPLAT_RETURN_IF_ERROR(walk(blk, c, p));
         blk.chains.push_back(c);
       }
@@ -393,6 +411,10 @@ class ModelDecoder {
   // entry at a time is walked, after checking where its step leads.
   Status walk(LodBlock& blk, Chain& c, uint64_t q) {
     Voxels& v = blk.voxels;
+    if (c.entries > v.x.capacity() - used_) {  // more than counted: never with carve's count
+      v.resize(used_);
+      v.reserve(used_ + c.entries);
+    }
     c.first = uint32_t(used_);
     WalkPos pos{c.start[0], c.start[1], c.start[2]};
     uint64_t i = 0;
@@ -424,6 +446,34 @@ class ModelDecoder {
     return Ok{};
   }
 
+  // Arrays of a LOD block from the arena: `voxels` voxels (STOPs included,
+  // so an upper bound) and `chains` chains.
+  void carve(LodBlock& blk, uint64_t voxels, uint64_t chains, uint64_t at) {
+    Voxels& v = blk.voxels;
+    v.x = array<int16_t>(voxels, at);
+    v.y = array<int16_t>(voxels, at);
+    v.z = array<int16_t>(voxels, at);
+    v.normal = array<uint16_t>(voxels, at);
+    v.colour = array<uint8_t>(voxels, at);
+    v.dir = array<uint8_t>(voxels, at);
+    blk.chains = array<Chain>(chains, at);
+  }
+
+  // n elements from the Model's arena for data read at or after `at`. The
+  // first request sizes the arena's block for the rest of the file: the
+  // arrays carved from its bytes are at most 10/3 of them (10 bytes per
+  // 3-byte entry; chains, tracks and alignment take less per byte of the
+  // headers and tracks they come from), so one block holds the whole model
+  // and the memory bound of cvr_read.h holds.
+  template <class T>
+  PodArray<T> array(uint64_t n, uint64_t at) {
+    if (!arena_sized_) {
+      m_.arena.set_next_block(size_t((r_.file_size() - at) * 10 / 3 + 64));
+      arena_sized_ = true;
+    }
+    return m_.arena.array<T>(size_t(n));
+  }
+
   Error bad_code(uint64_t at, uint32_t d) const {
     return r_.error(at, "direction code " + std::to_string(d) + " (expected 0..26)");
   }
@@ -431,6 +481,7 @@ class ModelDecoder {
   Reader r_;
   Model& m_;
   bool have_frames_ = false;
+  bool arena_sized_ = false;
   size_t used_ = 0;  // voxels written into the current block
 };
 
@@ -472,7 +523,7 @@ class TreeLister {
 Result<Model> read_cvr(std::span<const uint8_t> bytes, const std::string& label) {
   // Decoded in place and returned by NRVO: a Model holds ~20 KiB of tables,
   // and moving it twice cost more than decoding a small file's voxels.
-  Result<Model> out{std::in_place};
+  Result<Model> out{std::in_place, Model::Unfilled{}};
   if (Status s = ModelDecoder(bytes, label, *out).run(); !s) out = Result<Model>(std::move(s.error()));
   return out;
 }

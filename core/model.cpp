@@ -23,7 +23,7 @@ void Voxels::clear() {
 
 bool LodBlock::fills_bbox() const {
   if (voxels.size() == 0) return bbox_extent[0] == 0 && bbox_extent[1] == 0 && bbox_extent[2] == 0;
-  const PodVector<int16_t>* axes[3] = {&voxels.x, &voxels.y, &voxels.z};
+  const PodArray<int16_t>* axes[3] = {&voxels.x, &voxels.y, &voxels.z};
   for (int a = 0; a < 3; ++a) {
     auto [lo, hi] = std::minmax_element(axes[a]->begin(), axes[a]->end());
     if (*lo != bbox_min[a] || int(*hi) != int(bbox_min[a]) + int(bbox_extent[a]) - 1) return false;

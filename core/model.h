@@ -11,13 +11,11 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <memory>
-#include <new>
 #include <optional>
 #include <string>
-#include <type_traits>
-#include <utility>
 #include <vector>
+
+#include "core/arena.h"
 
 namespace cvrsplat::core {
 
@@ -35,30 +33,13 @@ inline constexpr uint32_t kFlagJumpGroups = 2;  // jump groups follow the header
 inline constexpr uint32_t kFlagSubBlocks = 4;   // never seen; unsupported
 inline constexpr uint32_t kFlagStop = 8;        // each group/chain ends with a STOP entry
 
-// std::allocator that default-initialises: resize() of a vector of these
-// leaves new elements unwritten instead of zeroing them, because the decoder
-// sizes each voxel array to an upper bound and then writes every element it
-// keeps (a zero fill cost a quarter of the decode time).
-template <class T>
-struct DefaultInitAllocator : std::allocator<T> {
-  template <class U>
-  struct rebind { using other = DefaultInitAllocator<U>; };
-  using std::allocator<T>::allocator;
-  template <class U>
-  void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>) { ::new (static_cast<void*>(p)) U; }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) { ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...); }
-};
-template <class T>
-using PodVector = std::vector<T, DefaultInitAllocator<T>>;
-
 // Voxels of one LOD block in stream order, STOP entries left out.
 // dir is the direction code (0..25) of the step taken *before* plotting.
 struct Voxels {
-  PodVector<int16_t> x, y, z;   // c0, c1, c2
-  PodVector<uint16_t> normal;   // 11-bit code 0..2047 (§3.1)
-  PodVector<uint8_t> colour;    // material index into shade[level][colour]
-  PodVector<uint8_t> dir;       // 0..25
+  PodArray<int16_t> x, y, z;   // c0, c1, c2
+  PodArray<uint16_t> normal;   // 11-bit code 0..2047 (§3.1)
+  PodArray<uint8_t> colour;    // material index into shade[level][colour]
+  PodArray<uint8_t> dir;       // 0..25
 
   size_t size() const { return x.size(); }
   void reserve(size_t n);
@@ -89,7 +70,7 @@ struct LodBlock {
   Vec3s start{};                // +0x20 chain start (plain chains)
   uint32_t declared_count = 0;  // +0x26 (meaning depends on flags, §1.3)
   uint64_t file_offset = 0;     // absolute offset of the header
-  std::vector<Chain> chains;    // jump groups in file order, or one plain chain
+  PodArray<Chain> chains;       // jump groups in file order, or one plain chain
   Voxels voxels;
 
   bool jump_groups() const { return (flags & kFlagJumpGroups) != 0; }
@@ -102,12 +83,15 @@ struct LodBlock {
 };
 
 struct Animation {
-  std::vector<uint8_t> flags;     // per frame; bit 0x80 hides the object
-  std::vector<Vec3f> location;    // per frame, scene units
-  std::vector<Mat3f> matrix;      // per frame, row-major
+  PodArray<uint8_t> flags;     // per frame; bit 0x80 hides the object
+  PodArray<Vec3f> location;    // per frame, scene units
+  PodArray<Mat3f> matrix;      // per frame, row-major
 };
 
 struct Object {
+  // User-provided, so that value-initialisation (the decoder's emplace_back)
+  // runs only the member initialisers instead of zeroing all of it first.
+  Object() {}  // NOLINT(modernize-use-equals-default)
   std::string name;
   std::vector<LodBlock> lods;  // empty: no geometry
   Animation anim;
@@ -127,11 +111,21 @@ struct UnknownChunk {
   uint64_t offset = 0;
 };
 
+// Storage (core/arena.h): a decoded Model's voxel arrays, chains and
+// animation tracks are views into its `arena` (one block, sized from the
+// input); a Model built by code owns them array by array. Either way the
+// arrays live as long as the Model, and moving the Model keeps them valid.
+// Copying a Model or an Object deep-copies: the copy owns its arrays. A part
+// *moved* out of a decoded Model still views that Model's arena, so it must
+// not outlive it (copy it instead).
 struct Model {
-  // User-provided, so that value-initialisation (Result's in-place
-  // construction, std::optional) does not zero all ~20 KiB before the member
-  // initialisers run: the decoder overwrites the tables anyway.
-  Model() {}  // NOLINT(modernize-use-equals-default)
+  Model() : palette{}, shade{} {}
+  // The decoder's: palette and shade left unwritten (zeroing them cost a
+  // tenth of a small file's decode); it copies them from PALETTE_DATA, or
+  // zeroes them when the file has none.
+  struct Unfilled {};
+  explicit Model(Unfilled) {}
+  Arena arena;  // first, so that it is destroyed after the arrays that view it
   float version = 10.1f;
   std::string db_name;
   std::string palette_name;
@@ -141,8 +135,8 @@ struct Model {
   bool has_palette = true;
   uint8_t first_index = 10;
   uint8_t last_index = 245;
-  std::array<std::array<uint8_t, 3>, kColours> palette{};  // RGB
-  std::array<uint8_t, kLevels * kColours> shade{};         // [level][colour] -> palette index
+  std::array<std::array<uint8_t, 3>, kColours> palette;  // RGB (zero in Model())
+  std::array<uint8_t, kLevels * kColours> shade;         // [level][colour] -> palette index (zero in Model())
   std::optional<Material> material;
   uint32_t declared_objects = 0;  // OBJECT_COUNTER
   uint32_t frames = 0;            // FRAME_COUNTER

@@ -175,18 +175,18 @@ TEST(CvrRead, PlainChainMovesThenPlotsAndSkipsStop) {
   EXPECT_EQ(b.flags, core::kFlagStop);
   EXPECT_FLOAT_EQ(b.units_per_voxel, 2.f);
   ASSERT_EQ(b.voxels.size(), 3u);
-  EXPECT_EQ(b.voxels.x, (core::PodVector<int16_t>{6, 7, 7}));
-  EXPECT_EQ(b.voxels.y, (core::PodVector<int16_t>{5, 5, 6}));
-  EXPECT_EQ(b.voxels.z, (core::PodVector<int16_t>{5, 5, 5}));
-  EXPECT_EQ(b.voxels.normal, (core::PodVector<uint16_t>{1207, 5, 2047}));
-  EXPECT_EQ(b.voxels.colour, (core::PodVector<uint8_t>{72, 6, 255}));
-  EXPECT_EQ(b.voxels.dir, (core::PodVector<uint8_t>{21, 21, 15}));
+  EXPECT_EQ(b.voxels.x, (core::PodArray<int16_t>{6, 7, 7}));
+  EXPECT_EQ(b.voxels.y, (core::PodArray<int16_t>{5, 5, 6}));
+  EXPECT_EQ(b.voxels.z, (core::PodArray<int16_t>{5, 5, 5}));
+  EXPECT_EQ(b.voxels.normal, (core::PodArray<uint16_t>{1207, 5, 2047}));
+  EXPECT_EQ(b.voxels.colour, (core::PodArray<uint8_t>{72, 6, 255}));
+  EXPECT_EQ(b.voxels.dir, (core::PodArray<uint8_t>{21, 21, 15}));
   ASSERT_EQ(b.chains.size(), 1u);
   EXPECT_EQ(b.chains[0].entries, 4u);
   EXPECT_EQ(b.chains[0].count, 3u);
   EXPECT_TRUE(b.fills_bbox());
   // Animation: exactly sized by the frame count; frame 1 hidden.
-  EXPECT_EQ(o.anim.flags, (std::vector<uint8_t>{0, 0x80}));
+  EXPECT_EQ(o.anim.flags, (core::PodArray<uint8_t>{0, 0x80}));
   EXPECT_FLOAT_EQ(o.anim.location[1][1], 2.f);
   EXPECT_FLOAT_EQ(o.anim.matrix[1][4], 1.f);
 }
@@ -227,7 +227,7 @@ TEST(CvrRead, JumpGroupsStartAtOriginPlusOffset) {
   const auto m = decode_ok(file({object("j", block(s), 1)}, 1));
   const auto& b = m.objects[0].lods[0];
   ASSERT_EQ(b.chains.size(), 2u);
-  EXPECT_EQ(b.voxels.x, (core::PodVector<int16_t>{0, 1, 11}));
+  EXPECT_EQ(b.voxels.x, (core::PodArray<int16_t>{0, 1, 11}));
   EXPECT_EQ(b.chains[1].start, (core::Vec3s{10, 0, 0}));
   EXPECT_EQ(b.chains[1].first, 2u);
   EXPECT_EQ(b.chains[1].count, 1u);
@@ -409,12 +409,12 @@ TEST(CvrRead, ChainAlongTheInt16EdgeDecodes) {
   const auto m = decode_ok(file({object("o", block(s), 1)}, 1));
   ASSERT_EQ(m.objects.size(), 1u);
   const auto& v = m.objects[0].lods[0].voxels;
-  EXPECT_EQ(v.x, (core::PodVector<int16_t>{32767, 32766, 32767}));
-  EXPECT_EQ(v.y, (core::PodVector<int16_t>{1, 1, 1}));
-  EXPECT_EQ(v.z, (core::PodVector<int16_t>{-32768, -32768, -32768}));
-  EXPECT_EQ(v.normal, (core::PodVector<uint16_t>{1, 3, 5}));
-  EXPECT_EQ(v.colour, (core::PodVector<uint8_t>{2, 4, 6}));
-  EXPECT_EQ(v.dir, (core::PodVector<uint8_t>{15, 4, 21}));
+  EXPECT_EQ(v.x, (core::PodArray<int16_t>{32767, 32766, 32767}));
+  EXPECT_EQ(v.y, (core::PodArray<int16_t>{1, 1, 1}));
+  EXPECT_EQ(v.z, (core::PodArray<int16_t>{-32768, -32768, -32768}));
+  EXPECT_EQ(v.normal, (core::PodArray<uint16_t>{1, 3, 5}));
+  EXPECT_EQ(v.colour, (core::PodArray<uint8_t>{2, 4, 6}));
+  EXPECT_EQ(v.dir, (core::PodArray<uint8_t>{15, 4, 21}));
 }
 
 TEST(CvrReadErrors, LodOffsetMustPointForward) {

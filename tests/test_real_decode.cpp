@@ -51,6 +51,59 @@ TEST(RealDecode, AllFilesWithTheDocumentedTotals) {
   EXPECT_EQ(material, 9u);
 }
 
+// core/model.h "Storage": a decoded model's arrays are views into one arena
+// block, sized by the bound of cvr_read.cpp (10/3 of the bytes after the
+// first array's chunk); a copy owns its arrays, and a moved Model keeps its
+// views valid after the object it was moved from is gone (ASan checks it).
+TEST(RealDecode, EachModelIsOneArenaBlock) {
+  REQUIRE_SMAC();
+  size_t checked = 0;
+  for (const auto& path : test::smac_cvr_files()) {
+    core::Model copy, moved;
+    size_t arrays = 0, borrowed = 0;
+    {
+      auto bytes = core::read_file_bytes(path);
+      ASSERT_TRUE(bytes.ok());
+      auto m = core::read_cvr(*bytes);
+      ASSERT_TRUE(m.ok()) << m.error().to_string();
+      auto count = [&](const auto& a) {
+        arrays += !a.empty();
+        borrowed += !a.empty() && a.borrowed();
+      };
+      for (const auto& o : m->objects) {
+        for (const auto& b : o.lods) {
+          const auto& v = b.voxels;
+          count(v.x), count(v.y), count(v.z), count(v.normal), count(v.colour), count(v.dir), count(b.chains);
+        }
+        count(o.anim.flags), count(o.anim.location), count(o.anim.matrix);
+      }
+      EXPECT_EQ(borrowed, arrays) << path;
+      if (arrays == 0) continue;
+      ++checked;
+      EXPECT_EQ(m->arena.blocks(), 1u) << path;
+      EXPECT_LE(m->arena.capacity(), bytes->size() * 10 / 3 + 64) << path;
+      EXPECT_LE(m->arena.used(), m->arena.capacity()) << path;
+      copy = *m;
+      moved = std::move(*m);
+    }
+    EXPECT_EQ(copy.arena.blocks(), 0u);
+    ASSERT_EQ(copy.objects.size(), moved.objects.size());
+    for (size_t i = 0; i < copy.objects.size(); ++i) {
+      const auto& a = copy.objects[i];
+      const auto& b = moved.objects[i];
+      EXPECT_EQ(a.anim.matrix, b.anim.matrix) << path;
+      ASSERT_EQ(a.lods.size(), b.lods.size());
+      for (size_t l = 0; l < a.lods.size(); ++l) {
+        EXPECT_FALSE(a.lods[l].voxels.x.borrowed());
+        EXPECT_EQ(a.lods[l].voxels.x, b.lods[l].voxels.x) << path;
+        EXPECT_EQ(a.lods[l].voxels.dir, b.lods[l].voxels.dir) << path;
+        EXPECT_EQ(a.lods[l].chains.size(), b.lods[l].chains.size()) << path;
+      }
+    }
+  }
+  EXPECT_GE(checked, 90u);
+}
+
 TEST(RealDecode, InfantryHas58ObjectsAnd17Frames) {
   REQUIRE_SMAC();
   const auto m = load("VI.cvr");
