@@ -132,7 +132,7 @@ class PodArray {
     clear();
     resize(n, v);
   }
-  template <class It>
+  template <std::input_iterator It>
   void assign(It first, It last) {
     const size_t n = size_t(std::distance(first, last));
     if (n > cap_) {
@@ -150,9 +150,10 @@ class PodArray {
  private:
   void reallocate(size_t n) {
     T* fresh = std::allocator<T>().allocate(n);
-    if (size_) std::memcpy(static_cast<void*>(fresh), data_, size_ * sizeof(T));
+    const size_t keep = size_;
+    if (keep) std::memcpy(static_cast<void*>(fresh), data_, keep * sizeof(T));
     release();
-    data_ = fresh, cap_ = n, owned_ = true;
+    data_ = fresh, size_ = keep, cap_ = n, owned_ = true;
   }
   void release() {
     if (owned_) std::allocator<T>().deallocate(data_, cap_);
