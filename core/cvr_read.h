@@ -5,7 +5,9 @@
 // what was expected). It never throws, never asserts on input, and allocates
 // at most a small multiple of the input size: every count is checked against
 // the bytes that must hold it before anything is reserved. Cost: one pass
-// over the bytes, no per-voxel allocation.
+// over the bytes; the arrays are carved from one arena block per Model
+// (core/model.h, Storage) sized from the input; what is still allocated per
+// object is its LOD list (and a name over 15 characters).
 //
 // chunk_tree lists every chunk (including unknown ones) for `cvrsplat info`,
 // down to kMaxChunkDepth levels of containers; a deeper file is an Error that
