@@ -266,7 +266,10 @@ HWY_INLINE void WalkVectors(D d, const PreparedView& v, const PreparedObject& o,
 
 // Re-evaluated on every pass of foreach_target.
 #undef CVRSPLAT_SPLAT_CONFLICT
-#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3 && !defined(CVRSPLAT_NO_CONFLICT)
+// GCC only: clang 14 does not give a function the target of a `#pragma clang attribute push`
+// nested inside foreach_target's own, so ConflictWinners would be compiled without AVX-512CD
+// (an error). Clang builds (the fuzzers) take the adjacent-run scan: the same bytes.
+#if HWY_ARCH_X86 && HWY_TARGET <= HWY_AVX3 && !defined(CVRSPLAT_NO_CONFLICT) && !HWY_COMPILER_CLANG
 #define CVRSPLAT_SPLAT_CONFLICT 1
 // Highway 1.0.3's AVX3 target does not enable AVX-512CD; DrawRuns is
 // compiled with it and takes the conflict path only when the CPU has it.
