@@ -44,6 +44,20 @@ std::string layer_name(const std::string& name, const char* suffix, const char* 
   return name + suffix + ext;
 }
 
+// The layers of SPEC in file order: role, file-name suffix, layer.
+struct Layer {
+  const char* role;
+  const char* suffix;
+  SheetLayer layer;
+};
+std::vector<Layer> sheet_layers(const SheetSpec& spec) {
+  std::vector<Layer> layers = {{"unit", "", SheetLayer::unit}};
+  if (spec.indexed) layers.push_back({"indexed", "_indexed", SheetLayer::indexed});
+  if (spec.shadow || spec.composite) layers.push_back({"shadow", "_shadow", SheetLayer::shadow});
+  if (spec.composite) layers.push_back({"composite", "_composite", SheetLayer::composite});
+  return layers;
+}
+
 Json frame_json(const Sheet& s, const SheetCell& c) {
   Json f;
   f["frame"] = rect(c.x, c.y, c.w, c.h);
@@ -93,10 +107,7 @@ Json cvrsplat_block(const Sheet& s, const SheetSpec& spec, const SheetMeta& meta
   b["colour"] = v.colour == render::ColourPath::material ? "material" : "palette";
   b["splat"] = v.splat == render::SplatMode::cover ? "cover" : "engine";
   Json layers;
-  layers["unit"] = layer_name(meta.name, "", ".png");
-  if (spec.indexed) layers["indexed"] = layer_name(meta.name, "_indexed", ".png");
-  if (spec.shadow || spec.composite) layers["shadow"] = layer_name(meta.name, "_shadow", ".png");
-  if (spec.composite) layers["composite"] = layer_name(meta.name, "_composite", ".png");
+  for (const Layer& l : sheet_layers(spec)) layers[l.role] = layer_name(meta.name, l.suffix, ".png");
   b["layers"] = layers;
   if (!meta.layer_sha256.empty()) {
     Json hashes;
@@ -167,18 +178,10 @@ std::string sheet_json(const Sheet& s, const SheetSpec& spec, const SheetMeta& m
 }
 
 std::vector<std::string> sheet_file_names(const SheetSpec& spec, const std::string& name) {
-  std::vector<std::string> out = {name + ".png", name + ".json"};
-  if (spec.indexed) {
-    out.push_back(name + "_indexed.png");
-    out.push_back(name + "_indexed.json");
-  }
-  if (spec.shadow || spec.composite) {
-    out.push_back(name + "_shadow.png");
-    out.push_back(name + "_shadow.json");
-  }
-  if (spec.composite) {
-    out.push_back(name + "_composite.png");
-    out.push_back(name + "_composite.json");
+  std::vector<std::string> out;
+  for (const Layer& l : sheet_layers(spec)) {
+    out.push_back(layer_name(name, l.suffix, ".png"));
+    out.push_back(layer_name(name, l.suffix, ".json"));
   }
   return out;
 }
@@ -211,20 +214,6 @@ const char* layer_pixel_format(std::span<const uint8_t> png) {
 }
 
 namespace {
-
-// The layers of SPEC in file order: role, file-name suffix, layer.
-struct Layer {
-  const char* role;
-  const char* suffix;
-  SheetLayer layer;
-};
-std::vector<Layer> sheet_layers(const SheetSpec& spec) {
-  std::vector<Layer> layers = {{"unit", "", SheetLayer::unit}};
-  if (spec.indexed) layers.push_back({"indexed", "_indexed", SheetLayer::indexed});
-  if (spec.shadow || spec.composite) layers.push_back({"shadow", "_shadow", SheetLayer::shadow});
-  if (spec.composite) layers.push_back({"composite", "_composite", SheetLayer::composite});
-  return layers;
-}
 
 std::string in_dir(const std::string& dir, const std::string& file) {
   return (std::filesystem::path(dir) / file).string();

@@ -42,9 +42,8 @@ std::shared_ptr<const DrawnSheets::Drawn> DrawnSheets::find(const Key& key) cons
   return nullptr;
 }
 
-void DrawnSheets::keep(const Key& key, const sheet::Sheet& sheet, const sheet::EncodedSheet& encoded) {
-  const size_t bytes = encoded_bytes(encoded);
-  if (bytes > kMaxBytes) return;
+std::shared_ptr<const DrawnSheets::Drawn> DrawnSheets::keep(const Key& key, const sheet::Sheet& sheet,
+                                                             sheet::EncodedSheet encoded) {
   auto d = std::make_shared<Drawn>();
   d->layout.cell = sheet.cell;
   d->layout.width = sheet.width;
@@ -53,15 +52,18 @@ void DrawnSheets::keep(const Key& key, const sheet::Sheet& sheet, const sheet::E
   d->layout.frames = sheet.frames;
   d->layout.cells = sheet.cells;
   d->layout.palette = sheet.palette;
-  d->encoded = encoded;
+  d->encoded = std::move(encoded);
+  const size_t bytes = encoded_bytes(d->encoded);
+  if (bytes > kMaxBytes) return d;
   std::lock_guard<std::mutex> lock(mu_);
-  if (std::any_of(kept_.begin(), kept_.end(), [&](const auto& e) { return e.first == key; })) return;
+  if (std::any_of(kept_.begin(), kept_.end(), [&](const auto& e) { return e.first == key; })) return d;
   while (!kept_.empty() && (kept_.size() >= kKeep || bytes_ + bytes > kMaxBytes)) {
     bytes_ -= encoded_bytes(kept_.front().second->encoded);
     kept_.pop_front();
   }
-  kept_.emplace_back(key, std::move(d));
+  kept_.emplace_back(key, d);
   bytes_ += bytes;
+  return d;
 }
 
 }  // namespace cvrsplat::units

@@ -44,8 +44,9 @@ class DrawnSheets {
   };
   // The sheet drawn for KEY, or null.
   std::shared_ptr<const Drawn> find(const Key& key) const;
-  // Keeps SHEET's layout (not its pixels) and ENCODED under KEY.
-  void keep(const Key& key, const sheet::Sheet& sheet, const sheet::EncodedSheet& encoded);
+  // SHEET's layout (not its pixels) and ENCODED, kept under KEY unless they
+  // are over kMaxBytes or another job kept KEY first; returned either way.
+  std::shared_ptr<const Drawn> keep(const Key& key, const sheet::Sheet& sheet, sheet::EncodedSheet encoded);
 
   static constexpr size_t kKeep = 64;
   static constexpr size_t kMaxBytes = size_t(64) << 20;

@@ -56,8 +56,7 @@ class UnitSheetJob final : public sheet::BatchJob {
     if (!drawn_) {
       CVRSPLAT_TRY(sheet, builder_->finish());
       CVRSPLAT_TRY(encoded, sheet::encode_sheet(sheet, sheet_spec_, meta_.name, opt_.out_dir, opt_.png_level));
-      cache_->drawn().keep(key_, sheet, encoded);
-      drawn_ = std::make_shared<const DrawnSheets::Drawn>(DrawnSheets::Drawn{std::move(sheet), std::move(encoded)});
+      drawn_ = cache_->drawn().keep(key_, sheet, std::move(encoded));  // the PNGs moved, not copied
     }
     // NAME.unit.json names the sheet's images and is committed with them (one AtomicGroup): a
     // failure leaves the unit's earlier files, never a new sheet beside an old unit.json.
