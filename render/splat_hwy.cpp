@@ -16,7 +16,7 @@
 // plots of one pixel leaves the same result as one plot of its first voxel
 // of minimum depth, and plots of different pixels commute. So each vector
 // reduces its runs of equal pixel offset to that voxel (a segmented
-// "first minimum" scan over key = depth·256 + voxel), and only the run
+// "first minimum" scan over key = depth·kBlock + voxel), and only the run
 // winners are depth-tested, in stream order; colours are looked up only for
 // pixels that are written. A 2×2 block with the same top-left pixel covers
 // the same four pixels with the same depth, so the same reduction holds.
@@ -42,7 +42,14 @@ namespace cvrsplat::render {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-constexpr uint32_t kBlock = 256;  // voxels computed before they are plotted
+// Voxels computed before they are plotted. A run winner's key is
+// depth << kVoxelBits | its voxel's index in the block. 1024 rather than
+// 256: fewer switches between the vector part and the winner plots (issue
+// 18 item 5, bench/NOTES.md: 4–14 % on the real files measured; 64 was
+// 15–35 % slower, 2048 and 4096 no faster than 1024). Under 32768, as the
+// 16-bit position differences of WalkVectors need.
+constexpr int kVoxelBits = 10;
+constexpr uint32_t kBlock = 1u << kVoxelBits;
 
 using Tail = int16_t[3][64];  // the last voxels of a LOD, padded for whole-vector loads
 
@@ -56,7 +63,7 @@ struct Block {
   // Run winners of the current block, in stream order (DrawRuns), with room
   // for one whole vector stored past the last one.
   alignas(64) int32_t win_off[kBlock + 64];
-  alignas(64) uint32_t win_key[kBlock + 64];  // depth << 8 | voxel index in the block
+  alignas(64) uint32_t win_key[kBlock + 64];  // depth << kVoxelBits | voxel index in the block
   Tail tail;
 };
 
@@ -112,13 +119,13 @@ template <detail::Foot F>
 void PlotWinners(const PreparedObject& o, const core::Voxels& vox, uint32_t base,
                  const detail::Plotter& p, const Block& b, size_t count) {
   const auto colour_key = [&](uint32_t key) {
-    const uint32_t k = base + (key & 0xFFu);
+    const uint32_t k = base + (key & (kBlock - 1));
     return unsigned(o.level_of_normal[vox.normal[k]]) * 256u + vox.colour[k];
   };
   const auto plot = [&](size_t w) {
     const ptrdiff_t off = b.win_off[w];
     const uint32_t key = b.win_key[w];
-    const uint16_t z = uint16_t(key >> 8);
+    const uint16_t z = uint16_t(key >> kVoxelBits);
     if constexpr (F == detail::Foot::small) {
       uint16_t& dst = p.depth[off];
       if (z >= dst) return;
@@ -151,7 +158,7 @@ void PlotWinners(const PreparedObject& o, const core::Voxels& vox, uint32_t base
   const auto low16 = hn::Set(du, 0xFFFFu);
   const auto row = hn::Set(d, int32_t(2 * p.ds));
   for (; w + N <= count; w += N) {
-    const auto z = hn::ShiftRight<8>(hn::LoadU(du, b.win_key + w));
+    const auto z = hn::ShiftRight<kVoxelBits>(hn::LoadU(du, b.win_key + w));
     const auto at = hn::ShiftLeft<1>(hn::LoadU(d, b.win_off + w));
     const auto top = hn::BitCast(du, hn::GatherOffset(d, depth_pairs, at));
     auto nearer = hn::Lt(z, hn::And(top, low16));
@@ -280,7 +287,7 @@ inline bool has_conflict_detection() {
 }
 
 // 1×1 footprints only: the winner of each pixel within one vector of 16
-// plots is its smallest key (depth·256 + voxel), whichever lanes hit it,
+// plots is its smallest key (depth·kBlock + voxel), whichever lanes hit it,
 // adjacent or not: plots of different pixels commute and the key orders
 // equal depths by stream order (issue 18, "compositing is order-free").
 // vpconflictd links every lane to the nearest earlier lane of the same
@@ -372,7 +379,7 @@ void DrawRuns(const PreparedView& v, const PreparedObject& o, detail::Plotter& p
       p.clipped += hn::CountTrue(d, out);
     }
     const auto off = hn::IfThenElse(in, hn::Add(hn::Mul(cy, vstride), cx), none);
-    auto key = hn::Or(hn::BitCast(d, hn::ShiftLeft<8>(hn::ShiftRight<16>(hn::BitCast(du, pz)))),
+    auto key = hn::Or(hn::BitCast(d, hn::ShiftLeft<kVoxelBits>(hn::ShiftRight<16>(hn::BitCast(du, pz)))),
                       hn::Add(lane, hn::Set(d, int32_t(j))));
     auto won = off;
     decltype(hn::FirstN(d, 0)) start;
