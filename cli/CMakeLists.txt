@@ -20,6 +20,10 @@ set_target_properties(cvrsplat PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BIN
 # CLI11 is header-only and every command's file includes it (cli/commands.h): one precompiled
 # header instead of parsing it in each of the files, which was most of the CLI's compile time.
 target_precompile_headers(cvrsplat PRIVATE <CLI/CLI.hpp>)
+# The files in two unity batches (one per CI core): CLI11 2.1 defines its validators as const
+# objects at namespace scope, so each file including it compiles and initialises its own copies
+# (~125 KB of code at -O3, 725 KB under ASan+UBSan, 5-9 s of CPU per file even with the PCH).
+set_target_properties(cvrsplat PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 add_executable(cvrsplat::cvrsplat ALIAS cvrsplat)
 # `cvrsplat diff` of non-PNG formats (cli/cmd_diff.cpp runs it): the only
 # executable that links OpenImageIO, so the CLI starts without its libraries.
