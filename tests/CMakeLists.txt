@@ -8,7 +8,7 @@ set(CVRSPLAT_VOXELS_DIR "${PROJECT_SOURCE_DIR}/../shared/testdata/voxels" CACHE 
     "MagicaVoxel models; env CVRSPLAT_VOXELS overrides")
 
 add_library(cvrsplat_testutil STATIC testutil.cpp)
-target_link_libraries(cvrsplat_testutil PUBLIC cvrsplat_flags cvrsplat::units cvrsplat::import GTest::gtest)
+target_link_libraries(cvrsplat_testutil PUBLIC cvrsplat_test_flags cvrsplat::units cvrsplat::import GTest::gtest)
 # The tests' own code at -O1 in Release: the code under test is the libraries, built at -O3 as
 # shipped; a test file compiles in two thirds of the time (test_sheet.cpp: 16.0 s at -O3, 11.2 s
 # at -O1), which was most of the test command's Release and scalar builds. No -ffast-math here or
@@ -28,7 +28,7 @@ target_precompile_headers(cvrsplat_testutil PRIVATE <gtest/gtest.h> <nlohmann/js
 
 # PNG reads checked against OpenImageIO (tests/png_check.h), for every test that reads a PNG.
 add_library(cvrsplat_png_check STATIC png_check.cpp)
-target_link_libraries(cvrsplat_png_check PUBLIC cvrsplat_flags cvrsplat::io_oiio GTest::gtest)
+target_link_libraries(cvrsplat_png_check PUBLIC cvrsplat_test_flags cvrsplat::io_oiio GTest::gtest)
 target_compile_options(cvrsplat_png_check PRIVATE ${CVRSPLAT_TEST_OPT})
 
 # LABELS (optional) labels every discovered test, e.g. "batch" (.ci/test runs those under TSan).
@@ -62,7 +62,7 @@ add_dependencies(test_image cvrsplat)  # the CLI smoke tests run the built binar
 cvrsplat_test(test_render SOURCES test_render.cpp test_render_refs.cpp test_render_simd.cpp test_extent_bound.cpp test_prepare_cache.cpp LIBS cvrsplat_png_check cvrsplat::units nlohmann_json::nlohmann_json)
 # Writer: the synthetic golden inputs, their generator, the writer/import tests.
 add_library(cvrsplat_golden_inputs STATIC golden_inputs.cpp)
-target_link_libraries(cvrsplat_golden_inputs PUBLIC cvrsplat_flags cvrsplat::import)
+target_link_libraries(cvrsplat_golden_inputs PUBLIC cvrsplat_test_flags cvrsplat::import)
 target_compile_options(cvrsplat_golden_inputs PRIVATE ${CVRSPLAT_TEST_OPT})
 add_executable(make_golden_inputs make_golden_inputs.cpp)
 target_link_libraries(make_golden_inputs PRIVATE cvrsplat_golden_inputs cvrsplat::io)
