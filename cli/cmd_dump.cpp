@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "core/cvr_read.h"
 #include "core/text.h"
+#include "io/atomic_file.h"
 
 namespace cvrsplat::cli {
 
@@ -46,7 +47,13 @@ Command add_dump(CLI::App& root) {
                                           unsigned(v.normal[i]), unsigned(v.colour[i]));
               out.append(line, size_t(n));
             }
-            std::fwrite(out.data(), 1, out.size(), stdout);
+            // Written and checked as render -o - writes its PNG: a full disk or a
+            // closed pipe is exit 1 with the reason, not a silently short listing.
+            const auto st = io::write_stdout({reinterpret_cast<const uint8_t*>(out.data()), out.size()});
+            if (!st) {
+              std::fprintf(stderr, "cvrsplat dump: %s\n", st.error().to_string().c_str());
+              return 1;
+            }
             return 0;
           }};
 }

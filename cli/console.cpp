@@ -1,7 +1,11 @@
 #include "cli/console.h"
 
+#include <cerrno>
 #include <cstdarg>
 #include <cstdio>
+#include <cstring>
+
+#include "io/atomic_file.h"
 
 namespace cvrsplat::cli {
 namespace {
@@ -39,6 +43,18 @@ bool folder_output_ok(const char* cmd, const std::string& out) {
                "hold; cvrsplat render -o - writes one view's PNG to standard output\n",
                cmd);
   return false;
+}
+
+int finish_stdout(const std::string& cmd, int code) {
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  const int err = errno;
+  if (flushed && !std::ferror(stdout)) return code;
+  // fflush's errno names the failure; an earlier failed write left only the
+  // stream's error flag, and its errno is long gone.
+  std::fprintf(stderr, "cvrsplat %s: %s: write: %s\n", cmd.c_str(), io::kStdoutLabel,
+               !flushed && err != 0 ? std::strerror(err) : "an earlier write failed");
+  return code == 0 ? 1 : code;
 }
 
 }  // namespace cvrsplat::cli

@@ -27,4 +27,11 @@ void summary(const char* format, ...) __attribute__((format(printf, 1, 2)));
 // usage error (exit 2); only `render -o -` writes one image to stdout.
 bool folder_output_ok(const char* cmd, const std::string& out);
 
+// After a command ran: flushes stdout and, if any write to it failed (a full
+// disk, a closed pipe with SIGPIPE ignored), says "cvrsplat CMD: <stdout>:
+// write: REASON" on stderr and returns 1 in place of a 0; other codes pass.
+// info, dump, diff's report and units --list print through stdio, whose errors
+// show only here.
+int finish_stdout(const std::string& cmd, int code);
+
 }  // namespace cvrsplat::cli

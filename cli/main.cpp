@@ -34,6 +34,6 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;  // usage errors exit 2
   }
   for (auto& c : commands)
-    if (c.app->parsed()) return c.run();
+    if (c.app->parsed()) return finish_stdout(c.app->get_name(), c.run());
   return 2;
 }

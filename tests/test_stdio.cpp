@@ -253,6 +253,27 @@ TEST(Stdio, StdoutErrorsExitOne) {
   EXPECT_NE(r.err.find("<stdout>: write: No space left on device"), std::string::npos) << r.err;
 }
 
+// The commands that print through stdio (info, dump, units --list, diff's
+// report) find a failed write only when stdout is flushed at exit: a full disk
+// must still give exit 1 and a message, not a silently short result.
+TEST(Stdio, PrintedResultsOnAFullDiskExitOne) {
+  const fs::path d = temp_dir("stdout_full");
+  const int full = ::open("/dev/full", O_WRONLY | O_CLOEXEC);
+  if (full < 0) GTEST_SKIP() << "no /dev/full on this machine";
+  for (const std::vector<std::string>& args : {std::vector<std::string>{"dump", golden("turret.cvr")},
+                                               std::vector<std::string>{"info", "--json", golden("turret.cvr")},
+                                               std::vector<std::string>{"info", golden("turret.cvr")}}) {
+    const CliRun r = run_cli(args, d, -1, full);
+    EXPECT_EQ(r.code, 1) << args[0] << ": " << r.err;
+    EXPECT_NE(r.err.find("cvrsplat " + args[0] + ": <stdout>: write: No space left on device"), std::string::npos)
+        << r.err;
+  }
+  ::close(full);
+  const CliRun ok = run_cli({"dump", golden("turret.cvr")}, d);
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  EXPECT_FALSE(ok.out.empty());
+}
+
 TEST(Stdio, FolderCommandsRefuseStdout) {
   const fs::path d = temp_dir("refuse");
   const CliRun s = run_cli({"sheet", golden("cube.cvr"), "-o", "-"}, d);
