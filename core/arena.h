@@ -203,6 +203,9 @@ class Arena {
     if (n == 0) return {};
     return PodArray<T>::borrowed(static_cast<T*>(allocate(n * sizeof(T), alignof(T))), n);
   }
+  // n uninitialised bytes aligned to `align` (at most max_align_t), for a
+  // caller that carves several arrays from one request.
+  std::byte* bytes(size_t n, size_t align) { return static_cast<std::byte*>(allocate(n, align)); }
 
   size_t blocks() const;
   size_t capacity() const;  // bytes in all blocks, headers excluded

@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <unistd.h>
 
 #include "core/chunks.h"
@@ -47,6 +48,11 @@ struct Span {
   uint64_t size() const { return end - begin; }
 };
 
+// The decoder's steps return true on success; a failing step records its
+// Error once in the Reader (fail) and returns false, so the chunk walk passes
+// a bool up instead of constructing and testing a Status (a variant holding
+// an Error's three strings) for every chunk. read_cvr turns the recorded
+// Error into the Result.
 class Reader {
  public:
   Reader(std::span<const uint8_t> b, const std::string& label) : b_(b), label_(label) {}
@@ -57,7 +63,7 @@ class Reader {
     std::string path;
     for (size_t i = 0; i < std::min(depth_, kMaxDepth); ++i) {
       if (!path.empty()) path += '/';
-      path += path_[i].name;
+      path += tag_name(path_[i].tag);
       if (path_[i].index >= 0) {
         path += '[';
         path += std::to_string(path_[i].index);
@@ -66,6 +72,15 @@ class Reader {
     }
     return make_error(kind, label_, std::move(path), offset, std::move(message));
   }
+  // Records the first failure of a decode; returns false for the step to return.
+  bool fail(Error e) {
+    if (!failure_) failure_ = std::move(e);
+    return false;
+  }
+  bool fail(uint64_t offset, std::string message, ErrorKind kind = ErrorKind::format) {
+    return fail(error(offset, std::move(message), kind));
+  }
+  Error take_failure() { return std::move(*failure_); }
 
   uint8_t u8(uint64_t o) const { return b_[o]; }
   uint16_t u16(uint64_t o) const { return uint16_t(b_[o] | (b_[o + 1] << 8)); }
@@ -101,57 +116,59 @@ class Reader {
   std::span<const uint8_t> header_bytes() const { return b_.first(std::min<size_t>(b_.size(), 8)); }
   const std::string& label() const { return label_; }
 
-  // Scoped chunk-path element for error messages. The names are the static
-  // strings of tag_name, so entering a chunk costs no allocation; the decoder
+  // Scoped chunk-path element for error messages: the tag (named only when
+  // an error is built), so entering a chunk costs two stores; the decoder
   // only descends into known containers, so the depth is small and bounded.
   struct Scope {
     Reader& r;
-    Scope(Reader& reader, std::string_view name, int64_t index = -1) : r(reader) {
-      if (r.depth_ < kMaxDepth) r.path_[r.depth_] = {name, index};
+    Scope(Reader& reader, uint32_t tag, int64_t index = -1) : r(reader) {
+      if (r.depth_ < kMaxDepth) r.path_[r.depth_] = {tag, index};
       ++r.depth_;
     }
     ~Scope() { --r.depth_; }
   };
 
   // Walks the children of [parent.begin, parent.end): calls fn(tag, header
-  // offset, payload span) for each; §1.1 rules on sizes.
+  // offset, payload span) for each, which returns false on failure; §1.1
+  // rules on sizes.
   template <class Fn>
-  Status children(Span parent, Fn&& fn) {
+  bool children(Span parent, Fn&& fn) {
     uint64_t p = parent.begin;
     while (p < parent.end) {
-      if (parent.end - p < kChunkHeader)
-        return error(p, "truncated chunk header: " + std::to_string(parent.end - p) +
-                            " bytes left in the parent, a header needs 8");
+      if (parent.end - p < kChunkHeader) [[unlikely]]
+        return fail(p, "truncated chunk header: " + std::to_string(parent.end - p) +
+                           " bytes left in the parent, a header needs 8");
       const uint32_t tag = u32(p), size = u32(p + 4);
-      if (size < kChunkHeader)
-        return error(p + 4, "chunk size " + std::to_string(size) + " is under 8");
-      if (size > parent.end - p)
-        return error(p + 4, "chunk " + std::string(tag_name(tag)) + " of " + std::to_string(size) +
-                                " bytes runs past its parent (" + std::to_string(parent.end - p) +
-                                " bytes left)");
-      Status s = fn(tag, p, Span{p + kChunkHeader, p + size});
-      if (!s) return s;
+      if (size < kChunkHeader) [[unlikely]]
+        return fail(p + 4, "chunk size " + std::to_string(size) + " is under 8");
+      if (size > parent.end - p) [[unlikely]]
+        return fail(p + 4, "chunk " + std::string(tag_name(tag)) + " of " + std::to_string(size) +
+                               " bytes runs past its parent (" + std::to_string(parent.end - p) +
+                               " bytes left)");
+      if (!fn(tag, p, Span{p + kChunkHeader, p + size})) return false;
       p += size;
     }
-    return Ok{};
+    return true;
   }
 
-  Status need(Span s, uint64_t bytes, const char* what) const {
-    if (s.size() >= bytes) return Ok{};
-    return error(s.begin, std::string(what) + " payload is " + std::to_string(s.size()) +
-                              " bytes, expected at least " + std::to_string(bytes));
+  bool need(Span s, uint64_t bytes, const char* what) {
+    if (s.size() >= bytes) [[likely]]
+      return true;
+    return fail(s.begin, std::string(what) + " payload is " + std::to_string(s.size()) +
+                             " bytes, expected at least " + std::to_string(bytes));
   }
 
  private:
-  struct PathPart {
-    std::string_view name;
+  struct PathPart {  // no initialisers: only the first depth_ are read
+    uint32_t tag;
     int64_t index;  // OBJECT_CONTAINER[index]; -1 for none
   };
   static constexpr size_t kMaxDepth = 8;
   std::span<const uint8_t> b_;
   const std::string& label_;
-  std::array<PathPart, kMaxDepth> path_{};
+  PathPart path_[kMaxDepth];
   size_t depth_ = 0;
+  std::optional<Error> failure_;
 };
 
 class ModelDecoder {
@@ -162,9 +179,10 @@ class ModelDecoder {
     CVRSPLAT_RETURN_IF_ERROR(check_file_header(r_.header_bytes(), r_.file_size(), r_.label()));
     const uint32_t size = r_.u32(4);
     m_.has_palette = false;  // until PALETTE_DATA is read
-    Reader::Scope scope(r_, "FILE");
-    CVRSPLAT_RETURN_IF_ERROR(r_.children(
-        Span{kChunkHeader, size}, [&](uint32_t tag, uint64_t at, Span s) { return file_child(tag, at, s); }));
+    Reader::Scope scope(r_, kTagFile);
+    if (!r_.children(Span{kChunkHeader, size},
+                     [&](uint32_t tag, uint64_t at, Span s) { return file_child(tag, at, s); }))
+      return r_.take_failure();
     if (!m_.has_palette) {  // Model(Unfilled) left them unwritten
       m_.palette = {};
       m_.shade = {};
@@ -173,14 +191,14 @@ class ModelDecoder {
   }
 
  private:
-  Status file_child(uint32_t tag, uint64_t at, Span s) {
-    Reader::Scope scope(r_, tag_name(tag));
+  bool file_child(uint32_t tag, uint64_t at, Span s) {
+    Reader::Scope scope(r_, tag);
     switch (tag) {
       case kTagVersion:
-        CVRSPLAT_RETURN_IF_ERROR(r_.need(s, 4, "VERSION"));
+        if (!r_.need(s, 4, "VERSION")) return false;
         m_.version = r_.f32(s.begin);
-        return Ok{};
-      case kTagDbName: m_.db_name = r_.text(s); return Ok{};
+        return true;
+      case kTagDbName: m_.db_name = r_.text(s); return true;
       case kTagPaletteContainer:
         return r_.children(s, [&](uint32_t t, uint64_t a, Span c) { return palette_child(t, a, c); });
       case kTagSceneContainer:
@@ -189,75 +207,74 @@ class ModelDecoder {
     }
   }
 
-  Status unknown(uint32_t tag, uint64_t at, Span s) {
+  bool unknown(uint32_t tag, uint64_t at, Span s) {
     // §1.1: the engine skips unknown tags; we list them for `info`.
     m_.unknown_chunks.push_back(UnknownChunk{tag, uint32_t(s.end - at), at});
-    return Ok{};
+    return true;
   }
 
-  Status palette_child(uint32_t tag, uint64_t at, Span s) {
-    Reader::Scope scope(r_, tag_name(tag));
+  bool palette_child(uint32_t tag, uint64_t at, Span s) {
+    Reader::Scope scope(r_, tag);
     switch (tag) {
-      case kTagPaletteName: m_.palette_name = r_.text(s); return Ok{};
+      case kTagPaletteName: m_.palette_name = r_.text(s); return true;
       case kTagPaletteData: {
         // §1.1: u8 first; u8 last; u8 rgb[256][3]; u8 shade[24][256] at +0x302.
-        CVRSPLAT_RETURN_IF_ERROR(r_.need(s, kPaletteDataSize, "PALETTE_DATA"));
+        if (!r_.need(s, kPaletteDataSize, "PALETTE_DATA")) return false;
         m_.first_index = r_.u8(s.begin);
         m_.last_index = r_.u8(s.begin + 1);
         std::memcpy(m_.palette.data(), r_.data() + s.begin + 2, sizeof m_.palette);
         std::memcpy(m_.shade.data(), r_.data() + s.begin + kShadeOffset, sizeof m_.shade);
         m_.has_palette = true;
-        return Ok{};
+        return true;
       }
       case kTagMaterial: {
         // §1.1: 4-byte prefix (u16 count, u16 unknown) + u16[24][256].
-        CVRSPLAT_RETURN_IF_ERROR(r_.need(s, kMaterialSize, "MATERIAL"));
+        if (!r_.need(s, kMaterialSize, "MATERIAL")) return false;
         Material& mat = m_.material.emplace();
         mat.count = r_.u16(s.begin);
         mat.unknown = r_.u16(s.begin + 2);
         r_.copy_le(s.begin + 4, mat.table.data(), mat.table.size());
-        return Ok{};
+        return true;
       }
       default: return unknown(tag, at, s);
     }
   }
 
-  Status scene_child(uint32_t tag, uint64_t at, Span s) {
+  bool scene_child(uint32_t tag, uint64_t at, Span s) {
     if (tag == kTagObjectContainer) {
-      Reader::Scope scope(r_, "OBJECT_CONTAINER", int64_t(m_.objects.size()));
-      m_.objects.emplace_back();
-      return r_.children(s, [&](uint32_t t, uint64_t a, Span c) { return object_child(t, a, c); });
+      Reader::Scope scope(r_, tag, int64_t(m_.objects.size()));
+      Object& obj = m_.objects.emplace_back();
+      return r_.children(s, [&](uint32_t t, uint64_t a, Span c) { return object_child(obj, t, a, c); });
     }
-    Reader::Scope scope(r_, tag_name(tag));
+    Reader::Scope scope(r_, tag);
     switch (tag) {
-      case kTagSceneName: m_.scene_name = r_.text(s); return Ok{};
+      case kTagSceneName: m_.scene_name = r_.text(s); return true;
       case kTagObjectCounter:
-        CVRSPLAT_RETURN_IF_ERROR(r_.need(s, 4, "OBJECT_COUNTER"));
+        if (!r_.need(s, 4, "OBJECT_COUNTER")) return false;
         m_.declared_objects = r_.u32(s.begin);
         // Each object needs at least an 8-byte container header, so a count the
         // file cannot hold is not trusted for the reservation.
         if (m_.objects.empty() && uint64_t(m_.declared_objects) * kChunkHeader <= r_.file_size())
           m_.objects.reserve(m_.declared_objects);
-        return Ok{};
+        return true;
       case kTagFrameCounter:
-        CVRSPLAT_RETURN_IF_ERROR(r_.need(s, 4, "FRAME_COUNTER"));
+        if (!r_.need(s, 4, "FRAME_COUNTER")) return false;
         m_.frames = r_.u32(s.begin);
         have_frames_ = true;
-        return Ok{};
+        return true;
       default: return unknown(tag, at, s);
     }
   }
 
-  Status object_child(uint32_t tag, uint64_t at, Span s) {
-    Reader::Scope scope(r_, tag_name(tag));
-    Object& obj = m_.objects.back();
+  bool object_child(Object& obj, uint32_t tag, uint64_t at, Span s) {
+    Reader::Scope scope(r_, tag);
     switch (tag) {
-      case kTagObjectName: obj.name = r_.text(s); return Ok{};
+      case kTagObjectName: obj.name = r_.text(s); return true;
       case kTagGeometryContainer:
-        return r_.children(s, [&](uint32_t t, uint64_t a, Span c) -> Status {
-          Reader::Scope inner(r_, tag_name(t));
+        return r_.children(s, [&](uint32_t t, uint64_t a, Span c) {
+          Reader::Scope inner(r_, t);
           if (t == kTagVoxelObject) return voxel_object(obj, c);
-          if (t == kTagAllocHint) return Ok{};  // §1.1: an allocation hint, ignored
+          if (t == kTagAllocHint) return true;  // §1.1: an allocation hint, ignored
           return unknown(t, a, c);
         });
       case kTagAnimationContainer:
@@ -270,19 +287,19 @@ class ModelDecoder {
   }
 
   // §1.1: exactly frames, frames·12 and frames·36 bytes (the engine reads that many).
-  Status animation_child(Animation& anim, uint32_t tag, uint64_t at, Span s) {
-    Reader::Scope scope(r_, tag_name(tag));
+  bool animation_child(Animation& anim, uint32_t tag, uint64_t at, Span s) {
+    Reader::Scope scope(r_, tag);
     uint64_t stride = 0;
     if (tag == kTagObjectFlag) stride = 1;
     else if (tag == kTagObjectLocation) stride = 12;
     else if (tag == kTagObjectMatrix) stride = 36;
     else return unknown(tag, at, s);
     if (!have_frames_)
-      return r_.error(at, "animation chunk before FRAME_COUNTER: its size depends on the frame count");
+      return r_.fail(at, "animation chunk before FRAME_COUNTER: its size depends on the frame count");
     const uint64_t need = stride * uint64_t(m_.frames);
     if (s.size() < need)
-      return r_.error(s.begin, "payload is " + std::to_string(s.size()) + " bytes, " +
-                                   std::to_string(m_.frames) + " frames need " + std::to_string(need));
+      return r_.fail(s.begin, "payload is " + std::to_string(s.size()) + " bytes, " +
+                                  std::to_string(m_.frames) + " frames need " + std::to_string(need));
     const uint32_t f = m_.frames;
     if (tag == kTagObjectFlag) {
       anim.flags = array<uint8_t>(f, at);
@@ -297,18 +314,33 @@ class ModelDecoder {
       anim.matrix.resize(f);
       if (f) r_.copy_le(s.begin, anim.matrix.data()->data(), 9 * size_t(f));
     }
-    return Ok{};
+    return true;
+  }
+
+  // How many LOD headers the chain of next offsets from the first header
+  // reaches inside the payload (the list is reserved once). Only a bound for
+  // the reservation: the loop of voxel_object checks each header itself.
+  size_t count_lods(Span s) const {
+    size_t n = 1;
+    for (uint64_t o = 0; s.size() - o >= kVoxelHeaderSize && (r_.u32(s.begin + o) & kFlagNextLod); ++n) {
+      const uint32_t next = r_.u32(s.begin + o + 0x0C);
+      if (next == 0 || next > s.size() - o) break;
+      o += next;
+    }
+    return n;
   }
 
   // §1.3 and §2: LOD blocks, jump groups, the move-then-plot walk.
-  Status voxel_object(Object& obj, Span s) {
+  bool voxel_object(Object& obj, Span s) {
+    obj.lods.reserve(obj.lods.size() + count_lods(s));
     uint64_t o = 0;  // header offset relative to the payload
     for (int level = 0;; ++level) {
       const uint64_t h = s.begin + o;
       if (s.size() - o < kVoxelHeaderSize)
-        return r_.error(h, "truncated VOXEL_HEADER of LOD " + std::to_string(level) + ": " +
-                               std::to_string(s.size() - o) + " bytes left, 42 needed");
-      LodBlock blk;
+        return r_.fail(h, "truncated VOXEL_HEADER of LOD " + std::to_string(level) + ": " +
+                              std::to_string(s.size() - o) + " bytes left, 42 needed");
+      // Built in place in the list (reserved above): no block on the stack to move.
+      LodBlock& blk = obj.lods.emplace_back();
       blk.file_offset = h;
       blk.flags = r_.u32(h);
       blk.size = r_.u32(h + 0x04);
@@ -320,86 +352,89 @@ class ModelDecoder {
       blk.start = r_.vec3s(h + 0x20);
       blk.declared_count = r_.u32(h + 0x26);
       if (blk.flags & kFlagSubBlocks)
-        return r_.error(h, "VOXEL_HEADER flag 4 (sub-block format) is unsupported: it never occurs "
-                           "in real files and its meaning is disputed (cvr-format §1.3, engine-render §3)");
+        return r_.fail(h, "VOXEL_HEADER flag 4 (sub-block format) is unsupported: it never occurs "
+                          "in real files and its meaning is disputed (cvr-format §1.3, engine-render §3)");
       const uint64_t block_end = o + uint64_t(blk.last_byte) + 1;  // relative
       if (block_end > s.size() || block_end < o + kVoxelHeaderSize + kBlockPadding)
-        return r_.error(h + 0x10, "LOD block end +0x10 = " + std::to_string(blk.last_byte) +
-                                      " must leave room for the header and 5 padding bytes within "
-                                      "the " + std::to_string(s.size() - o) + " bytes left");
+        return r_.fail(h + 0x10, "LOD block end +0x10 = " + std::to_string(blk.last_byte) +
+                                     " must leave room for the header and 5 padding bytes within "
+                                     "the " + std::to_string(s.size() - o) + " bytes left");
       const uint64_t data_end = s.begin + block_end - kBlockPadding;  // absolute
-      uint64_t p = h + kVoxelHeaderSize;
-      used_ = 0;
-      if (blk.jump_groups()) {
-        // The arrays are carved from the arena at their final size, counted
-        // by hopping the group headers first (one read per group).
-        uint64_t entries = 0, groups = 0;
-        for (uint64_t g = p; g + kJumpHeaderSize <= data_end; ++groups) {
-          const uint64_t n = r_.u32(g + 0x18), q = g + kJumpHeaderSize;
-          if (n * 3 > data_end - q) break;  // the walk below reports it
-          entries += n;
-          g = q + 3 * n;
-        }
-        carve(blk, entries, groups, h);
-        while (p + kJumpHeaderSize <= data_end) {
-          Chain c;
-          c.header_offset = uint32_t(p);
-          c.origin = r_.vec3s(p);
-          c.bbox_min = r_.vec3s(p + 0x06);
-          c.bbox_extent = r_.vec3s(p + 0x0C);
-          const Vec3s off = r_.vec3s(p + 0x12);
-          c.entries = r_.u32(p + 0x18);
-          const uint32_t jflags = r_.u32(p + 0x1C);
-          if (jflags & 1)
-            return r_.error(p + 0x1C, "JumpFlags bit 1 (extended jump header) is unsupported: it "
-                                      "never occurs in real files and its meaning is disputed");
-          for (int a = 0; a < 3; ++a) {
-            const int v = int(c.origin[a]) + int(off[a]);
-            if (v < INT16_MIN || v > INT16_MAX)
-              return r_.error(p + 0x12, "jump group start overflows int16");
-            c.start[a] = int16_t(v);
-          }
-          const uint64_t q = p + kJumpHeaderSize;
-          if (uint64_t(c.entries) * 3 > data_end - q)
-            return r_.error(p + 0x18, "jump group claims " + std::to_string(c.entries) +
-                                          " entries (" + std::to_string(uint64_t(c.entries) * 3) +
-                                          " bytes), only " + std::to_string(data_end - q) +
-                                          " bytes are left before the padding");
-          CVRSPLAT_RETURN_IF_ERROR(walk(blk, c, q));
-          blk.chains.push_back(c);
-          p = q + 3 * uint64_t(c.entries);
-        }
-      } else {
-        Chain c;
-        c.bbox_min = blk.bbox_min;
-        c.bbox_extent = blk.bbox_extent;
-        c.start = blk.start;
-        c.entries = blk.declared_count;
-        if (uint64_t(c.entries) * 3 > data_end - p)
-          return r_.error(h + 0x26, "VOXEL_HEADER claims " + std::to_string(c.entries) +
-                                        " entries, only " + std::to_string((data_end - p) / 3) +
-                                        " fit before the padding");
-        carve(blk, c.entries, 1, h);
-        CVRSPLAT_RETURN_IF_ERROR(walk(blk, c, p));
-        blk.chains.push_back(c);
-      }
+      if (!(blk.jump_groups() ? jump_groups(blk, h, data_end) : plain_chain(blk, h, data_end))) return false;
       blk.voxels.resize(used_);
-      const bool more = blk.flags & kFlagNextLod;
-      obj.lods.push_back(std::move(blk));
-      if (!more) return Ok{};
-      const uint32_t next = obj.lods.back().next_offset;
+      if (!(blk.flags & kFlagNextLod)) return true;
+      const uint32_t next = blk.next_offset;
       if (next == 0 || next > s.size() - o)
-        return r_.error(h + 0x0C, "next LOD offset " + std::to_string(next) +
-                                      " does not point forward inside VOXEL_OBJECT");
+        return r_.fail(h + 0x0C, "next LOD offset " + std::to_string(next) +
+                                     " does not point forward inside VOXEL_OBJECT");
       // §1.3: a block's last byte is the next header's offset − 1 in every real
       // file. Blocks that overlap would each walk the shared bytes again, and
       // each reserve for them: n aliased blocks cost n times the input.
-      if (next <= obj.lods.back().last_byte)
-        return r_.error(h + 0x0C, "next LOD header at +" + std::to_string(next) +
-                                      " lies inside this LOD block (its last byte is +" +
-                                      std::to_string(obj.lods.back().last_byte) + "): LOD blocks must not overlap");
+      if (next <= blk.last_byte)
+        return r_.fail(h + 0x0C, "next LOD header at +" + std::to_string(next) +
+                                     " lies inside this LOD block (its last byte is +" +
+                                     std::to_string(blk.last_byte) + "): LOD blocks must not overlap");
       o += next;
     }
+  }
+
+  // The jump groups of the block whose header is at h, up to data_end.
+  bool jump_groups(LodBlock& blk, uint64_t h, uint64_t data_end) {
+    uint64_t p = h + kVoxelHeaderSize;
+    // The arrays are carved from the arena at their final size, counted by
+    // hopping the group headers first (one read per group).
+    uint64_t entries = 0, groups = 0;
+    for (uint64_t g = p; g + kJumpHeaderSize <= data_end; ++groups) {
+      const uint64_t n = r_.u32(g + 0x18), q = g + kJumpHeaderSize;
+      if (n * 3 > data_end - q) break;  // the walk below reports it
+      entries += n;
+      g = q + 3 * n;
+    }
+    carve(blk, entries, groups, h);
+    while (p + kJumpHeaderSize <= data_end) {
+      Chain c;
+      c.header_offset = uint32_t(p);
+      c.origin = r_.vec3s(p);
+      c.bbox_min = r_.vec3s(p + 0x06);
+      c.bbox_extent = r_.vec3s(p + 0x0C);
+      const Vec3s off = r_.vec3s(p + 0x12);
+      c.entries = r_.u32(p + 0x18);
+      const uint32_t jflags = r_.u32(p + 0x1C);
+      if (jflags & 1)
+        return r_.fail(p + 0x1C, "JumpFlags bit 1 (extended jump header) is unsupported: it "
+                                 "never occurs in real files and its meaning is disputed");
+      for (int a = 0; a < 3; ++a) {
+        const int v = int(c.origin[a]) + int(off[a]);
+        if (v < INT16_MIN || v > INT16_MAX) return r_.fail(p + 0x12, "jump group start overflows int16");
+        c.start[a] = int16_t(v);
+      }
+      const uint64_t q = p + kJumpHeaderSize;
+      if (uint64_t(c.entries) * 3 > data_end - q)
+        return r_.fail(p + 0x18, "jump group claims " + std::to_string(c.entries) + " entries (" +
+                                     std::to_string(uint64_t(c.entries) * 3) + " bytes), only " +
+                                     std::to_string(data_end - q) + " bytes are left before the padding");
+      if (!walk(blk, c, q)) return false;
+      blk.chains.push_back(c);
+      p = q + 3 * uint64_t(c.entries);
+    }
+    return true;
+  }
+
+  // The single chain of a block without jump groups.
+  bool plain_chain(LodBlock& blk, uint64_t h, uint64_t data_end) {
+    const uint64_t p = h + kVoxelHeaderSize;
+    Chain c;
+    c.bbox_min = blk.bbox_min;
+    c.bbox_extent = blk.bbox_extent;
+    c.start = blk.start;
+    c.entries = blk.declared_count;
+    if (uint64_t(c.entries) * 3 > data_end - p)
+      return r_.fail(h + 0x26, "VOXEL_HEADER claims " + std::to_string(c.entries) + " entries, only " +
+                                   std::to_string((data_end - p) / 3) + " fit before the padding");
+    carve(blk, c.entries, 1, h);
+    if (!walk(blk, c, p)) return false;
+    blk.chains.push_back(c);
+    return true;
   }
 
   // §2: move first, then plot; direction 26 = STOP draws nothing. Writes into
@@ -409,7 +444,7 @@ class ModelDecoder {
   // coordinate can leave int16: a step moves each axis by at most 1, so from
   // a position p that holds for 32767 − max|p| steps. At the edge itself one
   // entry at a time is walked, after checking where its step leads.
-  Status walk(LodBlock& blk, Chain& c, uint64_t q) {
+  bool walk(LodBlock& blk, Chain& c, uint64_t q) {
     Voxels& v = blk.voxels;
     if (c.entries > v.x.capacity() - used_) {  // more than counted: never with carve's count
       v.resize(used_);
@@ -428,7 +463,7 @@ class ModelDecoder {
           const Step st = direction_steps()[d];
           const int32_t x = pos[0] + st.dx, y = pos[1] + st.dy, z = pos[2] + st.dz;
           if (std::min({x, y, z}) < INT16_MIN || std::max({x, y, z}) > INT16_MAX)
-            return r_.error(at, "voxel coordinate overflows int16");
+            return r_.fail(at, "voxel coordinate overflows int16");
         }
         run = 1;
       }
@@ -439,43 +474,52 @@ class ModelDecoder {
       i += k;
       if (k == run) continue;
       const uint32_t d = r_.u8(q + 3 * i) >> 3;  // the kernel stopped before a code >= 26
-      if (d != uint32_t(kDirStop)) return bad_code(q + 3 * i, d);
+      if (d != uint32_t(kDirStop))
+        return r_.fail(q + 3 * i, "direction code " + std::to_string(d) + " (expected 0..26)");
       ++i;
     }
     c.count = uint32_t(used_) - c.first;
-    return Ok{};
+    return true;
   }
 
-  // Arrays of a LOD block from the arena: `voxels` voxels (STOPs included,
-  // so an upper bound) and `chains` chains.
+  // Arrays of a LOD block, all in one piece of the arena: `voxels` voxels
+  // (STOPs included, so an upper bound) and `chains` chains.
   void carve(LodBlock& blk, uint64_t voxels, uint64_t chains, uint64_t at) {
+    static_assert(alignof(Chain) >= alignof(int16_t) && sizeof(Chain) % alignof(int16_t) == 0);
+    used_ = 0;
+    const size_t n = size_t(voxels);
+    const size_t total = size_t(chains) * sizeof(Chain) + n * kVoxelArrayBytes;
+    std::byte* p = total ? bytes(total, alignof(Chain), at) : nullptr;
+    const auto take = [&]<class T>(PodArray<T>& a, size_t count) {
+      if (count == 0) return;  // stays empty, as Arena::array gives it
+      a = PodArray<T>::borrowed(reinterpret_cast<T*>(p), count);
+      p += count * sizeof(T);
+    };
+    take(blk.chains, size_t(chains));
     Voxels& v = blk.voxels;
-    v.x = array<int16_t>(voxels, at);
-    v.y = array<int16_t>(voxels, at);
-    v.z = array<int16_t>(voxels, at);
-    v.normal = array<uint16_t>(voxels, at);
-    v.colour = array<uint8_t>(voxels, at);
-    v.dir = array<uint8_t>(voxels, at);
-    blk.chains = array<Chain>(chains, at);
+    take(v.x, n), take(v.y, n), take(v.z, n), take(v.normal, n), take(v.colour, n), take(v.dir, n);
   }
+  static constexpr size_t kVoxelArrayBytes = 3 * sizeof(int16_t) + sizeof(uint16_t) + 2 * sizeof(uint8_t);
 
-  // n elements from the Model's arena for data read at or after `at`. The
-  // first request sizes the arena's block for the rest of the file: the
-  // arrays carved from its bytes are at most 10/3 of them (10 bytes per
-  // 3-byte entry; chains, tracks and alignment take less per byte of the
-  // headers and tracks they come from), so one block holds the whole model
-  // and the memory bound of cvr_read.h holds.
+  // n elements (or raw bytes) from the Model's arena for data read at or
+  // after `at`. The first request sizes the arena's block for the rest of
+  // the file: the arrays carved from its bytes are at most 10/3 of them (10
+  // bytes per 3-byte entry; chains, tracks and alignment take less per byte
+  // of the headers and tracks they come from), so one block holds the whole
+  // model and the memory bound of cvr_read.h holds.
+  std::byte* bytes(size_t n, size_t align, uint64_t at) {
+    size_arena(at);
+    return m_.arena.bytes(n, align);
+  }
   template <class T>
   PodArray<T> array(uint64_t n, uint64_t at) {
-    if (!arena_sized_) {
-      m_.arena.set_next_block(size_t((r_.file_size() - at) * 10 / 3 + 64));
-      arena_sized_ = true;
-    }
+    size_arena(at);
     return m_.arena.array<T>(size_t(n));
   }
-
-  Error bad_code(uint64_t at, uint32_t d) const {
-    return r_.error(at, "direction code " + std::to_string(d) + " (expected 0..26)");
+  void size_arena(uint64_t at) {
+    if (arena_sized_) return;
+    m_.arena.set_next_block(size_t((r_.file_size() - at) * 10 / 3 + 64));
+    arena_sized_ = true;
   }
 
   Reader r_;
@@ -491,25 +535,25 @@ class TreeLister {
 
   Result<std::vector<ChunkNode>> run() {
     if (r_.file_size() < kChunkHeader) return r_.error(0, "file is shorter than a chunk header");
-    CVRSPLAT_RETURN_IF_ERROR(list(Span{0, r_.file_size()}, 0));
+    if (!list(Span{0, r_.file_size()}, 0)) return r_.take_failure();
     return std::move(out_);
   }
 
  private:
-  Status list(Span parent, int depth) {
-    return r_.children(parent, [&](uint32_t tag, uint64_t at, Span s) -> Status {
+  bool list(Span parent, int depth) {
+    return r_.children(parent, [&](uint32_t tag, uint64_t at, Span s) {
       ChunkNode n{tag, at, uint32_t(s.end - at), depth, {}};
       if (is_string_chunk(tag)) n.text = r_.text(s);
       if ((tag == kTagObjectCounter || tag == kTagFrameCounter) && s.size() >= 4)
         n.text = std::to_string(r_.u32(s.begin));
       out_.push_back(std::move(n));
-      if (!is_container(tag)) return Ok{};
+      if (!is_container(tag)) return true;
       if (depth + 1 >= kMaxChunkDepth && s.size() > 0)
-        return r_.error(at,
-                        "containers nest deeper than " + std::to_string(kMaxChunkDepth) +
-                            " levels (the limit; the game's files nest 5 deep)",
-                        ErrorKind::limit);
-      Reader::Scope scope(r_, tag_name(tag));
+        return r_.fail(at,
+                       "containers nest deeper than " + std::to_string(kMaxChunkDepth) +
+                           " levels (the limit; the game's files nest 5 deep)",
+                       ErrorKind::limit);
+      Reader::Scope scope(r_, tag);
       return list(s, depth + 1);
     });
   }
@@ -517,7 +561,6 @@ class TreeLister {
   Reader r_;
   std::vector<ChunkNode> out_;
 };
-
 }  // namespace
 
 Result<Model> read_cvr(std::span<const uint8_t> bytes, const std::string& label) {

@@ -60,6 +60,9 @@ struct Chain {
 };
 
 struct LodBlock {
+  // User-provided, as Object's: the decoder's emplace_back then runs the
+  // initialisers only, not a zero fill of the whole block first.
+  LodBlock() {}  // NOLINT(modernize-use-equals-default)
   uint32_t flags = 0;
   uint32_t size = 0;            // +0x04: bytes from this header to the payload end
   float units_per_voxel = 1.f;  // +0x08
