@@ -11,7 +11,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <memory>
 #include <optional>
+#include <string_view>
 #include <unistd.h>
 
 #include "core/chunks.h"
@@ -108,8 +110,10 @@ class Reader {
       }
     }
   }
-  std::string text(Span s) const {
-    return std::string(reinterpret_cast<const char*>(b_.data() + s.begin), s.size());
+  // The bytes of a string chunk; assigned straight into the Model's string
+  // (a temporary std::string and its move cost a second copy).
+  std::string_view text(Span s) const {
+    return std::string_view(reinterpret_cast<const char*>(b_.data() + s.begin), s.size());
   }
   uint64_t file_size() const { return b_.size(); }
   const uint8_t* data() const { return b_.data(); }
@@ -173,7 +177,9 @@ class Reader {
 
 class ModelDecoder {
  public:
-  ModelDecoder(std::span<const uint8_t> b, const std::string& label, Model& out) : r_(b, label), m_(out) {}
+  // `source`, when given, holds the bytes of `b`: the tables then view them.
+  ModelDecoder(std::span<const uint8_t> b, const std::string& label, Model& out, const SharedBytes* source)
+      : r_(b, label), m_(out), source_(source) {}
 
   Status run() {
     CVRSPLAT_RETURN_IF_ERROR(check_file_header(r_.header_bytes(), r_.file_size(), r_.label()));
@@ -183,11 +189,7 @@ class ModelDecoder {
     if (!r_.children(Span{kChunkHeader, size},
                      [&](uint32_t tag, uint64_t at, Span s) { return file_child(tag, at, s); }))
       return r_.take_failure();
-    if (!m_.has_palette) {  // Model(Unfilled) left them unwritten
-      m_.palette = {};
-      m_.shade = {};
-    }
-    return Ok{};
+    return Ok{};  // without PALETTE_DATA the tables stay all zero
   }
 
  private:
@@ -222,8 +224,7 @@ class ModelDecoder {
         if (!r_.need(s, kPaletteDataSize, "PALETTE_DATA")) return false;
         m_.first_index = r_.u8(s.begin);
         m_.last_index = r_.u8(s.begin + 1);
-        std::memcpy(m_.palette.data(), r_.data() + s.begin + 2, sizeof m_.palette);
-        std::memcpy(m_.shade.data(), r_.data() + s.begin + kShadeOffset, sizeof m_.shade);
+        tables(s.begin);
         m_.has_palette = true;
         return true;
       }
@@ -315,6 +316,32 @@ class ModelDecoder {
       if (f) r_.copy_le(s.begin, anim.matrix.data()->data(), 9 * size_t(f));
     }
     return true;
+  }
+
+  // The palette and shade tables of the PALETTE_DATA payload at `at`: views
+  // of the shared input bytes, or of one shared copy of both when the input
+  // is a span this decode does not own (core/model.h, Storage). Both tables
+  // are arrays of bytes, so any offset is aligned for them.
+  void tables(uint64_t at) {
+    using Palette = Model::PaletteTable;
+    using Shade = Model::ShadeTable;
+    static_assert(alignof(Palette) == 1 && alignof(Shade) == 1 && sizeof(Palette) == 768 &&
+                  sizeof(Shade) == kPaletteDataSize - kShadeOffset);
+    if (source_) {
+      const uint8_t* base = (*source_)->data() + at;
+      m_.palette = SharedTable<Palette>::view(*source_, reinterpret_cast<const Palette*>(base + 2));
+      m_.shade = SharedTable<Shade>::view(*source_, reinterpret_cast<const Shade*>(base + kShadeOffset));
+      return;
+    }
+    struct Both {
+      Palette palette;
+      Shade shade;
+    };
+    auto copy = std::make_shared<Both>();
+    std::memcpy(copy->palette.data(), r_.data() + at + 2, sizeof copy->palette);
+    std::memcpy(copy->shade.data(), r_.data() + at + kShadeOffset, sizeof copy->shade);
+    m_.palette = SharedTable<Palette>::view(copy, &copy->palette);
+    m_.shade = SharedTable<Shade>::view(copy, &copy->shade);
   }
 
   // How many LOD headers the chain of next offsets from the first header
@@ -524,6 +551,7 @@ class ModelDecoder {
 
   Reader r_;
   Model& m_;
+  const SharedBytes* source_;
   bool have_frames_ = false;
   bool arena_sized_ = false;
   size_t used_ = 0;  // voxels written into the current block
@@ -543,7 +571,7 @@ class TreeLister {
   bool list(Span parent, int depth) {
     return r_.children(parent, [&](uint32_t tag, uint64_t at, Span s) {
       ChunkNode n{tag, at, uint32_t(s.end - at), depth, {}};
-      if (is_string_chunk(tag)) n.text = r_.text(s);
+      if (is_string_chunk(tag)) n.text = std::string(r_.text(s));
       if ((tag == kTagObjectCounter || tag == kTagFrameCounter) && s.size() >= 4)
         n.text = std::to_string(r_.u32(s.begin));
       out_.push_back(std::move(n));
@@ -563,12 +591,29 @@ class TreeLister {
 };
 }  // namespace
 
-Result<Model> read_cvr(std::span<const uint8_t> bytes, const std::string& label) {
-  // Decoded in place and returned by NRVO: a Model holds ~20 KiB of tables,
+namespace {
+
+Result<Model> decode(std::span<const uint8_t> bytes, const std::string& label, const SharedBytes* source) {
+  // Decoded in place and returned by NRVO: a Model holds ~13 KiB (MATERIAL),
   // and moving it twice cost more than decoding a small file's voxels.
-  Result<Model> out{std::in_place, Model::Unfilled{}};
-  if (Status s = ModelDecoder(bytes, label, *out).run(); !s) out = Result<Model>(std::move(s.error()));
+  Result<Model> out{std::in_place};
+  if (Status s = ModelDecoder(bytes, label, *out, source).run(); !s) out = Result<Model>(std::move(s.error()));
   return out;
+}
+
+}  // namespace
+
+Result<Model> read_cvr(std::span<const uint8_t> bytes, const std::string& label) {
+  return decode(bytes, label, nullptr);
+}
+
+Result<Model> read_cvr(const SharedBytes& bytes, const std::string& label) {
+  if (!bytes) return decode({}, label, nullptr);
+  return decode(*bytes, label, &bytes);
+}
+
+Result<Model> read_cvr(std::vector<uint8_t>&& bytes, const std::string& label) {
+  return read_cvr(std::make_shared<const std::vector<uint8_t>>(std::move(bytes)), label);
 }
 
 Result<std::vector<ChunkNode>> chunk_tree(std::span<const uint8_t> bytes, const std::string& label) {
@@ -598,7 +643,7 @@ Result<Model> load_cvr_stdin(ReadStats* stats) {
                         "more data than the " + std::to_string(declared) + " bytes the FILE chunk declares");
   }
   CVRSPLAT_RETURN_IF_ERROR(check_file_header(bytes, bytes.size(), kStdinLabel));
-  return read_cvr(bytes, kStdinLabel);
+  return read_cvr(std::move(bytes), kStdinLabel);
 }
 
 }  // namespace
@@ -614,7 +659,7 @@ Result<Model> load_cvr(const std::string& path, ReadStats* stats) {
   CVRSPLAT_RETURN_IF_ERROR(check_file_header(std::span<const uint8_t>(head, got), file.size(), path));
   CVRSPLAT_TRY(bytes, file.read_all());
   if (stats) stats->bytes_read = bytes.size();
-  return read_cvr(bytes, path);
+  return read_cvr(std::move(bytes), path);
 }
 
 }  // namespace cvrsplat::core

@@ -8,6 +8,8 @@
 // over the bytes; the arrays are carved from one arena block per Model
 // (core/model.h, Storage) sized from the input; what is still allocated per
 // object is its LOD list (and a name over 15 characters).
+// The palette and shade tables view the input when the Model may keep it
+// (the SharedBytes and moved-vector overloads; see read_cvr below).
 //
 // chunk_tree lists every chunk (including unknown ones) for `cvrsplat info`,
 // down to kMaxChunkDepth levels of containers; a deeper file is an Error that
@@ -16,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -38,7 +41,17 @@ struct ChunkNode {
 // decoder itself only descends into known containers, so it never nests deeper.
 inline constexpr int kMaxChunkDepth = 64;
 
+// The input of a decode that the Model may keep (core/model.h, Storage).
+using SharedBytes = std::shared_ptr<const std::vector<uint8_t>>;
+
+// Three ways to hand over the bytes, one decoder: from a span the caller
+// keeps, the palette and shade tables are copied (6.9 KB, once per Model);
+// from bytes given up (moved in) or shared, they are views into those bytes,
+// which the Model then keeps alive (load_cvr reads a file that way). A null
+// SharedBytes decodes as empty input.
 Result<Model> read_cvr(std::span<const uint8_t> bytes, const std::string& label = {});
+Result<Model> read_cvr(const SharedBytes& bytes, const std::string& label = {});
+Result<Model> read_cvr(std::vector<uint8_t>&& bytes, const std::string& label = {});
 Result<std::vector<ChunkNode>> chunk_tree(std::span<const uint8_t> bytes,
                                           const std::string& label = {});
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "core/arena.h"
+#include "core/shared_table.h"
 
 namespace cvrsplat::core {
 
@@ -121,13 +122,22 @@ struct UnknownChunk {
 // Copying a Model or an Object deep-copies: the copy owns its arrays. A part
 // *moved* out of a decoded Model still views that Model's arena, so it must
 // not outlive it (copy it instead).
+//
+// The palette and shade tables (core/shared_table.h) are shared, not owned
+// one per Model: decoded from bytes the caller gives up or shares
+// (read_cvr's vector and shared_ptr overloads, load_cvr), they view
+// PALETTE_DATA in those bytes and keep them alive (the whole input, until
+// the last Model or table viewing it is gone); decoded from a span, they
+// share one copy of the tables. Copies share them too. Writing a table
+// (builders, importers) gives it a copy of its own first, so the input
+// bytes are never written.
 struct Model {
-  Model() : palette{}, shade{} {}
-  // The decoder's: palette and shade left unwritten (zeroing them cost a
-  // tenth of a small file's decode); it copies them from PALETTE_DATA, or
-  // zeroes them when the file has none.
-  struct Unfilled {};
-  explicit Model(Unfilled) {}
+  using PaletteTable = std::array<std::array<uint8_t, 3>, kColours>;  // RGB
+  using ShadeTable = std::array<uint8_t, kLevels * kColours>;         // [level][colour] -> palette index
+  // User-provided, as Object's: value-initialising the decoder's Result
+  // then runs the member initialisers only, not a zero fill of the ~13 KiB
+  // that an absent MATERIAL takes (a tenth of a small file's decode).
+  Model() {}  // NOLINT(modernize-use-equals-default)
   Arena arena;  // first, so that it is destroyed after the arrays that view it
   float version = 10.1f;
   std::string db_name;
@@ -138,8 +148,8 @@ struct Model {
   bool has_palette = true;
   uint8_t first_index = 10;
   uint8_t last_index = 245;
-  std::array<std::array<uint8_t, 3>, kColours> palette;  // RGB (zero in Model())
-  std::array<uint8_t, kLevels * kColours> shade;         // [level][colour] -> palette index (zero in Model())
+  SharedTable<PaletteTable> palette;  // all zero in Model()
+  SharedTable<ShadeTable> shade;      // all zero in Model()
   std::optional<Material> material;
   uint32_t declared_objects = 0;  // OBJECT_COUNTER
   uint32_t frames = 0;            // FRAME_COUNTER

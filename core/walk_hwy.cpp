@@ -8,9 +8,11 @@
 // The packed sum is exact: N ≤ 16 steps move each field by at most ±16, so
 // with a bias of 512 per field no field carries into the next. The running
 // position is kept as three broadcast vectors, so the only loop-carried
-// chain is one add and one permute per coordinate. Vectors holding a code
-// ≥ 26 (the STOP at a chain's end, or an invalid code) and the last entries
-// are left to the scalar reference, which stops where the contract says.
+// chain is one add and one permute per coordinate. The vector holding a
+// code ≥ 26 (the STOP at a chain's end, or an invalid code) or the last
+// entries is stored under a mask up to where the contract says to stop;
+// entries too near the end of the readable bytes for a vector load are left
+// to the scalar reference.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "core/walk_hwy.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -127,49 +129,81 @@ size_t WalkRunSimd(const uint8_t* src, size_t count, size_t readable, WalkPos& p
   uint8_t* const oc = out.colour;
   uint8_t* const od = out.dir;
 
-  // Each vector reads 4N + 2 bytes from entry i.
-  const size_t whole = readable < 4 * N + 2 ? 0 : std::min(count / N, ((readable - 4 * N - 2) / 3) / N + 1);
-  size_t i = 0;
-  for (; i < whole * N; i += N) {
+  // The entries of one vector from entry i: lanes of the step codes d and
+  // of x, y, z, normal and colour, positions relative to bx, by, bz. Reads
+  // 4N + 2 bytes from entry i.
+  struct Lanes {
+    V d, x, y, z, normal, colour;
+  };
+  const auto decode = [&](size_t i) HWY_ATTR {
+    Lanes l;
     const auto at0 = hn::TableLookupLanes(hn::BitCast(du, hn::LoadU(dbytes, src + 3 * i)), idx_word);
     const auto at2 = hn::TableLookupLanes(hn::BitCast(du, hn::LoadU(dbytes, src + 3 * i + 2)), idx_word);
     const auto entry = hn::IfThenElse(from_upper, at2, at0);
     // b0 | b1 << 8 | b2 << 16 | junk << 24
     const auto e = hn::BitCast(di, hn::IfThenElse(shift_odd, hn::ShiftRight<8>(entry), entry));
-    const auto d = hn::And(hn::ShiftRight<3>(e), code_bits);
-    if (!hn::AllFalse(di, hn::Gt(d, stop))) break;
-
-    const auto code = hn::IndicesFromVec(di, hn::And(d, code_mask));
+    l.d = hn::And(hn::ShiftRight<3>(e), code_bits);
+    const auto code = hn::IndicesFromVec(di, hn::And(l.d, code_mask));
     auto sum = hn::TableLookupLanes(step_table[0], code);
     for (size_t t = 1; t < kTables; ++t) {
       const auto from_t = hn::TableLookupLanes(step_table[t], code);
-      sum = hn::IfThenElse(hn::Gt(d, table_start[t]), from_t, sum);
+      sum = hn::IfThenElse(hn::Gt(l.d, table_start[t]), from_t, sum);
     }
     for (size_t s = 0; s < kMaxSteps; ++s) {
       const auto moved = hn::TableLookupLanes(sum, hn::IndicesFromVec(di, back[s]));
       sum = hn::IfThenElse(tail[s], hn::Add(sum, moved), sum);
     }
     const auto packed = hn::Add(sum, bias);
-    const auto x = hn::Add(hn::And(packed, field), bx);
-    const auto y = hn::Add(hn::And(hn::ShiftRight<10>(packed), field), by);
-    const auto z = hn::Add(hn::ShiftRight<20>(packed), bz);
-    bx = hn::Sub(hn::TableLookupLanes(x, idx_last), unbias);
-    by = hn::Sub(hn::TableLookupLanes(y, idx_last), unbias);
-    bz = hn::Sub(hn::TableLookupLanes(z, idx_last), unbias);
+    l.x = hn::Add(hn::And(packed, field), bx);
+    l.y = hn::Add(hn::And(hn::ShiftRight<10>(packed), field), by);
+    l.z = hn::Add(hn::ShiftRight<20>(packed), bz);
+    l.normal = hn::And(hn::BitCast(di, hn::TableLookupBytesOr0(hn::BitCast(dbytes, e), normal_bytes)),
+                       normal_bits);
+    l.colour = hn::ShiftRight<16>(e);  // b2; the narrowing drops the junk byte
+    return l;
+  };
+  // Every value is in range (int16 by the caller's guarantee), so the
+  // narrowing keeps the low bits: one permute per store on AVX-512.
+  const auto i16 = [&](V v) HWY_ATTR { return hn::BitCast(di16, hn::TruncateTo(du16, hn::BitCast(du, v))); };
+  const auto u16 = [&](V v) HWY_ATTR { return hn::TruncateTo(du16, hn::BitCast(du, v)); };
+  const auto u8 = [&](V v) HWY_ATTR { return hn::TruncateTo(du8, hn::BitCast(du, v)); };
 
-    const auto normal = hn::And(hn::BitCast(di, hn::TableLookupBytesOr0(hn::BitCast(dbytes, e), normal_bytes)),
-                                normal_bits);
-    const auto colour = hn::ShiftRight<16>(e);  // b2; the narrowing drops the junk byte
-    // Every value is in range (int16 by the caller's guarantee), so the
-    // narrowing keeps the low bits: one permute per store on AVX-512.
-    hn::StoreU(hn::BitCast(di16, hn::TruncateTo(du16, hn::BitCast(du, x))), di16, ox + i);
-    hn::StoreU(hn::BitCast(di16, hn::TruncateTo(du16, hn::BitCast(du, y))), di16, oy + i);
-    hn::StoreU(hn::BitCast(di16, hn::TruncateTo(du16, hn::BitCast(du, z))), di16, oz + i);
-    hn::StoreU(hn::TruncateTo(du16, hn::BitCast(du, normal)), du16, on + i);
-    hn::StoreU(hn::TruncateTo(du8, hn::BitCast(du, colour)), du8, oc + i);
-    hn::StoreU(hn::TruncateTo(du8, hn::BitCast(du, d)), du8, od + i);
+  // Each vector reads 4N + 2 bytes from entry i.
+  const size_t whole = readable < 4 * N + 2 ? 0 : std::min(count / N, ((readable - 4 * N - 2) / 3) / N + 1);
+  size_t i = 0;
+  for (; i < whole * N; i += N) {
+    const Lanes l = decode(i);
+    if (!hn::AllFalse(di, hn::Gt(l.d, stop))) break;
+    bx = hn::Sub(hn::TableLookupLanes(l.x, idx_last), unbias);
+    by = hn::Sub(hn::TableLookupLanes(l.y, idx_last), unbias);
+    bz = hn::Sub(hn::TableLookupLanes(l.z, idx_last), unbias);
+    hn::StoreU(i16(l.x), di16, ox + i);
+    hn::StoreU(i16(l.y), di16, oy + i);
+    hn::StoreU(i16(l.z), di16, oz + i);
+    hn::StoreU(u16(l.normal), du16, on + i);
+    hn::StoreU(u8(l.colour), du8, oc + i);
+    hn::StoreU(u8(l.d), du8, od + i);
   }
   pos = {hn::GetLane(bx) + kFieldBias, hn::GetLane(by) + kFieldBias, hn::GetLane(bz) + kFieldBias};
+  // The vector that holds the chain's STOP (or its last entries): its lanes
+  // before the first code >= 26, and within count, stored under a mask
+  // instead of walking them one by one (each chain ends in one; VI.cvr has
+  // ~150 chains). Only where the 4N + 2 bytes it reads are readable.
+  if (i < count && readable - 3 * i >= 4 * N + 2) {
+    const Lanes l = decode(i);
+    const intptr_t first_stop = hn::FindFirstTrue(di, hn::Gt(l.d, stop));
+    const size_t k = std::min(count - i, first_stop >= 0 ? size_t(first_stop) : N);
+    if (k > 0) {
+      hn::BlendedStore(i16(l.x), hn::FirstN(di16, k), di16, ox + i);
+      hn::BlendedStore(i16(l.y), hn::FirstN(di16, k), di16, oy + i);
+      hn::BlendedStore(i16(l.z), hn::FirstN(di16, k), di16, oz + i);
+      hn::BlendedStore(u16(l.normal), hn::FirstN(du16, k), du16, on + i);
+      hn::BlendedStore(u8(l.colour), hn::FirstN(du8, k), du8, oc + i);
+      hn::BlendedStore(u8(l.d), hn::FirstN(du8, k), du8, od + i);
+      pos = {hn::ExtractLane(l.x, k - 1), hn::ExtractLane(l.y, k - 1), hn::ExtractLane(l.z, k - 1)};
+      i += k;
+    }
+  }
   const WalkOut rest{out.x + i, out.y + i, out.z + i, out.normal + i, out.colour + i, out.dir + i};
   return i + walk_run_scalar(src + 3 * i, count - i, readable - 3 * i, pos, rest);
 #endif

@@ -263,7 +263,7 @@ std::array<uint8_t, 256> build_shading(const std::array<Rgb8, 256>& colours,
     }
   }
   // Palette: reserved entries black (as the real files), free entries from the centres.
-  model.palette = {};
+  model.palette = core::Model::PaletteTable{};
   model.first_index = kFirst;
   model.last_index = kLast;
   std::vector<Lab> pal_lab;

@@ -45,7 +45,7 @@ function(cvrsplat_test name)
   endif()
 endfunction()
 
-cvrsplat_test(test_core SOURCES test_arena.cpp test_cvr_read.cpp test_result.cpp test_real_decode.cpp test_walk_simd.cpp LIBS hwy::hwy)
+cvrsplat_test(test_core SOURCES test_arena.cpp test_shared_table.cpp test_cvr_read.cpp test_result.cpp test_real_decode.cpp test_walk_simd.cpp LIBS hwy::hwy)
 cvrsplat_test(test_robust SOURCES test_robust.cpp alloc_counter.cpp)
 # GCC 12 falsely warns that inlined library code frees interior pointers through
 # the test's replacement operator delete.
