@@ -85,9 +85,15 @@ class Reader {
   Error take_failure() { return std::move(*failure_); }
 
   uint8_t u8(uint64_t o) const { return b_[o]; }
-  uint16_t u16(uint64_t o) const { return uint16_t(b_[o] | (b_[o + 1] << 8)); }
+  // Little-endian fields, one load each on a little-endian host (GCC did
+  // not merge the byte loads of the portable form).
+  uint16_t u16(uint64_t o) const {
+    if constexpr (std::endian::native == std::endian::little) return load<uint16_t>(o);
+    return uint16_t(b_[o] | (b_[o + 1] << 8));
+  }
   int16_t i16(uint64_t o) const { return int16_t(u16(o)); }
   uint32_t u32(uint64_t o) const {
+    if constexpr (std::endian::native == std::endian::little) return load<uint32_t>(o);
     return uint32_t(b_[o]) | uint32_t(b_[o + 1]) << 8 | uint32_t(b_[o + 2]) << 16 |
            uint32_t(b_[o + 3]) << 24;
   }
@@ -168,6 +174,13 @@ class Reader {
     int64_t index;  // OBJECT_CONTAINER[index]; -1 for none
   };
   static constexpr size_t kMaxDepth = 8;
+  template <class T>
+  T load(uint64_t o) const {
+    T v;
+    std::memcpy(&v, b_.data() + o, sizeof v);
+    return v;
+  }
+
   std::span<const uint8_t> b_;
   const std::string& label_;
   PathPart path_[kMaxDepth];
