@@ -59,6 +59,14 @@ def main(src, out_md, out_png):
     targets.append(("decode ≥ 1.5 G voxels/s (L2-resident)",
                     f"{fmt_rate(l2)} voxels/s: each real file decoded on its own, Σ voxels / Σ time "
                     f"over the {len(per_file)} files with voxels" if l2 else "–", l2 and l2 >= 1.5e9))
+    # Issue 18 item 4: every real file on its own at >= 1.5 G voxels/s.
+    if per_file:
+        names = {id(b): n[len("BM_Decode/real/"):].rsplit(".", 1)[0] for n, b in med.items() if b in per_file}
+        under = sorted((b for b in per_file if rate(b, "voxels/s") < 1.5e9), key=lambda b: rate(b, "voxels/s"))
+        targets.append(("every real file ≥ 1.5 G voxels/s (issue 18 item 4)",
+                        f"{len(per_file) - len(under)} of {len(per_file)}" +
+                        (": under: " + ", ".join(f"{names[id(b)]} {rate(b, 'voxels/s') / 1e9:.2f}" for b in under) + " G"
+                         if under else ""), not under))
     dec = get("BM_Decode/real_all", "voxels/s")
     if dec:
         targets.append(("decode, all 100 files in turn (past L2; for information)",
