@@ -6,14 +6,23 @@
 // padding: they exist, but no function here reads or promises their values.
 // resize() reuses the buffer whenever it is large enough (it never shrinks
 // it), so a frame buffer resized per view allocates only when it grows; the
-// contents after resize() are unspecified — call fill(). No bounds checks:
+// contents after resize() are unspecified — call fill(). A new buffer is
+// zero (value-initialised) and comes from calloc, which does not write
+// memory the system already gave zeroed (a fresh mapping): a new sheet's
+// megabytes then cost the kernel's zeroing of each page once, not a second
+// fill pass too. No bounds checks:
 // callers pass 0 <= x < width, 0 <= y < height; sizes are never negative.
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
-#include <vector>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <new>
+#include <type_traits>
 
 namespace cvrsplat::render {
 
@@ -25,27 +34,49 @@ struct Rgba8 {
 };
 static_assert(sizeof(Rgba8) == 4, "Rgba8 must be 4 packed bytes");
 
+// Bytes every Image has allocated so far (never decreases): the buffers come
+// from calloc/malloc, not operator new, and the tests that bound a job's
+// memory by its allocations (tests/alloc_counter.h) add this.
+inline std::atomic<uint64_t> g_image_bytes{0};
+inline uint64_t image_bytes_allocated() { return g_image_bytes.load(std::memory_order_relaxed); }
+
 template <class T>
 class Image {
+  // Zero bytes are T{} and copies are bytes (the pixel types below).
+  static_assert(std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T>);
+
  public:
   Image() = default;
   Image(int width, int height, const T& value = T{}) {
-    resize(width, height);  // a new buffer is value-initialised: T{} needs no second pass
+    resize(width, height);  // a new buffer is zero, which is T{}: no second pass
     if (!(value == T{})) fill(value);
+  }
+  Image(const Image& o) : width_(o.width_), height_(o.height_), stride_(o.stride_) { assign(o); }
+  Image& operator=(const Image& o) {
+    if (this != &o) {
+      width_ = o.width_, height_ = o.height_, stride_ = o.stride_;
+      assign(o);
+    }
+    return *this;
+  }
+  Image(Image&& o) noexcept { swap(o); }
+  Image& operator=(Image&& o) noexcept {
+    Image(std::move(o)).swap(*this);
+    return *this;
   }
 
   int width() const { return width_; }
   int height() const { return height_; }
   int stride() const { return stride_; }  // elements from row(y) to row(y + 1)
   bool empty() const { return width_ == 0 || height_ == 0; }
-  size_t capacity() const { return data_.size(); }  // elements owned
+  size_t capacity() const { return size_; }  // elements owned
 
-  T* row(int y) { return data_.data() + static_cast<size_t>(y) * stride_; }
-  const T* row(int y) const { return data_.data() + static_cast<size_t>(y) * stride_; }
+  T* row(int y) { return data() + static_cast<size_t>(y) * stride_; }
+  const T* row(int y) const { return data() + static_cast<size_t>(y) * stride_; }
   T& at(int x, int y) { return row(y)[x]; }
   const T& at(int x, int y) const { return row(y)[x]; }
-  T* data() { return data_.data(); }
-  const T* data() const { return data_.data(); }
+  T* data() { return data_.get(); }
+  const T* data() const { return data_.get(); }
 
   // stride 0 means stride = width. Negative sizes are taken as 0 and a
   // stride below width as width.
@@ -54,13 +85,20 @@ class Image {
     height_ = std::max(height, 0);
     stride_ = std::max(stride, width_);
     const size_t need = static_cast<size_t>(stride_) * height_;
-    if (need > data_.size()) data_.resize(need);
+    if (need <= size_) return;
+    if (need <= allocated_) {  // after a copy from a smaller image: what is new is zero
+      std::memset(static_cast<void*>(data() + size_), 0, (need - size_) * sizeof(T));
+    } else {  // grown like a vector: the old elements kept, the new ones zero
+      Buffer grown(zeroed(need));
+      if (size_) std::memcpy(static_cast<void*>(grown.get()), data(), size_ * sizeof(T));
+      data_ = std::move(grown);
+      allocated_ = need;
+    }
+    size_ = need;
   }
 
   // Sets every element of every row, padding included.
-  void fill(const T& value) {
-    std::fill(data_.begin(), data_.begin() + static_cast<ptrdiff_t>(stride_) * height_, value);
-  }
+  void fill(const T& value) { std::fill(data(), data() + static_cast<ptrdiff_t>(stride_) * height_, value); }
 
   // Same size and the same pixels; stride and padding are ignored.
   bool operator==(const Image& o) const {
@@ -70,9 +108,39 @@ class Image {
     return true;
   }
 
+  void swap(Image& o) noexcept {
+    std::swap(width_, o.width_), std::swap(height_, o.height_), std::swap(stride_, o.stride_);
+    std::swap(size_, o.size_), std::swap(allocated_, o.allocated_);
+    data_.swap(o.data_);
+  }
+
  private:
+  struct Free {
+    void operator()(T* p) const noexcept { std::free(p); }
+  };
+  using Buffer = std::unique_ptr<T, Free>;
+  static T* zeroed(size_t n) {
+    void* p = std::calloc(n, sizeof(T));
+    if (!p) throw std::bad_alloc();  // as std::vector did
+    g_image_bytes.fetch_add(n * sizeof(T), std::memory_order_relaxed);
+    return static_cast<T*>(p);
+  }
+  // O's elements (all it owns), into this buffer when it is large enough.
+  void assign(const Image& o) {
+    if (o.size_ > allocated_) {
+      void* p = std::malloc(o.size_ * sizeof(T));  // every byte is copied below
+      if (!p) throw std::bad_alloc();
+      g_image_bytes.fetch_add(o.size_ * sizeof(T), std::memory_order_relaxed);
+      data_.reset(static_cast<T*>(p));
+      allocated_ = o.size_;
+    }
+    size_ = o.size_;
+    if (size_) std::memcpy(static_cast<void*>(data()), o.data(), size_ * sizeof(T));
+  }
+
   int width_ = 0, height_ = 0, stride_ = 0;
-  std::vector<T> data_;
+  size_t size_ = 0, allocated_ = 0;  // elements owned (all zero when new), and allocated
+  Buffer data_;
 };
 
 // Whether any pixel (padding excluded) satisfies PRED: "was anything drawn?"

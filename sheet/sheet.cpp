@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstring>
 #include <mutex>
 #include <optional>
 #include <utility>
@@ -22,6 +23,7 @@ using render::StageTimer;
 // rendering into the cell.
 struct SheetBuilder::ViewOut {
   render::PixelBox box, shadow_box;  // anchor-relative extents
+  bool box_is_coverage = false;      // box is the unit's drawn pixels' box (coverage_box), not a larger extent
   render::Frame unit;
   render::Frame shadow;
 };
@@ -65,6 +67,16 @@ Placement place(const render::Frame& f, const render::Canvas& cell, const SheetC
   p.dx = fx - c.trim_x + c.x;
   p.dy = fy - c.trim_y + c.y;
   return p;
+}
+
+// A frame row into a row of a new sheet layer. Each sheet pixel lies in at
+// most one cell's placement and a new layer is zero (render/image.h), and a
+// frame's RGBA, index and coverage are zero where it drew nothing
+// (render.h): so the covered select of those layers is a plain copy of the
+// row, written once, instead of a read, a test and a store per pixel.
+template <class T>
+void copy_into_zero(const T* src, T* dst, int n) {
+  std::memcpy(static_cast<void*>(dst), src, size_t(n) * sizeof(T));
 }
 
 // DST[k] = SRC[k] (or VALUE) where COV[k] is set, for k < N.
@@ -236,6 +248,7 @@ core::Status SheetBuilder::draw_alone(const render::ViewSpec& s, const render::C
   render::count_views(1, 0);
   render::draw_prepared(pv, scene_.rgb(), out.unit, render::kOutIndex | render::kOutRgba, spec_.kernel);
   out.box = bound ? render::coverage_box(out.unit) : canvas_box;
+  out.box_is_coverage = bound.has_value();
   return core::Ok{};
 }
 
@@ -259,10 +272,12 @@ core::Status SheetBuilder::render(int view) {
   const render::Canvas cell = render::game_cell(s.zoom);
 
   if (composer_ && composer_->active() &&
-      composer_->render(row, column, out->unit, render::kOutIndex | render::kOutRgba))
+      composer_->render(row, column, out->unit, render::kOutIndex | render::kOutRgba)) {
     out->box = render::coverage_box(out->unit);  // the row's canvas clips nothing (sheet_compose.h)
-  else if (auto st = draw_alone(s, cell, pv, *out); !st)
+    out->box_is_coverage = true;
+  } else if (auto st = draw_alone(s, cell, pv, *out); !st) {
     return st;
+  }
   // Kept until finish(): only what the layers use.
   out->unit.depth = render::ImageU16{};
   out->unit.rgb555 = render::ImageU16{};
@@ -308,11 +323,15 @@ core::Result<Sheet> SheetBuilder::finish() {
                            : render::Canvas{all.x1 - all.x0 + 1, all.y1 - all.y0 + 1, -all.x0, -all.y0};
   const render::Canvas& cell = sheet.cell;
 
-  // Trim boxes in cell coordinates: the pixels any layer draws.
+  // Trim boxes in cell coordinates: the pixels any layer draws. The cell
+  // holds every view's box, so a box that is the coverage's needs no scan.
   std::vector<render::PixelBox> trims(out_.size());
   for (size_t i = 0; i < out_.size(); ++i) {
     const ViewOut& v = view_out(i);
-    trims[i].add(covered_in_cell(v.unit, cell));
+    if (!v.box_is_coverage)
+      trims[i].add(covered_in_cell(v.unit, cell));
+    else if (!v.box.empty())
+      trims[i] = render::PixelBox{v.box.x0 + cell.ax, v.box.y0 + cell.ay, v.box.x1 + cell.ax, v.box.y1 + cell.ay};
     if (spec_.shadow) trims[i].add(covered_in_cell(v.shadow, cell));
   }
   layout_sheet(spec_.layout, spec_.padding, cell, trims, sheet);
@@ -328,8 +347,9 @@ core::Result<Sheet> SheetBuilder::finish() {
   if (spec_.composite) sheet.composite = render::ImageRgba8(W, H);
   const render::Rgba8 shade{0, 0, 0, spec_.shadow_alpha};
 
-  // Each copy is a select over a row (every destination pixel is read and
-  // written back unchanged where not covered), which the compiler vectorises.
+  // The unit, index and coverage layers are copied row by row
+  // (copy_into_zero); the shadow and composite layers, drawn in two passes,
+  // select by coverage.
   for (size_t i = 0; i < out_.size(); ++i) {
     const ViewOut& v = view_out(i);
     const SheetCell& c = sheet.cells[i];
@@ -347,12 +367,12 @@ core::Result<Sheet> SheetBuilder::finish() {
       const int n = p.x1 - p.x0, to = p.x0 + p.dx;
       const uint8_t* cov = v.unit.coverage.row(y) + p.x0;
       const render::Rgba8* src = v.unit.rgba.row(y) + p.x0;
-      copy_row(cov, src, sheet.rgba.row(y + p.dy) + to, n);
+      copy_into_zero(src, sheet.rgba.row(y + p.dy) + to, n);
       // The game draws the unit over its own shadow (engine-details §4).
       if (spec_.composite) copy_row(cov, src, sheet.composite.row(y + p.dy) + to, n);
       if (spec_.indexed) {
-        copy_row(cov, v.unit.index.row(y) + p.x0, sheet.index.row(y + p.dy) + to, n);
-        select_row(cov, uint8_t(1), sheet.coverage.row(y + p.dy) + to, n);
+        copy_into_zero(v.unit.index.row(y) + p.x0, sheet.index.row(y + p.dy) + to, n);
+        copy_into_zero(cov, sheet.coverage.row(y + p.dy) + to, n);
       }
     }
   }

@@ -4,6 +4,8 @@
 #include <cstdlib>
 #include <new>
 
+#include "render/image.h"
+
 namespace {
 std::atomic<uint64_t> g_allocated{0};
 }  // namespace
@@ -38,6 +40,7 @@ void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); 
 
 namespace cvrsplat::test {
 
-uint64_t allocated_bytes() { return g_allocated.load(std::memory_order_relaxed); }
+// Image buffers come from calloc (render/image.h) and count themselves.
+uint64_t allocated_bytes() { return g_allocated.load(std::memory_order_relaxed) + render::image_bytes_allocated(); }
 
 }  // namespace cvrsplat::test
