@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "render/camera.h"
+#include "render/extent_bound.h"
 #include "render/prepare_cache.h"
 #include "render/detail/fixed_steps.h"
 
@@ -187,12 +188,17 @@ bool prepare_object(const Camera& cam, const core::Object& obj, const ObjectPose
 
 // Every object of PART prepared at SPEC, from CACHE or computed into
 // SCRATCH and added (prepare_cache.h); SCRATCH itself when the cache is full.
+// With BOXES a new entry gets its objects' bounds, taken on VIEW (whose
+// canvas and splat mode are set and whose chains are empty: the entry's are
+// lent to it for that).
 const PrepareCache::Entry* cached_part(PrepareCache& cache, const ScenePart& part, const ViewSpec& spec,
-                                       const Camera& cam, float scale, PrepareCache::Entry& scratch) {
+                                       const Camera& cam, float scale, const LodBoxes* boxes,
+                                       PreparedView& view, PrepareCache::Entry& scratch) {
   const PrepareCache::Key key = PrepareCache::key(part, spec, scale);
   if (const PrepareCache::Entry* e = cache.find(key)) return e;
   scratch.objects.assign(part.model->objects.size(), PreparedObject{});
   scratch.chains.clear();
+  scratch.bounds.clear();
   for (size_t oi = 0; oi < scratch.objects.size(); ++oi) {
     const std::optional<ObjectPose> pose = object_pose(part, oi, spec);
     PreparedObject& po = scratch.objects[oi];
@@ -202,6 +208,12 @@ const PrepareCache::Entry* cached_part(PrepareCache& cache, const ScenePart& par
       continue;
     }
     po.chain_count = uint32_t(scratch.chains.size()) - po.first_chain;
+  }
+  if (boxes) {
+    std::swap(view.chains, scratch.chains);
+    for (const PreparedObject& po : scratch.objects)
+      scratch.bounds.push_back(po.lod ? object_extent_bound(view, po, *boxes) : std::optional<PixelBox>{});
+    std::swap(view.chains, scratch.chains);
   }
   const PrepareCache::Entry* kept = cache.insert(key, scratch);
   return kept ? kept : &scratch;
@@ -217,6 +229,8 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
   out.want_rgb555 = spec.colour == ColourPath::material;
   out.objects.clear();
   out.chains.clear();
+  std::vector<std::optional<PixelBox>>* bounds = hints.boxes ? hints.bounds : nullptr;
+  if (bounds) bounds->clear();
 
   const Camera cam = make_camera(spec.facing, out.scale);
   // spec.light is used as stored, like the game's float32 copy of 0x68b9c0:
@@ -226,13 +240,26 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
 
   // Per-part colour tables with padding so the SIMD gathers stay inside:
   // the cache's copies on the palette path, else copied into the view.
+  // Parts none of whose objects are asked for (hints.only) are skipped
+  // whole: a sheet's views of the moving objects need no table or cache
+  // lookup for the parts that stay still.
   const size_t parts = scene.parts.size();
+  thread_local std::vector<uint8_t> asked;
+  asked.assign(parts, 0);
+  for (size_t pi = 0, slot = 0; pi < parts; ++pi) {
+    const ScenePart& part = scene.parts[pi];
+    if (!part.model) continue;
+    const size_t n = part.model->objects.size();
+    asked[pi] = !hints.only || std::any_of(hints.only->begin() + ptrdiff_t(slot),
+                                           hints.only->begin() + ptrdiff_t(slot + n), [](uint8_t f) { return f; });
+    slot += n;
+  }
   thread_local std::vector<const uint8_t*> tables;
   tables.assign(parts, nullptr);
   bool own_tables = false;
   for (size_t pi = 0; pi < parts; ++pi) {
     const ScenePart& part = scene.parts[pi];
-    if (!part.model) continue;
+    if (!asked[pi]) continue;
     if (hints.cache && !out.want_rgb555)
       tables[pi] = hints.cache->colour_table(part.colour_table ? part.colour_table->data() : part.model->shade.data());
     own_tables |= !tables[pi];
@@ -241,7 +268,7 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
   out.rgb555_tables.resize(out.want_rgb555 ? parts * kColourTable : 0);
   for (size_t pi = 0; pi < parts && own_tables; ++pi) {
     const ScenePart& part = scene.parts[pi];
-    if (!part.model || tables[pi]) continue;
+    if (!asked[pi] || tables[pi]) continue;
     const uint8_t* src = part.colour_table ? part.colour_table->data() : part.model->shade.data();
     uint8_t* dst = out.colour_tables.data() + pi * kColourTable;
     tables[pi] = dst;
@@ -266,10 +293,11 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
   size_t objects = 0, chains = 0;
   for (size_t pi = 0; pi < parts; ++pi) {
     const ScenePart& part = scene.parts[pi];
-    if (!part.model) continue;
+    if (!asked[pi]) continue;
     objects += part.model->objects.size();
     if (!hints.cache) continue;
-    cached[pi] = cached_part(*hints.cache, part, spec, cam, out.scale, scratch[pi]);
+    cached[pi] = cached_part(*hints.cache, part, spec, cam, out.scale, bounds ? hints.boxes : nullptr, out,
+                             scratch[pi]);
     chains += cached[pi]->chains.size();
   }
   out.objects.reserve(objects);
@@ -280,6 +308,10 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
   for (size_t pi = 0; pi < parts; ++pi) {
     const ScenePart& part = scene.parts[pi];
     if (!part.model) continue;
+    if (!asked[pi]) {
+      slot += uint32_t(part.model->objects.size());
+      continue;
+    }
     const PrepareCache::Entry* entry = cached[pi];
     for (size_t oi = 0; oi < part.model->objects.size(); ++oi, ++slot) {
       if (hints.only && !(*hints.only)[slot]) continue;
@@ -305,6 +337,10 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
       po.chain_count = uint32_t(out.chains.size()) - first_chain;
       po.colour_table = tables[pi];
       po.rgb555_table = out.want_rgb555 ? out.rgb555_tables.data() + pi * kColourTable : nullptr;
+      if (!bounds) continue;
+      // The entry's bound when it has one, else computed: this object's chains are in place.
+      bounds->push_back(entry && !entry->bounds.empty() ? entry->bounds[oi]
+                                                        : object_extent_bound(out, po, *hints.boxes));
     }
   }
 

@@ -92,6 +92,8 @@ std::optional<ObjectPose> object_pose(const ScenePart& part, size_t object, cons
 const core::Animation* part_animation(const ScenePart& part, size_t i);
 
 class PrepareCache;  // render/prepare_cache.h
+class LodBoxes;      // render/extent_bound.h
+struct PixelBox;     // render/render.h
 
 // What a caller that prepares many views of one scene may give prepare_view.
 struct PrepareHints {
@@ -100,6 +102,12 @@ struct PrepareHints {
   // sheet takes them once per column for all its rows).
   const std::vector<std::optional<ObjectPose>>* poses = nullptr;
   PrepareCache* cache = nullptr;  // objects found there are copied, the others prepared and added
+  // With BOXES (the scene's), BOUNDS receives object_extent_bound
+  // (extent_bound.h) of each object of the view, in order. A cache keeps
+  // them with its objects: a view that finds the objects takes their bounds
+  // too (a bound is anchor-relative, the canvas does not change it).
+  const LodBoxes* boxes = nullptr;
+  std::vector<std::optional<PixelBox>>* bounds = nullptr;
 };
 
 // Fills OUT for SCENE under SPEC on CANVAS (the caller resolves the canvas:

@@ -30,6 +30,7 @@ PrepareCache::Key PrepareCache::key(const ScenePart& part, const ViewSpec& spec,
   k[n++] = uint32_t(spec.lod);
   for (float v : spec.light) k[n++] = bits(v);
   k[n++] = uint32_t(spec.light_model);
+  k[n++] = uint32_t(spec.splat);  // the objects' bounds depend on the footprint
   return k;
 }
 
@@ -48,7 +49,8 @@ const PrepareCache::Entry* PrepareCache::find(const Key& key) const {
 
 const PrepareCache::Entry* PrepareCache::insert(const Key& key, const Entry& entry) {
   const size_t size = sizeof(Key) + sizeof(Entry) + 64 + entry.objects.size() * sizeof(PreparedObject) +
-                      entry.chains.size() * sizeof(ChainStart);  // 64: the node's links and heap headers
+                      entry.chains.size() * sizeof(ChainStart) +
+                      entry.bounds.size() * sizeof(std::optional<PixelBox>);  // 64: the node's links and heap headers
   const std::unique_lock lock(mu_);
   if (const auto it = entries_.find(key); it != entries_.end()) return &it->second;
   if (bytes_ + size > max_bytes_) return nullptr;

@@ -14,6 +14,10 @@
 // part and view keeps lookups few and the copies contiguous (an entry per
 // object cost as much to find as to compute).
 //
+// An entry made with the view's LodBoxes (PrepareHints::boxes) also keeps
+// each object's extent bound (extent_bound.h), which follows from the same
+// inputs, the splat mode (in the key) and the LOD's voxel box.
+//
 // Thread-safe (lookups share a lock; an entry is never changed or removed
 // once inserted, so a found entry is read without the lock). At most
 // max_bytes of entries are kept; past that, prepare_view computes as it
@@ -30,6 +34,7 @@
 #include <vector>
 
 #include "render/prepare.h"
+#include "render/render.h"
 
 namespace cvrsplat::render {
 
@@ -43,10 +48,12 @@ class PrepareCache {
   // Every object of the part in file order; lod == nullptr for one the view
   // does not draw (hidden at the frame, no geometry, a pose off the screen).
   // Chains are indexed from 0 in CHAINS; slot, part and the colour tables are
-  // the view's to set.
+  // the view's to set. BOUNDS: one per object (object_extent_bound), or
+  // none when the entry was made without LodBoxes.
   struct Entry {
     std::vector<PreparedObject> objects;
     std::vector<ChainStart> chains;
+    std::vector<std::optional<PixelBox>> bounds;
   };
 
   explicit PrepareCache(size_t max_bytes = size_t(256) << 20) : max_bytes_(max_bytes) {}

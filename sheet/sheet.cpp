@@ -229,12 +229,22 @@ core::Status SheetBuilder::admit(const render::PixelBox& box, bool record) {
 core::Status SheetBuilder::draw_alone(const render::ViewSpec& s, const render::Canvas& cell,
                                       render::PreparedView& pv, ViewOut& out) {
   std::optional<StageTimer> prepare(std::in_place, Stage::prepare);
-  render::prepare_view(scene_, s, cell, pv, {.cache = spec_.prepare_cache});
+  thread_local std::vector<std::optional<render::PixelBox>> bounds;
+  render::prepare_view(scene_, s, cell, pv, {.cache = spec_.prepare_cache, .boxes = boxes_.get(), .bounds = &bounds});
   // One pass over the voxels when the extent can be bounded: on a canvas
   // that provably clips nothing the drawn pixels' box is the extent
   // (extent_bound.h), and the cell places frames by their anchors, so a
   // larger canvas changes no pixel. Otherwise the extent walk sizes it.
-  auto bound = render::extent_bound(pv, *boxes_);
+  // extent_bound is the union of the objects' bounds, which prepare_view
+  // handed over (from the PrepareCache when the objects came from there).
+  std::optional<render::PixelBox> bound = render::PixelBox{};
+  for (const auto& b : bounds) {
+    if (!b) {
+      bound.reset();
+      break;
+    }
+    bound->add(*b);
+  }
   render::PixelBox canvas_box = bound ? *bound : render::view_extent(pv);
   // Before drawing: a view that proves the sheet too large is refused. The
   // bound may exceed the extent, so only the exact extent can refuse.

@@ -146,14 +146,14 @@ FrameComposer::~FrameComposer() = default;
 
 namespace {
 
-// The anchor-relative bound of each object of VIEW (object_extent_bound),
-// into OUT; false when one cannot be bounded. Bounds do not depend on the
-// canvas (positions are prepared in the scratch window), so a row takes them
-// once, on the cell, for its setup and for every draw.
-bool object_bounds(const PreparedView& view, const LodBoxes& boxes, std::vector<PixelBox>& out, PixelBox& all) {
+// The anchor-relative bound of each object of a view (object_extent_bound,
+// as prepare_view hands them: from the PrepareCache when its objects came
+// from there), into OUT; false when one cannot be bounded. Bounds do not
+// depend on the canvas (positions are prepared in the scratch window), so a
+// row takes them once, on the cell, for its setup and for every draw.
+bool object_bounds(const std::vector<std::optional<PixelBox>>& bounds, std::vector<PixelBox>& out, PixelBox& all) {
   out.clear();
-  for (const PreparedObject& o : view.objects) {
-    const auto b = render::object_extent_bound(view, o, boxes);
+  for (const std::optional<PixelBox>& b : bounds) {
     if (!b) return false;
     out.push_back(*b);
     all.add(*b);
@@ -197,17 +197,18 @@ FrameComposer::Row* FrameComposer::row_state(int r) {
     s.frame = frames_[0];
     const Canvas cell = render::game_cell(s.zoom);
     PreparedView still;
-    render::prepare_view(scene_, s, cell, still, {&still_, &poses_[0], cache_});
+    std::vector<std::optional<PixelBox>> bounds;
+    render::prepare_view(scene_, s, cell, still, {&still_, &poses_[0], cache_, &boxes_, &bounds});
     std::vector<PixelBox> still_bounds;
     PixelBox all;
-    if (!object_bounds(still, boxes_, still_bounds, all)) return;
+    if (!object_bounds(bounds, still_bounds, all)) return;
     row.moving.resize(frames_.size());
     row.bounds.resize(frames_.size());
     for (size_t c = 0; c < frames_.size(); ++c) {
       if (source_[c] != int(c)) continue;
       s.frame = frames_[c];
-      render::prepare_view(scene_, s, cell, row.moving[c], {&moving_, &poses_[c], cache_});
-      if (!object_bounds(row.moving[c], boxes_, row.bounds[c], all)) return;
+      render::prepare_view(scene_, s, cell, row.moving[c], {&moving_, &poses_[c], cache_, &boxes_, &bounds});
+      if (!object_bounds(bounds, row.bounds[c], all)) return;
     }
     // One canvas for the row that clips nothing in any column (extent_bound.h).
     row.canvas = render::tight_canvas(all);
