@@ -112,6 +112,34 @@ TEST(Image, ResizeReusesCapacity) {
   EXPECT_GE(img.capacity(), size_t(65 * 64));
 }
 
+// Buffers are calloc'd and copied as bytes (render/image.h): a new image is
+// zero, copies are deep and independent, a move leaves the source empty, and
+// growing after a copy from a smaller image gives zeros, as a vector did.
+TEST(Image, NewIsZeroCopiesAreDeepGrowthIsZero) {
+  render::ImageRgba8 a(5, 3);
+  for (int y = 0; y < 3; ++y)
+    for (int x = 0; x < 5; ++x) EXPECT_EQ(a.at(x, y), render::Rgba8{});
+  a.at(4, 2) = {1, 2, 3, 4};
+  render::ImageRgba8 b = a;
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a.data(), b.data());
+  b.at(0, 0) = {9, 9, 9, 9};
+  EXPECT_EQ(a.at(0, 0), render::Rgba8{});
+  render::ImageRgba8 c(2, 2, {7, 7, 7, 7});
+  b = c;  // into the larger buffer: 4 of its 15 elements now owned
+  EXPECT_EQ(b, c);
+  EXPECT_EQ(b.capacity(), 4u);
+  b.resize(5, 3);
+  for (int i = 4; i < 15; ++i) EXPECT_EQ(b.data()[i], render::Rgba8{}) << i;
+  render::ImageRgba8 d = std::move(b);
+  EXPECT_EQ(d.width(), 5);
+  EXPECT_TRUE(b.empty());
+  EXPECT_EQ(b.capacity(), 0u);
+  d.resize(40, 40);  // grown: the old elements kept, the new zero
+  EXPECT_EQ(d.data()[0], (render::Rgba8{7, 7, 7, 7}));
+  EXPECT_EQ(d.data()[40 * 40 - 1], render::Rgba8{});
+}
+
 TEST(Image, StrideBelowWidthAndNegativeSizes) {
   ImageU8 img;
   img.resize(10, 2, 4);

@@ -2,13 +2,15 @@
 // prepare_view alone: on every real file × 8 facings × frames 0 and last ×
 // zooms 0 and 16 × the engine and lambert light models, the prepared view
 // is the same field for field, whether the cache misses (first pass), hits
-// (second pass) or is full (nothing kept).
+// (second pass) or is full (nothing kept); and the objects' extent bounds a
+// view takes with them equal object_extent_bound of the view prepared alone.
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <optional>
 #include <string>
 
+#include "render/extent_bound.h"
 #include "render/prepare.h"
 #include "render/prepare_cache.h"
 #include "tests/real_views.h"
@@ -101,6 +103,52 @@ TEST(PrepareCache, EqualsPreparingAloneOnEveryRealView) {
   EXPECT_EQ(full.bytes(), 0u);
 }
 
+bool same_box(const std::optional<render::PixelBox>& a, const std::optional<render::PixelBox>& b) {
+  if (a.has_value() != b.has_value()) return false;
+  return !a || (a->x0 == b->x0 && a->y0 == b->y0 && a->x1 == b->x1 && a->y1 == b->y1);
+}
+
+// The bounds a cache hands out were taken on the view that made the entry
+// (another canvas: the game cell) and under both splat modes, whose
+// footprints differ: each must equal the bound computed on the view itself.
+TEST(PrepareCache, BoundsEqualThoseOfTheViewAloneOnEveryRealView) {
+  std::optional<render::PrepareCache> cache;
+  std::optional<render::LodBoxes> boxes;
+  render::PrepareCache full(0);
+  render::PreparedView alone, cached;
+  std::vector<std::optional<render::PixelBox>> bounds;
+  int objects = 0, wrong = 0;
+  const int files = test::for_each_real_view(
+      {0, 16},
+      [&](const std::string&, const core::Model&, const render::Scene& scene) {
+        cache.emplace();
+        boxes.emplace(scene);
+      },
+      [&](const std::string& path, const core::Model&, const render::Scene& scene, render::ViewSpec spec) {
+        for (auto splat : {render::SplatMode::engine, render::SplatMode::cover})
+          for (render::PrepareCache* c : {&*cache, &*cache, &full, static_cast<render::PrepareCache*>(nullptr)}) {
+            spec.splat = splat;
+            // A canvas of its own for each pass: bounds are anchor-relative.
+            const render::Canvas canvas{300, 200, 100 + objects % 7, 150};
+            render::prepare_view(scene, spec, canvas, alone);
+            render::prepare_view(scene, spec, render::game_cell(spec.zoom), cached,
+                                 {.cache = c, .boxes = &*boxes, .bounds = &bounds});
+            if (bounds.size() != alone.objects.size()) {
+              if (++wrong <= 5) ADD_FAILURE() << path << ": " << bounds.size() << " bounds";
+              continue;
+            }
+            for (size_t i = 0; i < bounds.size(); ++i, ++objects)
+              if (!same_box(bounds[i], render::object_extent_bound(alone, alone.objects[i], *boxes)) &&
+                  ++wrong <= 5)
+                ADD_FAILURE() << path << " zoom " << spec.zoom << " frame " << spec.frame << " facing "
+                              << spec.facing << " splat " << int(splat) << " object " << i;
+          }
+      });
+  if (files == 0) GTEST_SKIP() << "real data absent (../shared/testdata/smac)";
+  EXPECT_EQ(wrong, 0) << "of " << objects << " objects";
+  EXPECT_GT(objects, 0);
+}
+
 TEST(PrepareCache, KeyFollowsEveryInputOfThePose) {
   core::Model m;
   render::ScenePart part{&m, nullptr, {}, -1, nullptr};
@@ -119,6 +167,9 @@ TEST(PrepareCache, KeyFollowsEveryInputOfThePose) {
   EXPECT_NE(k, render::PrepareCache::key(part, other, 1.f));
   other = spec;
   other.light_model = render::LightModel::flat;
+  EXPECT_NE(k, render::PrepareCache::key(part, other, 1.f));
+  other = spec;
+  other.splat = render::SplatMode::cover;  // the objects are the same, their bounds are not
   EXPECT_NE(k, render::PrepareCache::key(part, other, 1.f));
   render::ScenePart moved = part;
   moved.offset[0] = 1;
