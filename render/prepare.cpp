@@ -158,8 +158,8 @@ bool prepare_object(const Camera& cam, const core::Object& obj, const ObjectPose
     return false;
   std::copy(pr.P, pr.P + 9, po.P);
   std::copy(pr.t, pr.t + 3, po.t);
-  // engine-details §2: steps are exact integer sums of the rounded matrix.
-  detail::fixed_steps(pr.P, po.mr, po.step_x, po.step_y, po.step_z);
+  // engine-details §2: the rounded matrix; the steps are its exact integer sums (walk.h).
+  detail::fixed_matrix(pr.P, po.mr);
   po.cover_half_x = 0.5f * (std::fabs(pr.P[0]) + std::fabs(pr.P[1]) + std::fabs(pr.P[2]));
   po.cover_half_y = 0.5f * (std::fabs(pr.P[3]) + std::fabs(pr.P[4]) + std::fabs(pr.P[5]));
   if (spec.light_model == LightModel::engine) {

@@ -34,9 +34,8 @@ struct PreparedObject {
   core::Vec3f location{};      // the frame's location L, part and view offsets added
   float P[9]{};                // unrounded projection (rows: x px, y px, depth)
   float t[3]{};                // translation, scratch window (+128.5) and depth offset
-  int32_t mr[9]{};             // P·256 rounded half away from zero (engine-details §2)
-  int32_t step_x[26]{}, step_y[26]{};
-  uint32_t step_z[26]{};       // (Mr_z·δ) << 8
+  int32_t mr[9]{};             // P·256 rounded half away from zero (engine-details §2); the
+                               // 26 direction steps are its integer sums (detail/fixed_steps.h)
   bool small = false;          // 1×1 splat (s·upp <= 0.5), else 2×2 (engine-render §3)
   LightAngles light;           // engine light model: the LT row
   const uint8_t* level_of_normal = nullptr;  // [n] -> level 0..23 for n = 0..2047

@@ -73,7 +73,7 @@ void prepare_shadow(const Scene& scene, const ViewSpec& spec, const Canvas& canv
     const Projection pr = project_object(sh, o.matrix, o.location, o.lod->units_per_voxel);
     std::copy(pr.P, pr.P + 9, o.P);
     std::copy(pr.t, pr.t + 3, o.t);
-    detail::fixed_steps(pr.P, o.mr, o.step_x, o.step_y, o.step_z);
+    detail::fixed_matrix(pr.P, o.mr);
     o.cover_half_x = 0.5f * (std::fabs(pr.P[0]) + std::fabs(pr.P[1]) + std::fabs(pr.P[2]));
     o.cover_half_y = 0.5f * (std::fabs(pr.P[3]) + std::fabs(pr.P[4]) + std::fabs(pr.P[5]));
     o.level_of_normal = zero_levels();

@@ -40,7 +40,7 @@ bool same_view(const render::PreparedView& a, const render::PreparedView& b, boo
         x.lod == y.lod && x.part == y.part && x.object == y.object && x.lod_index == y.lod_index &&
         x.slot == y.slot && std::memcmp(&x.matrix, &y.matrix, sizeof x.matrix) == 0 &&
         std::memcmp(&x.location, &y.location, sizeof x.location) == 0 && same(x.P, y.P) && same(x.t, y.t) &&
-        same(x.mr, y.mr) && same(x.step_x, y.step_x) && same(x.step_y, y.step_y) && same(x.step_z, y.step_z) &&
+        same(x.mr, y.mr) &&
         x.small == y.small && x.light.a1L == y.light.a1L && x.light.a2L == y.light.a2L &&
         (own_levels ? x.level_of_normal - a.level_tables.data() == y.level_of_normal - b.level_tables.data()
                     : x.level_of_normal == y.level_of_normal) &&
