@@ -7,11 +7,14 @@
 
 namespace cvrsplat::render {
 
-LodBoxes::LodBoxes(const Scene& scene) {
+LodBoxes::LodBoxes(const Scene& scene, const ViewSpec* spec) {
+  const float scale = spec ? view_scale(*spec) : 0;
   for (const ScenePart& part : scene.parts) {
     if (!part.model) continue;
     for (const core::Object& o : part.model->objects)
-      for (const core::LodBlock& lod : o.lods) {
+      for (size_t li = 0; li < o.lods.size(); ++li) {
+        if (spec && int(li) != choose_lod(o, scale, spec->lod)) continue;
+        const core::LodBlock& lod = o.lods[li];
         const core::Voxels& v = lod.voxels;
         if (v.size() == 0 || boxes_.count(&lod)) continue;
         Box b{};

@@ -20,13 +20,17 @@
 
 namespace cvrsplat::render {
 
-// The coordinate box of the voxels of each LOD block of a scene, once per scene.
+// The coordinate box of the voxels of each LOD block of a scene, once per
+// scene. With SPEC only the LOD each object is drawn with at the spec's
+// scale and forced LOD (choose_lod, prepare.h): a sheet's views all share
+// them, and the finest LODs, which hold most voxels, are seldom drawn. A
+// LOD without a box has no bound, so its view is sized by the exact extent.
 class LodBoxes {
  public:
   struct Box {
     int32_t lo[3], hi[3];
   };
-  explicit LodBoxes(const Scene& scene);
+  explicit LodBoxes(const Scene& scene, const ViewSpec* spec = nullptr);
   const Box* find(const core::LodBlock* lod) const;
 
  private:

@@ -25,6 +25,8 @@ int64_t wrap(int64_t f, uint32_t n) {
   return r < 0 ? r + int64_t(n) : r;
 }
 
+}  // namespace
+
 // engine-render §4 (0x644aa0): the coarsest LOD whose voxel is <= √2 px.
 int choose_lod(const core::Object& obj, float s, int forced) {
   const int n = int(obj.lods.size());
@@ -38,6 +40,8 @@ int choose_lod(const core::Object& obj, float s, int forced) {
   }
   return cur;
 }
+
+namespace {
 
 uint16_t rgb555(const std::array<uint8_t, 3>& c) {
   return uint16_t(((c[0] >> 3) << 10) | ((c[1] >> 3) << 5) | (c[2] >> 3));

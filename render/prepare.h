@@ -69,6 +69,11 @@ struct PreparedView {
   std::vector<uint16_t> rgb555_tables; // 6144 (+pad) per part, material path
 };
 
+// The LOD prepare_view draws OBJ (at least one LOD) with at S px per scene
+// unit: FORCED when >= 0 (clamped to the chain), else the engine's rule
+// (engine-render §4: the coarsest whose voxel is at most √2 px).
+int choose_lod(const core::Object& obj, float s, int forced);
+
 // An object's slot: its index among the objects of all parts with a model,
 // in scene order — the order the stream is drawn in. first_slots(scene)[P]
 // is the slot of part P's first object; its last entry is the slot count.

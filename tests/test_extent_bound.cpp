@@ -55,5 +55,37 @@ TEST(ExtentBound, CoverageOfTheBoundCanvasIsTheExtentOnEveryRealView) {
   EXPECT_EQ(bounded, views);  // every real view qualifies
 }
 
+// LodBoxes made for a spec hold the box of every LOD prepare_view draws at
+// its scale and forced LOD (zooms −8, 0, 16 choose different LODs; forced
+// LODs 0 and 1 too), so a sheet's views are bounded exactly as with the boxes
+// of every LOD.
+TEST(ExtentBound, BoxesForTheSpecBoundEveryDrawnObject) {
+  render::PreparedView view;
+  std::optional<render::LodBoxes> all;
+  int objects = 0, wrong = 0;
+  const int files = test::for_each_real_view(
+      {-8, 0, 16}, [&](const std::string&, const core::Model&, const render::Scene& scene) { all.emplace(scene); },
+      [&](const std::string& path, const core::Model&, const render::Scene& scene, render::ViewSpec spec) {
+        if (spec.facing != 0 && spec.facing != 5) return;  // the LOD does not depend on the facing
+        for (int lod : {-1, 0, 1}) {
+          spec.lod = lod;
+          const render::LodBoxes chosen(scene, &spec);
+          render::prepare_view(scene, spec, render::game_cell(spec.zoom), view);
+          for (const render::PreparedObject& o : view.objects) {
+            ++objects;
+            const auto a = render::object_extent_bound(view, o, *all);
+            const auto c = render::object_extent_bound(view, o, chosen);
+            const bool same = a.has_value() == c.has_value() &&
+                              (!a || (a->x0 == c->x0 && a->y0 == c->y0 && a->x1 == c->x1 && a->y1 == c->y1));
+            if ((!same || !c) && ++wrong <= 5)
+              ADD_FAILURE() << path << " zoom " << spec.zoom << " lod " << lod << " object " << o.object;
+          }
+        }
+      });
+  if (files == 0) GTEST_SKIP() << "real data absent (../shared/testdata/smac)";
+  EXPECT_EQ(wrong, 0) << "of " << objects << " objects";
+  EXPECT_GT(objects, 0);
+}
+
 }  // namespace
 }  // namespace cvrsplat
