@@ -4,10 +4,30 @@
 #include <limits>
 
 #include "render/detail/splat_plot.h"
+#include "render/prepare_cache.h"
 
 namespace cvrsplat::render {
 
-LodBoxes::LodBoxes(const Scene& scene, const ViewSpec* spec) {
+LodBoxes::Box LodBoxes::of(const core::LodBlock& lod) {
+  const core::Voxels& v = lod.voxels;
+  Box b{};
+  const int16_t* axes[3] = {v.x.data(), v.y.data(), v.z.data()};
+  for (int a = 0; a < 3; ++a) {
+    // int16 accumulators in a plain loop: the compiler vectorises it
+    // (a unit sheet takes the boxes of every LOD of its parts).
+    int16_t lo = INT16_MAX, hi = INT16_MIN;
+    const int16_t* p = axes[a];
+    for (size_t i = 0; i < v.size(); ++i) {
+      lo = std::min(lo, p[i]);
+      hi = std::max(hi, p[i]);
+    }
+    b.lo[a] = lo;
+    b.hi[a] = hi;
+  }
+  return b;
+}
+
+LodBoxes::LodBoxes(const Scene& scene, const ViewSpec* spec, PrepareCache* cache) {
   const float scale = spec ? view_scale(*spec) : 0;
   for (const ScenePart& part : scene.parts) {
     if (!part.model) continue;
@@ -15,23 +35,8 @@ LodBoxes::LodBoxes(const Scene& scene, const ViewSpec* spec) {
       for (size_t li = 0; li < o.lods.size(); ++li) {
         if (spec && int(li) != choose_lod(o, scale, spec->lod)) continue;
         const core::LodBlock& lod = o.lods[li];
-        const core::Voxels& v = lod.voxels;
-        if (v.size() == 0 || boxes_.count(&lod)) continue;
-        Box b{};
-        const int16_t* axes[3] = {v.x.data(), v.y.data(), v.z.data()};
-        for (int a = 0; a < 3; ++a) {
-          // int16 accumulators in a plain loop: the compiler vectorises it
-          // (a unit sheet takes the boxes of every LOD of its parts).
-          int16_t lo = INT16_MAX, hi = INT16_MIN;
-          const int16_t* p = axes[a];
-          for (size_t i = 0; i < v.size(); ++i) {
-            lo = std::min(lo, p[i]);
-            hi = std::max(hi, p[i]);
-          }
-          b.lo[a] = lo;
-          b.hi[a] = hi;
-        }
-        boxes_.emplace(&lod, b);
+        if (lod.voxels.size() == 0 || boxes_.count(&lod)) continue;
+        boxes_.emplace(&lod, cache ? cache->lod_box(lod) : of(lod));
       }
   }
 }

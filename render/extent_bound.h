@@ -25,12 +25,17 @@ namespace cvrsplat::render {
 // scale and forced LOD (choose_lod, prepare.h): a sheet's views all share
 // them, and the finest LODs, which hold most voxels, are seldom drawn. A
 // LOD without a box has no bound, so its view is sized by the exact extent.
+// With CACHE (render/prepare_cache.h) each LOD's box is computed once per
+// run and taken from there by every later scene of the same models.
+class PrepareCache;
 class LodBoxes {
  public:
   struct Box {
     int32_t lo[3], hi[3];
   };
-  explicit LodBoxes(const Scene& scene, const ViewSpec* spec = nullptr);
+  // The box of LOD's voxels; LOD has at least one.
+  static Box of(const core::LodBlock& lod);
+  explicit LodBoxes(const Scene& scene, const ViewSpec* spec = nullptr, PrepareCache* cache = nullptr);
   const Box* find(const core::LodBlock* lod) const;
 
  private:

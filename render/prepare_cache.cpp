@@ -73,6 +73,18 @@ const uint8_t* PrepareCache::colour_table(const uint8_t* src) {
   return tables_.emplace(src, std::move(t)).first->second.data();
 }
 
+LodBoxes::Box PrepareCache::lod_box(const core::LodBlock& lod) {
+  {
+    const std::shared_lock lock(mu_);
+    if (const auto it = lod_boxes_.find(&lod); it != lod_boxes_.end()) return it->second;
+  }
+  const LodBoxes::Box box = LodBoxes::of(lod);  // outside the lock: a scan of the LOD's voxels
+  constexpr size_t kSize = sizeof(const core::LodBlock*) + sizeof(LodBoxes::Box) + 32;  // + node and links
+  const std::unique_lock lock(mu_);
+  if (bytes_ + kSize <= max_bytes_ && lod_boxes_.emplace(&lod, box).second) bytes_ += kSize;
+  return box;
+}
+
 size_t PrepareCache::bytes() const {
   const std::shared_lock lock(mu_);
   return bytes_;

@@ -21,7 +21,9 @@
 // Thread-safe (lookups share a lock; an entry is never changed or removed
 // once inserted, so a found entry is read without the lock). At most
 // max_bytes of entries are kept; past that, prepare_view computes as it
-// does without a cache. Keys hold model addresses: every model prepared
+// does without a cache. It also keeps the voxel box of each LOD a sheet's
+// LodBoxes asked for (extent_bound.h), so each is scanned once per run.
+// Keys hold model addresses: every model prepared
 // through a cache must outlive it (units::ModelCache owns one beside its
 // models, which live for the whole run).
 #pragma once
@@ -33,6 +35,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "render/extent_bound.h"
 #include "render/prepare.h"
 #include "render/render.h"
 
@@ -70,6 +73,9 @@ class PrepareCache {
   // copied once: views point at it instead of copying it. nullptr when full.
   const uint8_t* colour_table(const uint8_t* src);
 
+  // LodBoxes::of(LOD), computed once (kept while the cache has room).
+  LodBoxes::Box lod_box(const core::LodBlock& lod);
+
   size_t bytes() const;
 
  private:
@@ -79,6 +85,7 @@ class PrepareCache {
   mutable std::shared_mutex mu_;
   std::unordered_map<Key, Entry, Hash> entries_;
   std::unordered_map<const uint8_t*, std::vector<uint8_t>> tables_;
+  std::unordered_map<const core::LodBlock*, LodBoxes::Box> lod_boxes_;
   size_t bytes_ = 0, max_bytes_;
 };
 

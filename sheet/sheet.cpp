@@ -174,7 +174,9 @@ core::Result<std::unique_ptr<SheetBuilder>> SheetBuilder::make(const render::Sce
 SheetBuilder::SheetBuilder(const render::Scene& scene, const SheetSpec& spec)
     : scene_(scene), spec_(spec), frames_(sheet_frames(scene, spec)),
       boxes_(render::timed(Stage::prepare,
-                           [&] { return std::make_unique<const render::LodBoxes>(scene, &spec.view); })),
+                           [&] {
+                             return std::make_unique<const render::LodBoxes>(scene, &spec.view, spec.prepare_cache);
+                           })),
       admitted_(std::make_unique<Admitted>()) {
   if (spec_.composite) spec_.shadow = true;
   spec_.view.canvas.reset();

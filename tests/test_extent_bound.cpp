@@ -10,6 +10,7 @@
 
 #include "render/extent_bound.h"
 #include "render/prepare.h"
+#include "render/prepare_cache.h"
 #include "tests/real_views.h"
 
 namespace cvrsplat {
@@ -58,18 +59,24 @@ TEST(ExtentBound, CoverageOfTheBoundCanvasIsTheExtentOnEveryRealView) {
 // LodBoxes made for a spec hold the box of every LOD prepare_view draws at
 // its scale and forced LOD (zooms −8, 0, 16 choose different LODs; forced
 // LODs 0 and 1 too), so a sheet's views are bounded exactly as with the boxes
-// of every LOD.
+// of every LOD; the boxes a PrepareCache keeps (a file's later views take
+// them from there) are the same.
 TEST(ExtentBound, BoxesForTheSpecBoundEveryDrawnObject) {
   render::PreparedView view;
   std::optional<render::LodBoxes> all;
+  std::optional<render::PrepareCache> cache;
   int objects = 0, wrong = 0;
   const int files = test::for_each_real_view(
-      {-8, 0, 16}, [&](const std::string&, const core::Model&, const render::Scene& scene) { all.emplace(scene); },
+      {-8, 0, 16},
+      [&](const std::string&, const core::Model&, const render::Scene& scene) {
+        all.emplace(scene);
+        cache.emplace();  // keyed by LOD address: one per file, whose model goes with it
+      },
       [&](const std::string& path, const core::Model&, const render::Scene& scene, render::ViewSpec spec) {
         if (spec.facing != 0 && spec.facing != 5) return;  // the LOD does not depend on the facing
         for (int lod : {-1, 0, 1}) {
           spec.lod = lod;
-          const render::LodBoxes chosen(scene, &spec);
+          const render::LodBoxes chosen(scene, &spec, spec.facing == 0 ? nullptr : &*cache);
           render::prepare_view(scene, spec, render::game_cell(spec.zoom), view);
           for (const render::PreparedObject& o : view.objects) {
             ++objects;
