@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "render/camera.h"
+#include "render/extent_bound.h"
 #include "render/prepare_cache.h"
 #include "render/detail/fixed_steps.h"
 
@@ -24,6 +25,8 @@ int64_t wrap(int64_t f, uint32_t n) {
   return r < 0 ? r + int64_t(n) : r;
 }
 
+}  // namespace
+
 // engine-render §4 (0x644aa0): the coarsest LOD whose voxel is <= √2 px.
 int choose_lod(const core::Object& obj, float s, int forced) {
   const int n = int(obj.lods.size());
@@ -37,6 +40,8 @@ int choose_lod(const core::Object& obj, float s, int forced) {
   }
   return cur;
 }
+
+namespace {
 
 uint16_t rgb555(const std::array<uint8_t, 3>& c) {
   return uint16_t(((c[0] >> 3) << 10) | ((c[1] >> 3) << 5) | (c[2] >> 3));
@@ -157,8 +162,8 @@ bool prepare_object(const Camera& cam, const core::Object& obj, const ObjectPose
     return false;
   std::copy(pr.P, pr.P + 9, po.P);
   std::copy(pr.t, pr.t + 3, po.t);
-  // engine-details §2: steps are exact integer sums of the rounded matrix.
-  detail::fixed_steps(pr.P, po.mr, po.step_x, po.step_y, po.step_z);
+  // engine-details §2: the rounded matrix; the steps are its exact integer sums (walk.h).
+  detail::fixed_matrix(pr.P, po.mr);
   po.cover_half_x = 0.5f * (std::fabs(pr.P[0]) + std::fabs(pr.P[1]) + std::fabs(pr.P[2]));
   po.cover_half_y = 0.5f * (std::fabs(pr.P[3]) + std::fabs(pr.P[4]) + std::fabs(pr.P[5]));
   if (spec.light_model == LightModel::engine) {
@@ -187,12 +192,17 @@ bool prepare_object(const Camera& cam, const core::Object& obj, const ObjectPose
 
 // Every object of PART prepared at SPEC, from CACHE or computed into
 // SCRATCH and added (prepare_cache.h); SCRATCH itself when the cache is full.
+// With BOXES a new entry gets its objects' bounds, taken on VIEW (whose
+// canvas and splat mode are set and whose chains are empty: the entry's are
+// lent to it for that).
 const PrepareCache::Entry* cached_part(PrepareCache& cache, const ScenePart& part, const ViewSpec& spec,
-                                       const Camera& cam, float scale, PrepareCache::Entry& scratch) {
+                                       const Camera& cam, float scale, const LodBoxes* boxes,
+                                       PreparedView& view, PrepareCache::Entry& scratch) {
   const PrepareCache::Key key = PrepareCache::key(part, spec, scale);
   if (const PrepareCache::Entry* e = cache.find(key)) return e;
   scratch.objects.assign(part.model->objects.size(), PreparedObject{});
   scratch.chains.clear();
+  scratch.bounds.clear();
   for (size_t oi = 0; oi < scratch.objects.size(); ++oi) {
     const std::optional<ObjectPose> pose = object_pose(part, oi, spec);
     PreparedObject& po = scratch.objects[oi];
@@ -202,6 +212,12 @@ const PrepareCache::Entry* cached_part(PrepareCache& cache, const ScenePart& par
       continue;
     }
     po.chain_count = uint32_t(scratch.chains.size()) - po.first_chain;
+  }
+  if (boxes) {
+    std::swap(view.chains, scratch.chains);
+    for (const PreparedObject& po : scratch.objects)
+      scratch.bounds.push_back(po.lod ? object_extent_bound(view, po, *boxes) : std::optional<PixelBox>{});
+    std::swap(view.chains, scratch.chains);
   }
   const PrepareCache::Entry* kept = cache.insert(key, scratch);
   return kept ? kept : &scratch;
@@ -217,6 +233,8 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
   out.want_rgb555 = spec.colour == ColourPath::material;
   out.objects.clear();
   out.chains.clear();
+  std::vector<std::optional<PixelBox>>* bounds = hints.boxes ? hints.bounds : nullptr;
+  if (bounds) bounds->clear();
 
   const Camera cam = make_camera(spec.facing, out.scale);
   // spec.light is used as stored, like the game's float32 copy of 0x68b9c0:
@@ -226,13 +244,26 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
 
   // Per-part colour tables with padding so the SIMD gathers stay inside:
   // the cache's copies on the palette path, else copied into the view.
+  // Parts none of whose objects are asked for (hints.only) are skipped
+  // whole: a sheet's views of the moving objects need no table or cache
+  // lookup for the parts that stay still.
   const size_t parts = scene.parts.size();
+  thread_local std::vector<uint8_t> asked;
+  asked.assign(parts, 0);
+  for (size_t pi = 0, slot = 0; pi < parts; ++pi) {
+    const ScenePart& part = scene.parts[pi];
+    if (!part.model) continue;
+    const size_t n = part.model->objects.size();
+    asked[pi] = !hints.only || std::any_of(hints.only->begin() + ptrdiff_t(slot),
+                                           hints.only->begin() + ptrdiff_t(slot + n), [](uint8_t f) { return f; });
+    slot += n;
+  }
   thread_local std::vector<const uint8_t*> tables;
   tables.assign(parts, nullptr);
   bool own_tables = false;
   for (size_t pi = 0; pi < parts; ++pi) {
     const ScenePart& part = scene.parts[pi];
-    if (!part.model) continue;
+    if (!asked[pi]) continue;
     if (hints.cache && !out.want_rgb555)
       tables[pi] = hints.cache->colour_table(part.colour_table ? part.colour_table->data() : part.model->shade.data());
     own_tables |= !tables[pi];
@@ -241,7 +272,7 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
   out.rgb555_tables.resize(out.want_rgb555 ? parts * kColourTable : 0);
   for (size_t pi = 0; pi < parts && own_tables; ++pi) {
     const ScenePart& part = scene.parts[pi];
-    if (!part.model || tables[pi]) continue;
+    if (!asked[pi] || tables[pi]) continue;
     const uint8_t* src = part.colour_table ? part.colour_table->data() : part.model->shade.data();
     uint8_t* dst = out.colour_tables.data() + pi * kColourTable;
     tables[pi] = dst;
@@ -266,10 +297,11 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
   size_t objects = 0, chains = 0;
   for (size_t pi = 0; pi < parts; ++pi) {
     const ScenePart& part = scene.parts[pi];
-    if (!part.model) continue;
+    if (!asked[pi]) continue;
     objects += part.model->objects.size();
     if (!hints.cache) continue;
-    cached[pi] = cached_part(*hints.cache, part, spec, cam, out.scale, scratch[pi]);
+    cached[pi] = cached_part(*hints.cache, part, spec, cam, out.scale, bounds ? hints.boxes : nullptr, out,
+                             scratch[pi]);
     chains += cached[pi]->chains.size();
   }
   out.objects.reserve(objects);
@@ -280,6 +312,10 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
   for (size_t pi = 0; pi < parts; ++pi) {
     const ScenePart& part = scene.parts[pi];
     if (!part.model) continue;
+    if (!asked[pi]) {
+      slot += uint32_t(part.model->objects.size());
+      continue;
+    }
     const PrepareCache::Entry* entry = cached[pi];
     for (size_t oi = 0; oi < part.model->objects.size(); ++oi, ++slot) {
       if (hints.only && !(*hints.only)[slot]) continue;
@@ -305,6 +341,10 @@ void prepare_view(const Scene& scene, const ViewSpec& spec, const Canvas& canvas
       po.chain_count = uint32_t(out.chains.size()) - first_chain;
       po.colour_table = tables[pi];
       po.rgb555_table = out.want_rgb555 ? out.rgb555_tables.data() + pi * kColourTable : nullptr;
+      if (!bounds) continue;
+      // The entry's bound when it has one, else computed: this object's chains are in place.
+      bounds->push_back(entry && !entry->bounds.empty() ? entry->bounds[oi]
+                                                        : object_extent_bound(out, po, *hints.boxes));
     }
   }
 

@@ -34,9 +34,8 @@ struct PreparedObject {
   core::Vec3f location{};      // the frame's location L, part and view offsets added
   float P[9]{};                // unrounded projection (rows: x px, y px, depth)
   float t[3]{};                // translation, scratch window (+128.5) and depth offset
-  int32_t mr[9]{};             // P·256 rounded half away from zero (engine-details §2)
-  int32_t step_x[26]{}, step_y[26]{};
-  uint32_t step_z[26]{};       // (Mr_z·δ) << 8
+  int32_t mr[9]{};             // P·256 rounded half away from zero (engine-details §2); the
+                               // 26 direction steps are its integer sums (detail/fixed_steps.h)
   bool small = false;          // 1×1 splat (s·upp <= 0.5), else 2×2 (engine-render §3)
   LightAngles light;           // engine light model: the LT row
   const uint8_t* level_of_normal = nullptr;  // [n] -> level 0..23 for n = 0..2047
@@ -70,6 +69,11 @@ struct PreparedView {
   std::vector<uint16_t> rgb555_tables; // 6144 (+pad) per part, material path
 };
 
+// The LOD prepare_view draws OBJ (at least one LOD) with at S px per scene
+// unit: FORCED when >= 0 (clamped to the chain), else the engine's rule
+// (engine-render §4: the coarsest whose voxel is at most √2 px).
+int choose_lod(const core::Object& obj, float s, int forced);
+
 // An object's slot: its index among the objects of all parts with a model,
 // in scene order — the order the stream is drawn in. first_slots(scene)[P]
 // is the slot of part P's first object; its last entry is the slot count.
@@ -92,6 +96,8 @@ std::optional<ObjectPose> object_pose(const ScenePart& part, size_t object, cons
 const core::Animation* part_animation(const ScenePart& part, size_t i);
 
 class PrepareCache;  // render/prepare_cache.h
+class LodBoxes;      // render/extent_bound.h
+struct PixelBox;     // render/render.h
 
 // What a caller that prepares many views of one scene may give prepare_view.
 struct PrepareHints {
@@ -100,6 +106,12 @@ struct PrepareHints {
   // sheet takes them once per column for all its rows).
   const std::vector<std::optional<ObjectPose>>* poses = nullptr;
   PrepareCache* cache = nullptr;  // objects found there are copied, the others prepared and added
+  // With BOXES (the scene's), BOUNDS receives object_extent_bound
+  // (extent_bound.h) of each object of the view, in order. A cache keeps
+  // them with its objects: a view that finds the objects takes their bounds
+  // too (a bound is anchor-relative, the canvas does not change it).
+  const LodBoxes* boxes = nullptr;
+  std::vector<std::optional<PixelBox>>* bounds = nullptr;
 };
 
 // Fills OUT for SCENE under SPEC on CANVAS (the caller resolves the canvas:

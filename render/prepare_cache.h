@@ -14,10 +14,16 @@
 // part and view keeps lookups few and the copies contiguous (an entry per
 // object cost as much to find as to compute).
 //
+// An entry made with the view's LodBoxes (PrepareHints::boxes) also keeps
+// each object's extent bound (extent_bound.h), which follows from the same
+// inputs, the splat mode (in the key) and the LOD's voxel box.
+//
 // Thread-safe (lookups share a lock; an entry is never changed or removed
 // once inserted, so a found entry is read without the lock). At most
 // max_bytes of entries are kept; past that, prepare_view computes as it
-// does without a cache. Keys hold model addresses: every model prepared
+// does without a cache. It also keeps the voxel box of each LOD a sheet's
+// LodBoxes asked for (extent_bound.h), so each is scanned once per run.
+// Keys hold model addresses: every model prepared
 // through a cache must outlive it (units::ModelCache owns one beside its
 // models, which live for the whole run).
 #pragma once
@@ -29,7 +35,9 @@
 #include <unordered_map>
 #include <vector>
 
+#include "render/extent_bound.h"
 #include "render/prepare.h"
+#include "render/render.h"
 
 namespace cvrsplat::render {
 
@@ -43,10 +51,12 @@ class PrepareCache {
   // Every object of the part in file order; lod == nullptr for one the view
   // does not draw (hidden at the frame, no geometry, a pose off the screen).
   // Chains are indexed from 0 in CHAINS; slot, part and the colour tables are
-  // the view's to set.
+  // the view's to set. BOUNDS: one per object (object_extent_bound), or
+  // none when the entry was made without LodBoxes.
   struct Entry {
     std::vector<PreparedObject> objects;
     std::vector<ChainStart> chains;
+    std::vector<std::optional<PixelBox>> bounds;
   };
 
   explicit PrepareCache(size_t max_bytes = size_t(256) << 20) : max_bytes_(max_bytes) {}
@@ -63,6 +73,9 @@ class PrepareCache {
   // copied once: views point at it instead of copying it. nullptr when full.
   const uint8_t* colour_table(const uint8_t* src);
 
+  // LodBoxes::of(LOD), computed once (kept while the cache has room).
+  LodBoxes::Box lod_box(const core::LodBlock& lod);
+
   size_t bytes() const;
 
  private:
@@ -72,6 +85,7 @@ class PrepareCache {
   mutable std::shared_mutex mu_;
   std::unordered_map<Key, Entry, Hash> entries_;
   std::unordered_map<const uint8_t*, std::vector<uint8_t>> tables_;
+  std::unordered_map<const core::LodBlock*, LodBoxes::Box> lod_boxes_;
   size_t bytes_ = 0, max_bytes_;
 };
 
