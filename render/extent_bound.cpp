@@ -109,6 +109,15 @@ std::optional<PixelBox> extent_bound(const PreparedView& view, const LodBoxes& b
   return box;
 }
 
+std::optional<PixelBox> extent_bound(std::span<const std::optional<PixelBox>> object_bounds) {
+  PixelBox box;
+  for (const std::optional<PixelBox>& b : object_bounds) {
+    if (!b) return std::nullopt;
+    box.add(*b);
+  }
+  return box;
+}
+
 PixelBox coverage_box(const Frame& f) {
   PixelBox box;
   for (int y = 0; y < f.coverage.height(); ++y) {

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <unordered_map>
 
 #include "render/render.h"
@@ -47,6 +48,9 @@ std::optional<PixelBox> extent_bound(const PreparedView& view, const LodBoxes& b
 // extent_bound is the union of these, and fails when one of them fails.
 std::optional<PixelBox> object_extent_bound(const PreparedView& view, const PreparedObject& object,
                                             const LodBoxes& boxes);
+// extent_bound from the objects' bounds taken already (prepare_view hands
+// them over, PrepareHints::bounds): their union, or nothing when one is nothing.
+std::optional<PixelBox> extent_bound(std::span<const std::optional<PixelBox>> object_bounds);
 
 // The anchor-relative bounding box of the drawn pixels of F (empty if none).
 PixelBox coverage_box(const Frame& f);

@@ -240,14 +240,7 @@ core::Status SheetBuilder::draw_alone(const render::ViewSpec& s, const render::C
   // larger canvas changes no pixel. Otherwise the extent walk sizes it.
   // extent_bound is the union of the objects' bounds, which prepare_view
   // handed over (from the PrepareCache when the objects came from there).
-  std::optional<render::PixelBox> bound = render::PixelBox{};
-  for (const auto& b : bounds) {
-    if (!b) {
-      bound.reset();
-      break;
-    }
-    bound->add(*b);
-  }
+  std::optional<render::PixelBox> bound = render::extent_bound(bounds);
   render::PixelBox canvas_box = bound ? *bound : render::view_extent(pv);
   // Before drawing: a view that proves the sheet too large is refused. The
   // bound may exceed the extent, so only the exact extent can refuse.
