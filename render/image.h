@@ -89,7 +89,7 @@ class Image {
     if (need <= allocated_) {  // after a copy from a smaller image: what is new is zero
       std::memset(static_cast<void*>(data() + size_), 0, (need - size_) * sizeof(T));
     } else {  // grown like a vector: the old elements kept, the new ones zero
-      Buffer grown(zeroed(need));
+      Buffer grown(allocate(need, true));
       if (size_) std::memcpy(static_cast<void*>(grown.get()), data(), size_ * sizeof(T));
       data_ = std::move(grown);
       allocated_ = need;
@@ -119,8 +119,9 @@ class Image {
     void operator()(T* p) const noexcept { std::free(p); }
   };
   using Buffer = std::unique_ptr<T, Free>;
-  static T* zeroed(size_t n) {
-    void* p = std::calloc(n, sizeof(T));
+  // N elements, zero (calloc) or unwritten (malloc) for a caller that writes them all.
+  static T* allocate(size_t n, bool zero) {
+    void* p = zero ? std::calloc(n, sizeof(T)) : std::malloc(n * sizeof(T));
     if (!p) throw std::bad_alloc();  // as std::vector did
     g_image_bytes.fetch_add(n * sizeof(T), std::memory_order_relaxed);
     return static_cast<T*>(p);
@@ -128,10 +129,7 @@ class Image {
   // O's elements (all it owns), into this buffer when it is large enough.
   void assign(const Image& o) {
     if (o.size_ > allocated_) {
-      void* p = std::malloc(o.size_ * sizeof(T));  // every byte is copied below
-      if (!p) throw std::bad_alloc();
-      g_image_bytes.fetch_add(o.size_ * sizeof(T), std::memory_order_relaxed);
-      data_.reset(static_cast<T*>(p));
+      data_.reset(allocate(o.size_, false));  // every byte is copied below
       allocated_ = o.size_;
     }
     size_ = o.size_;
